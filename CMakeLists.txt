@@ -1,0 +1,35 @@
+cmake_minimum_required(VERSION 3.25)
+project(clumpkit VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+option(CLUMPKIT_BUILD_TESTS "Build the test suites" ON)
+option(CLUMPKIT_BUILD_BENCH "Build the benchmarks" ON)
+
+add_compile_options(-Wall -Wextra)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(CGAL REQUIRED)
+find_package(assimp REQUIRED)
+find_package(NLopt REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(fmt REQUIRED)
+
+add_subdirectory(libshape)
+add_subdirectory(libdem)
+add_subdirectory(tools)
+
+if(CLUMPKIT_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()
+if(CLUMPKIT_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

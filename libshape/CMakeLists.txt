@@ -1,0 +1,24 @@
+add_library(clumpkit_shape
+  src/atomic_file.cpp
+  src/units.cpp
+  src/mesh.cpp
+  src/mesh_load.cpp
+  src/mesh_save.cpp
+  src/principal_frame.cpp
+  src/mesh_properties.cpp
+  src/cgal_mesh.cpp
+  src/mesh_health.cpp
+  src/mesh_repair.cpp
+  src/seed_shapes.cpp
+  src/json_eigen.cpp
+)
+add_library(clumpkit::shape ALIAS clumpkit_shape)
+target_include_directories(clumpkit_shape PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+if(TARGET NLopt::nlopt_cxx)
+  set(CLUMPKIT_NLOPT NLopt::nlopt_cxx)
+else()
+  set(CLUMPKIT_NLOPT NLopt::nlopt)
+endif()
+target_link_libraries(clumpkit_shape
+  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
+  PRIVATE CGAL::CGAL assimp::assimp ${CLUMPKIT_NLOPT} fmt::fmt)

@@ -1,0 +1,123 @@
+// Mesh input through assimp: every format it reads, triangulated, units converted to metres.
+#include "clumpkit/error.hpp"
+#include "clumpkit/shape/mesh_io.hpp"
+
+#include <assimp/Importer.hpp>
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <string>
+
+namespace clumpkit::shape {
+namespace {
+
+// MemAvailable from /proc/meminfo in bytes; 0 when unknown.
+std::uintmax_t available_memory() {
+  std::ifstream in("/proc/meminfo");
+  std::string key;
+  std::uintmax_t kb = 0;
+  std::string unit;
+  while (in >> key >> kb >> unit)
+    if (key == "MemAvailable:") return kb * 1024;
+  return 0;
+}
+
+std::string lower(std::string s) {
+  for (auto& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+void check_file(const std::filesystem::path& path, const Assimp::Importer& importer) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec))
+    throw Error(fmt::format("cannot read '{}': no such file; check the path", path.string()));
+  if (std::filesystem::is_directory(path, ec))
+    throw Error(fmt::format("cannot read '{}': it is a directory, not a mesh file", path.string()));
+  const auto size = std::filesystem::file_size(path, ec);
+  if (ec) throw Error(fmt::format("cannot read '{}': {}", path.string(), ec.message()));
+  if (size == 0) throw Error(fmt::format("'{}' is empty (0 bytes): it holds no mesh; check that the export finished", path.string()));
+  // Parsing needs several times the file size (text formats about 10x); refuse before trying.
+  constexpr std::uintmax_t parse_factor = 10;
+  const auto avail = available_memory();
+  if (avail > 0 && size > avail / parse_factor)
+    throw Error(fmt::format("'{}' is {:.1f} GB, too large to read in the {:.1f} GB of memory available "
+                            "(reading needs about {}x the file size); decimate the mesh first",
+                            path.string(), size / 1e9, avail / 1e9, parse_factor));
+  const std::string ext = lower(path.extension().string());
+  if (ext.empty())
+    throw Error(fmt::format("'{}' has no file extension, so its format is unknown; rename it with the "
+                            "extension of its format (.stl, .obj, .ply, .off, .gltf, .3mf, ...)", path.string()));
+  if (!importer.IsExtensionSupported(ext)) {
+    std::string list;
+    importer.GetExtensionList(list);
+    throw Error(fmt::format("unknown mesh format '{}' for '{}'; readable formats: {}", ext, path.string(), list));
+  }
+}
+
+}  // namespace
+
+Mesh load_mesh(const std::filesystem::path& path, LengthUnit unit, LoadReport* report) {
+  Assimp::Importer importer;
+  check_file(path, importer);
+  importer.SetPropertyBool(AI_CONFIG_PP_PTV_NORMALIZE, false);
+  const aiScene* scene = importer.ReadFile(path.string(), aiProcess_Triangulate | aiProcess_PreTransformVertices);
+  if (!scene)
+    throw Error(fmt::format("cannot read '{}' as a mesh: {}; check that the file is a valid mesh of its format",
+                            path.string(), importer.GetErrorString()));
+
+  LoadReport local;
+  LoadReport& rep = report ? *report : local;
+  rep = LoadReport{};
+  const double s = metres_per(unit);
+  Mesh mesh;
+  std::map<std::array<double, 3>, int> index_of;  // exact-position welding
+  for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
+    const aiMesh* am = scene->mMeshes[m];
+    std::vector<int> remap(am->mNumVertices);
+    for (unsigned v = 0; v < am->mNumVertices; ++v) {
+      const aiVector3D& p = am->mVertices[v];
+      if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
+        throw Error(fmt::format("'{}': vertex {} has a non-finite coordinate ({}, {}, {}); the file is corrupt, "
+                                "re-export it", path.string(), v, p.x, p.y, p.z));
+      const std::array<double, 3> key{p.x * s, p.y * s, p.z * s};
+      auto [it, inserted] = index_of.try_emplace(key, static_cast<int>(mesh.vertices.size()));
+      if (inserted) mesh.vertices.emplace_back(key[0], key[1], key[2]);
+      else ++rep.merged_vertices;
+      remap[v] = it->second;
+    }
+    for (unsigned f = 0; f < am->mNumFaces; ++f) {
+      const aiFace& face = am->mFaces[f];
+      if (face.mNumIndices != 3) {
+        ++rep.dropped_primitives;
+        continue;
+      }
+      mesh.faces.push_back({remap[face.mIndices[0]], remap[face.mIndices[1]], remap[face.mIndices[2]]});
+    }
+  }
+  rep.input_faces = mesh.faces.size();
+  if (rep.dropped_primitives > 0)
+    rep.warnings.push_back(fmt::format("ignored {} point or line primitives", rep.dropped_primitives));
+  if (mesh.faces.empty())
+    throw Error(fmt::format("'{}' holds no triangle faces ({} vertices, {} meshes); a solid needs a closed "
+                            "surface of faces", path.string(), mesh.vertices.size(), scene->mNumMeshes));
+  // Drop vertices no face uses, so the mesh is exactly its faces.
+  std::vector<int> used(mesh.vertices.size(), -1);
+  Mesh compact;
+  for (auto& f : mesh.faces)
+    for (int& i : f) {
+      if (used[i] < 0) {
+        used[i] = static_cast<int>(compact.vertices.size());
+        compact.vertices.push_back(mesh.vertices[i]);
+      }
+      i = used[i];
+    }
+  compact.faces = std::move(mesh.faces);
+  return compact;
+}
+
+}  // namespace clumpkit::shape

@@ -1,0 +1,114 @@
+#include "clumpkit/shape/mesh_repair.hpp"
+
+#include "cgal_mesh.hpp"
+#include "clumpkit/error.hpp"
+#include "clumpkit/shape/mesh_properties.hpp"
+
+#include <CGAL/Polygon_mesh_processing/orientation.h>
+#include <CGAL/Polygon_mesh_processing/repair.h>
+#include <CGAL/Polygon_mesh_processing/repair_polygon_soup.h>
+#include <CGAL/Polygon_mesh_processing/stitch_borders.h>
+#include <CGAL/alpha_wrap_3.h>
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <map>
+
+namespace clumpkit::shape {
+namespace {
+
+namespace PMP = CGAL::Polygon_mesh_processing;
+
+// Merges vertices within `tol` of each other (grid hashing, first vertex kept).
+Mesh welded(const Mesh& mesh, double tol) {
+  if (tol <= 0) return mesh;
+  std::map<std::array<long long, 3>, std::vector<int>> cells;
+  Mesh out;
+  out.faces = mesh.faces;
+  std::vector<int> remap(mesh.vertices.size());
+  for (std::size_t i = 0; i < mesh.vertices.size(); ++i) {
+    const Eigen::Vector3d& v = mesh.vertices[i];
+    const std::array<long long, 3> c{static_cast<long long>(std::floor(v.x() / tol)),
+                                     static_cast<long long>(std::floor(v.y() / tol)),
+                                     static_cast<long long>(std::floor(v.z() / tol))};
+    int found = -1;
+    for (int dx = -1; dx <= 1 && found < 0; ++dx)
+      for (int dy = -1; dy <= 1 && found < 0; ++dy)
+        for (int dz = -1; dz <= 1 && found < 0; ++dz) {
+          auto it = cells.find({c[0] + dx, c[1] + dy, c[2] + dz});
+          if (it == cells.end()) continue;
+          for (int j : it->second)
+            if ((out.vertices[j] - v).norm() <= tol) { found = j; break; }
+        }
+    if (found < 0) {
+      found = static_cast<int>(out.vertices.size());
+      out.vertices.push_back(v);
+      cells[c].push_back(found);
+    }
+    remap[i] = found;
+  }
+  for (auto& f : out.faces)
+    for (int& k : f) k = remap[k];
+  return out;
+}
+
+}  // namespace
+
+Mesh repair_mesh(const Mesh& input, const RepairOptions& options, RepairReport* report) {
+  RepairReport local;
+  RepairReport& rep = report ? *report : local;
+  rep = RepairReport{};
+  rep.before = mesh_health(input);
+  rep.volume_before = rep.before.signed_volume;
+  const double diag = bounds(input).diagonal();
+  if (!(diag > 0)) throw Error("cannot repair a mesh whose vertices all coincide");
+
+  Mesh mesh = welded(input, options.weld_tolerance);
+  if (mesh.vertices.size() != input.vertices.size())
+    rep.actions.push_back(fmt::format("welded {} vertices within {:g} m",
+                                      input.vertices.size() - mesh.vertices.size(), options.weld_tolerance));
+
+  // Soup level: merge duplicate points, drop degenerate and duplicate faces.
+  cgal::Soup soup = cgal::to_soup(mesh);
+  const std::size_t faces_in = soup.triangles.size();
+  PMP::repair_polygon_soup(soup.points, soup.triangles);
+  if (soup.triangles.size() != faces_in)
+    rep.actions.push_back(fmt::format("dropped {} degenerate or duplicate faces", faces_in - soup.triangles.size()));
+  if (soup.triangles.empty()) throw Error("nothing is left of the mesh after dropping degenerate faces");
+
+  cgal::SurfaceMesh sm = cgal::to_surface_mesh(soup);
+  const auto stitched = PMP::stitch_borders(sm);
+  if (stitched > 0) rep.actions.push_back(fmt::format("stitched {} border halfedge pairs", stitched));
+  const auto removed = PMP::remove_isolated_vertices(sm);
+  if (removed > 0) rep.actions.push_back(fmt::format("removed {} isolated vertices", removed));
+  sm.collect_garbage();
+  if (CGAL::is_closed(sm)) {
+    const double v0 = signed_volume(cgal::from_surface_mesh(sm));
+    PMP::orient_to_bound_a_volume(sm);
+    mesh = cgal::from_surface_mesh(sm);
+    if (signed_volume(mesh) * v0 < 0 || rep.before.misoriented_edges > 0)
+      rep.actions.push_back("oriented the faces outward");
+  } else {
+    mesh = cgal::from_surface_mesh(sm);
+  }
+
+  MeshHealth h = mesh_health(mesh);
+  if (!h.closed_solid() && options.allow_wrap) {
+    rep.alpha = options.alpha > 0 ? options.alpha : diag / 100.0;
+    rep.offset = options.offset > 0 ? options.offset : diag / 3000.0;
+    cgal::Soup s = cgal::to_soup(input);
+    cgal::SurfaceMesh wrap;
+    CGAL::alpha_wrap_3(s.points, s.triangles, rep.alpha, rep.offset, wrap);
+    mesh = cgal::from_surface_mesh(wrap);
+    rep.wrapped = true;
+    rep.actions.push_back(fmt::format("alpha-wrapped (alpha {:g} m, offset {:g} m) because the mesh stayed {}",
+                                      rep.alpha, rep.offset, h.watertight() ? "self-intersecting" : "open"));
+    h = mesh_health(mesh);
+  }
+  rep.after = h;
+  rep.volume_after = h.signed_volume;
+  return mesh;
+}
+
+}  // namespace clumpkit::shape

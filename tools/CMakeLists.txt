@@ -1,0 +1,8 @@
+add_executable(clumpkit
+  main.cpp
+  cmd_mesh.cpp
+  cmd_fit.cpp
+  cmd_info.cpp
+)
+target_compile_definitions(clumpkit PRIVATE CLUMPKIT_VERSION="${PROJECT_VERSION}")
+target_link_libraries(clumpkit PRIVATE clumpkit::shape CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)

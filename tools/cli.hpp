@@ -1,0 +1,24 @@
+#pragma once
+// Shared pieces of the `clumpkit` subcommands.
+#include <CLI/CLI.hpp>
+
+#include <string>
+
+namespace clumpkit::cli {
+
+// Exit status a subcommand asks for (0 unless it sets one): 1 bad input or failed check.
+struct Status {
+  int code = 0;
+};
+
+void add_mesh_command(CLI::App& app, Status& status);
+void add_fit_command(CLI::App& app, Status& status);
+void add_info_command(CLI::App& app, Status& status);
+
+// Adds `--units mm|cm|m|in` (default mm) bound to `units`.
+CLI::Option* add_units_option(CLI::App& cmd, std::string& units);
+
+// Warnings go to stderr as "warning: ...".
+void warn(const std::string& message);
+
+}  // namespace clumpkit::cli

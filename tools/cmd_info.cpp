@@ -1,0 +1,4 @@
+#include "cli.hpp"
+namespace clumpkit::cli {
+void add_info_command(CLI::App&, Status&) {}
+}

@@ -1,0 +1,51 @@
+// clumpkit: particle-shape modelling for DEM. Each subcommand lives in its own cmd_*.cpp.
+#include "cli.hpp"
+#include "clumpkit/error.hpp"
+
+#include <cstdio>
+#include <exception>
+#include <iostream>
+
+namespace clumpkit::cli {
+
+CLI::Option* add_units_option(CLI::App& cmd, std::string& units) {
+  return cmd.add_option("--units", units, "length unit of the mesh file's coordinates")
+      ->check(CLI::IsMember({"mm", "cm", "m", "in"}))
+      ->default_val("mm");
+}
+
+void warn(const std::string& message) { std::cerr << "warning: " << message << "\n"; }
+
+}  // namespace clumpkit::cli
+
+int main(int argc, char** argv) {
+  CLI::App app{"clumpkit: multi-sphere clumps for DEM, from a seed mesh to the DEM codes"};
+  app.set_version_flag("--version", std::string("clumpkit ") + CLUMPKIT_VERSION);
+  app.require_subcommand(1);
+  clumpkit::cli::Status status;
+  clumpkit::cli::add_mesh_command(app, status);
+  clumpkit::cli::add_fit_command(app, status);
+  clumpkit::cli::add_info_command(app, status);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "error: " << e.what() << "\n(run with --help for usage)\n";
+    return 2;
+  } catch (const clumpkit::Error& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 1;
+  } catch (const std::bad_alloc&) {
+    std::cerr << "error: out of memory; use a smaller mesh or fewer samples\n";
+    return 1;
+  } catch (const std::exception& e) {
+    std::cerr << "error: internal: " << e.what() << " (please report this)\n";
+    return 3;
+  }
+  return status.code;
+}
