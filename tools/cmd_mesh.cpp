@@ -174,7 +174,7 @@ void add_mesh_command(CLI::App& app, Status& status) {
   repair->add_option("-o,--output", args->output, "output mesh (.stl .obj .ply .off)")->required();
   add_units_option(*repair, args->units);
   repair->add_option("--weld", args->weld, "merge vertices closer than this (mesh units; default exact duplicates)");
-  repair->add_option("--alpha", args->alpha, "alpha-wrap radius (mesh units; default bounding diagonal/100)");
+  repair->add_option("--alpha", args->alpha, "alpha-wrap radius (mesh units; default the larger of bounding diagonal/100 and 1.5x the widest hole)");
   repair->add_option("--offset", args->offset, "alpha-wrap offset (mesh units; default bounding diagonal/3000)");
   repair->add_flag("--no-wrap", args->no_wrap, "never alpha-wrap; fail if exact fixes are not enough");
   repair->callback([args] { mesh_repair(*args); });

@@ -66,6 +66,8 @@ Mesh load_mesh(const std::filesystem::path& path, LengthUnit unit, LoadReport* r
   check_file(path, importer);
   importer.SetPropertyBool(AI_CONFIG_PP_PTV_NORMALIZE, false);
   const aiScene* scene = importer.ReadFile(path.string(), aiProcess_Triangulate | aiProcess_PreTransformVertices);
+  if (!scene && std::string(importer.GetErrorString()).find("No output meshes") != std::string::npos)
+    throw Error(fmt::format("'{}' holds no triangle faces; a solid needs a closed surface of faces", path.string()));
   if (!scene)
     throw Error(fmt::format("cannot read '{}' as a mesh: {}; check that the file is a valid mesh of its format",
                             path.string(), importer.GetErrorString()));

@@ -53,6 +53,37 @@ Mesh welded(const Mesh& mesh, double tol) {
   return out;
 }
 
+// The largest bounding-box diagonal of a loop of border edges (a hole), 0 when closed.
+double largest_hole(const Mesh& mesh) {
+  std::map<std::pair<int, int>, int> uses;
+  for (const auto& f : mesh.faces)
+    for (int k = 0; k < 3; ++k) ++uses[{std::min(f[k], f[(k + 1) % 3]), std::max(f[k], f[(k + 1) % 3])}];
+  std::vector<int> parent(mesh.vertices.size());
+  for (std::size_t i = 0; i < parent.size(); ++i) parent[i] = static_cast<int>(i);
+  auto root = [&](int i) {
+    while (parent[i] != i) i = parent[i] = parent[parent[i]];
+    return i;
+  };
+  std::vector<char> on_border(mesh.vertices.size(), 0);
+  for (const auto& [e, n] : uses)
+    if (n == 1) {
+      parent[root(e.first)] = root(e.second);
+      on_border[e.first] = on_border[e.second] = 1;
+    }
+  std::map<int, Bounds> loops;
+  for (std::size_t i = 0; i < mesh.vertices.size(); ++i) {
+    if (!on_border[i]) continue;
+    auto [it, fresh] = loops.try_emplace(root(static_cast<int>(i)), Bounds{mesh.vertices[i], mesh.vertices[i]});
+    if (!fresh) {
+      it->second.lo = it->second.lo.cwiseMin(mesh.vertices[i]);
+      it->second.hi = it->second.hi.cwiseMax(mesh.vertices[i]);
+    }
+  }
+  double largest = 0;
+  for (const auto& [r, b] : loops) largest = std::max(largest, b.diagonal());
+  return largest;
+}
+
 }  // namespace
 
 Mesh repair_mesh(const Mesh& input, const RepairOptions& options, RepairReport* report) {
@@ -95,7 +126,9 @@ Mesh repair_mesh(const Mesh& input, const RepairOptions& options, RepairReport* 
 
   MeshHealth h = mesh_health(mesh);
   if (!h.closed_solid() && options.allow_wrap) {
-    rep.alpha = options.alpha > 0 ? options.alpha : diag / 100.0;
+    // Default alpha: fine (diagonal/100) but wider than every hole, so the wrap closes holes
+    // instead of entering them.
+    rep.alpha = options.alpha > 0 ? options.alpha : std::max(diag / 100.0, 1.5 * largest_hole(mesh));
     rep.offset = options.offset > 0 ? options.offset : diag / 3000.0;
     cgal::Soup s = cgal::to_soup(input);
     cgal::SurfaceMesh wrap;

@@ -11,7 +11,7 @@ namespace clumpkit::shape {
 
 struct RepairOptions {
   double weld_tolerance = 0;   // m; vertices closer than this are merged (0: exact duplicates only)
-  double alpha = 0;            // m; alpha-wrap ball radius (0: bounding-box diagonal / 100)
+  double alpha = 0;            // m; alpha-wrap ball radius (0: the larger of bounding-box diagonal / 100 and 1.5 x the widest hole)
   double offset = 0;           // m; alpha-wrap offset (0: bounding-box diagonal / 3000)
   bool allow_wrap = true;      // fall back to alpha wrapping when exact fixes are not enough
 };

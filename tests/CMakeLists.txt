@@ -1,0 +1,26 @@
+include(GoogleTest)
+
+add_library(clumpkit_test_support STATIC support/test_meshes.cpp support/run_command.cpp)
+target_include_directories(clumpkit_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(clumpkit_test_support PUBLIC clumpkit::shape GTest::gtest)
+target_compile_definitions(clumpkit_test_support PUBLIC
+  CLUMPKIT_BIN="$<TARGET_FILE:clumpkit>"
+  CLUMPKIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# clumpkit_test(NAME LABEL sources...): one GoogleTest executable, each test registered with CTest.
+function(clumpkit_test name label)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE clumpkit_test_support clumpkit::shape GTest::gtest_main)
+  gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+clumpkit_test(shape_mesh_tests unit
+  shape/mesh_properties_test.cpp
+  shape/principal_frame_test.cpp
+  shape/mesh_io_test.cpp
+  shape/mesh_health_test.cpp
+  shape/mesh_repair_test.cpp
+  shape/seed_shapes_test.cpp)
+
+clumpkit_test(cli_mesh_tests integration cli/cli_mesh_test.cpp)
+add_dependencies(cli_mesh_tests clumpkit)

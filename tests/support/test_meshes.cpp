@@ -1,0 +1,41 @@
+#include "support/test_meshes.hpp"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+namespace clumpkit::test {
+
+shape::Mesh box(double a, double b, double c) {
+  shape::Mesh m;
+  for (int i = 0; i < 8; ++i) m.vertices.emplace_back((i & 1) * a, ((i >> 1) & 1) * b, ((i >> 2) & 1) * c);
+  // Corner index = x + 2y + 4z; each face wound counter-clockwise seen from outside.
+  m.faces = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4},
+             {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}};
+  return m;
+}
+
+shape::Mesh unit_tetrahedron(double s) {
+  shape::Mesh m;
+  m.vertices = {{0, 0, 0}, {s, 0, 0}, {0, s, 0}, {0, 0, s}};
+  m.faces = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
+  return m;
+}
+
+std::filesystem::path scratch_dir() {
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  std::string name = info ? std::string(info->test_suite_name()) + "_" + info->name() : "clumpkit";
+  for (auto& ch : name)
+    if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
+  const auto dir = std::filesystem::temp_directory_path() / ("clumpkit_test_" + name);
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+void write_text(const std::filesystem::path& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary);
+  out << text;
+}
+
+}  // namespace clumpkit::test
