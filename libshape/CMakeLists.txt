@@ -11,6 +11,7 @@ add_library(clumpkit_shape
   src/mesh_repair.cpp
   src/seed_shapes.cpp
   src/json_eigen.cpp
+  src/sphere_union.cpp
 )
 add_library(clumpkit::shape ALIAS clumpkit_shape)
 target_include_directories(clumpkit_shape PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -20,7 +20,8 @@ clumpkit_test(shape_mesh_tests unit
   shape/mesh_io_test.cpp
   shape/mesh_health_test.cpp
   shape/mesh_repair_test.cpp
-  shape/seed_shapes_test.cpp)
+  shape/seed_shapes_test.cpp
+  shape/sphere_union_test.cpp)
 
 clumpkit_test(cli_mesh_tests integration cli/cli_mesh_test.cpp)
 add_dependencies(cli_mesh_tests clumpkit)
