@@ -12,6 +12,11 @@ add_library(clumpkit_shape
   src/seed_shapes.cpp
   src/json_eigen.cpp
   src/sphere_union.cpp
+  src/mesh_oracle.cpp
+  src/clump.cpp
+  src/clump_metrics.cpp
+  src/fit/fit_objective.cpp
+  src/fit/fit_clump.cpp
 )
 add_library(clumpkit::shape ALIAS clumpkit_shape)
 target_include_directories(clumpkit_shape PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
@@ -22,4 +27,4 @@ else()
 endif()
 target_link_libraries(clumpkit_shape
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
-  PRIVATE CGAL::CGAL assimp::assimp ${CLUMPKIT_NLOPT} fmt::fmt)
+  PRIVATE CGAL::CGAL assimp::assimp ${CLUMPKIT_NLOPT} fmt::fmt OpenMP::OpenMP_CXX)

@@ -1,0 +1,34 @@
+#pragma once
+// A multi-sphere clump in its canonical body frame, with the union's mass properties.
+//
+// Body frame: origin at the centre of mass of the sphere union, axes along its principal
+// axes with I1 <= I2 <= I3, right-handed (see principal_frame for the fixed sign choices).
+// x_body = rotation * x_mesh + translation.
+#include "clumpkit/shape/sphere_union.hpp"
+
+#include <Eigen/Dense>
+
+#include <vector>
+
+namespace clumpkit::shape {
+
+struct Clump {
+  std::vector<Sphere> spheres;            // body frame, m
+  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();  // body_from_mesh
+  Eigen::Vector3d translation = Eigen::Vector3d::Zero();
+  UnionProperties union_unit;             // of the union, unit density, body frame
+  UnionProperties sum_unit;               // sum of spheres, unit density, body frame
+  Eigen::Vector3d principal_moments;      // of union_unit.inertia, ascending (m^5)
+  double density = 1000;                  // kg/m^3 applied to the union volume
+  double mass() const { return density * union_unit.volume; }
+  Eigen::Matrix3d inertia() const { return density * union_unit.inertia; }  // kg m^2
+  double min_radius() const;
+  double max_radius() const;
+};
+
+// Builds the canonical clump from spheres given in the mesh frame (density left at default).
+Clump canonical_clump(const std::vector<Sphere>& mesh_frame_spheres);
+// The spheres laid back in the mesh frame: x_mesh = R^T (x_body - t).
+std::vector<Sphere> mesh_frame_spheres(const Clump& clump);
+
+}  // namespace clumpkit::shape

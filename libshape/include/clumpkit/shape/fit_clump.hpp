@@ -1,0 +1,88 @@
+#pragma once
+// Fitting an N-sphere clump to a closed mesh.
+//
+// Method: two starts (greedy maximal inscribed balls by newly covered volume; k-means centres),
+// each refined by NLopt L-BFGS on all 4N parameters of a smooth objective
+//   E = |C △ T|_smooth / |T| + w_wav mean(d(q)^2) / r_eq^2 + w_I ||G_C - G_T||^2 / ||G_T||^2,
+// where the union's occupancy is o(p) = 1 - exp(-sum_i softplus((r_i - |p - c_i|)/eps)) on
+// stratified samples, d(q) is the soft-min signed distance of the union at surface samples
+// q, and G = I/V is the mass-normalised inertia tensor. eps shrinks over three stages; inside
+// containment is a growing exterior penalty, then an exact projection. The better start is kept.
+// See docs/fitting.md.
+#include "clumpkit/shape/mesh.hpp"
+#include "clumpkit/shape/sphere_union.hpp"
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace clumpkit::shape {
+
+enum class Containment { inside, free };
+
+struct FitProgress {
+  int spheres = 0;
+  int start = 0;  // 1: greedy start, 2: k-means start
+  int stage = 0, stages = 0;
+  int evaluations = 0;
+  double objective = 0;
+  double precision_estimate = 0;  // 1 - smooth |C △ T| / |T| on the samples
+};
+
+struct FitOptions {
+  double min_radius = 0;              // m; 0: a quarter of the mesh thickness T
+  double waviness_weight = 0.2;
+  double inertia_weight = 0.5;
+  Containment containment = Containment::inside;
+  double containment_tolerance = 0;   // m a sphere may stick out; 0: 1 % of r_eq
+  std::uint64_t seed = 1;
+  int volume_samples = 40000;
+  int surface_samples = 3000;
+  int max_evaluations = 1500;         // per stage
+  std::function<void(const FitProgress&)> progress;
+};
+
+struct FitStage {
+  double eps = 0;        // m, occupancy smoothing
+  int evaluations = 0;
+  double objective = 0;
+  double seconds = 0;
+};
+
+struct FitResult {
+  std::vector<Sphere> spheres;          // mesh frame
+  std::vector<FitStage> stages;  // of the start kept
+  int start = 0;                 // which start was kept (1 greedy, 2 k-means)
+  int evaluations = 0;           // over all starts
+  double objective = 0;                 // final value of E
+  double seconds = 0;
+  double min_radius = 0, containment_tolerance = 0;  // as used, m
+  std::string algorithm;                // as recorded in the clump file
+};
+
+// Holds what is reused between sphere counts: the mesh's distance queries and samples.
+class ClumpFitter {
+public:
+  // Throws clumpkit::Error when the mesh is not a closed solid or no sphere of the minimum
+  // radius fits inside it.
+  ClumpFitter(const Mesh& mesh, const FitOptions& options);
+  ~ClumpFitter();
+  ClumpFitter(const ClumpFitter&) = delete;
+  ClumpFitter& operator=(const ClumpFitter&) = delete;
+
+  FitResult fit(int spheres) const;
+  const FitOptions& options() const;
+
+private:
+  std::vector<FitStage> optimise(std::vector<double>& x, const std::vector<double>& lower,
+                                 const std::vector<double>& upper, int start) const;
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// One-off fit: ClumpFitter(mesh, options).fit(n).
+FitResult fit_clump(const Mesh& mesh, int spheres, const FitOptions& options = {});
+
+}  // namespace clumpkit::shape
