@@ -17,6 +17,9 @@ add_library(clumpkit_shape
   src/clump_metrics.cpp
   src/fit/fit_objective.cpp
   src/fit/fit_clump.cpp
+  src/clump_file.cpp
+  src/clump_document.cpp
+  src/preview_svg.cpp
 )
 add_library(clumpkit::shape ALIAS clumpkit_shape)
 target_include_directories(clumpkit_shape PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -3,6 +3,7 @@ add_executable(clumpkit
   cmd_mesh.cpp
   cmd_fit.cpp
   cmd_info.cpp
+  report.cpp
 )
 target_compile_definitions(clumpkit PRIVATE CLUMPKIT_VERSION="${PROJECT_VERSION}")
 target_link_libraries(clumpkit PRIVATE clumpkit::shape CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)

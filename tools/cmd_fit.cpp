@@ -1,4 +1,197 @@
+// clumpkit fit MESH -n N|auto -o CLUMP.json
 #include "cli.hpp"
+#include "clumpkit/atomic_file.hpp"
+#include "clumpkit/error.hpp"
+#include "clumpkit/shape/clump_document.hpp"
+#include "clumpkit/shape/fit_clump.hpp"
+#include "clumpkit/shape/json_eigen.hpp"
+#include "clumpkit/shape/mesh_health.hpp"
+#include "clumpkit/shape/mesh_io.hpp"
+#include "clumpkit/shape/mesh_properties.hpp"
+#include "clumpkit/shape/preview_svg.hpp"
+#include "report.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <iostream>
+#include <memory>
+#include <unistd.h>
+
 namespace clumpkit::cli {
-void add_fit_command(CLI::App&, Status&) {}
+namespace {
+
+using namespace clumpkit::shape;
+
+struct FitArgs {
+  std::string mesh, count = "", output, units = "mm", containment = "inside", mass;
+  double min_radius = 0, tolerance = 0, waviness = 0.2, inertia = 0.5, density = 0, target = 0;
+  double shear_modulus = 1e7, poisson = 0.3;
+  std::uint64_t seed = 1;
+  int volume_samples = 40000, surface_samples = 3000;
+  bool no_preview = false, quiet = false;
+};
+
+// "2.7mg", "0.0027g", "2.7e-6kg" or a bare number of kg.
+double parse_mass(const std::string& text) {
+  std::size_t used = 0;
+  double v = 0;
+  try {
+    v = std::stod(text, &used);
+  } catch (const std::exception&) {
+    throw Error(fmt::format("--mass '{}' is not a number; write e.g. 2.7mg, 0.0027g or 2.7e-6kg", text));
+  }
+  const std::string unit = text.substr(used);
+  const double k = unit == "" || unit == "kg" ? 1.0 : unit == "g" ? 1e-3 : unit == "mg" ? 1e-6 : -1.0;
+  if (k < 0) throw Error(fmt::format("--mass unit '{}' is unknown; use kg, g or mg", unit));
+  if (!(v > 0 && std::isfinite(v))) throw Error(fmt::format("--mass must be positive (got '{}')", text));
+  return v * k;
 }
+
+// Sphere counts tried by -n auto before bisecting: about 1.4x apart.
+const int auto_counts[] = {1, 2, 3, 4, 6, 8, 11, 15, 20, 28, 38, 50, 70, 100, 140, 200};
+
+void run_fit(const FitArgs& a) {
+  const LengthUnit unit = parse_length_unit(a.units);
+  const double s = metres_per(unit);
+  const bool automatic = a.count == "auto";
+  int n = 0;
+  if (!automatic) {
+    try {
+      std::size_t used = 0;
+      n = std::stoi(a.count, &used);
+      if (used != a.count.size()) throw std::invalid_argument("trailing");
+    } catch (const std::exception&) {
+      throw Error(fmt::format("-n '{}' is not a sphere count; give a whole number or 'auto'", a.count));
+    }
+    if (n < 1 || n > 1000) throw Error(fmt::format("-n {} is out of range; use 1 to 1000 spheres", n));
+  } else if (!(a.target > 0 && a.target < 1)) {
+    throw Error("-n auto needs --target-precision P with 0 < P < 1 (e.g. 0.95)");
+  }
+  const std::filesystem::path out(a.output);
+  const auto dir = out.has_parent_path() ? out.parent_path() : std::filesystem::path(".");
+  if (!std::filesystem::is_directory(dir))
+    throw Error(fmt::format("cannot write '{}': directory '{}' does not exist; create it first", a.output, dir.string()));
+
+  Mesh mesh = load_mesh(a.mesh, unit);
+  std::string warning;
+  require_closed_solid(mesh, fmt::format("'{}'", a.mesh), &warning);
+  if (!warning.empty()) warn(warning);
+
+  FitOptions opt;
+  opt.min_radius = a.min_radius * s;
+  opt.containment_tolerance = a.tolerance * s;
+  opt.waviness_weight = a.waviness;
+  opt.inertia_weight = a.inertia;
+  opt.containment = a.containment == "free" ? Containment::free : Containment::inside;
+  opt.seed = a.seed;
+  opt.volume_samples = a.volume_samples;
+  opt.surface_samples = a.surface_samples;
+  const bool tty = !a.quiet && ::isatty(STDERR_FILENO);
+  if (tty)
+    opt.progress = [](const FitProgress& p) {
+      std::cerr << fmt::format("\r  N={:<3} start {}/2  stage {}/{}  eval {:5}  objective {:.5f}  precision~{:.4f} ",
+                               p.spheres, p.start, p.stage, p.stages, p.evaluations, p.objective, p.precision_estimate)
+                << std::flush;
+    };
+  const ClumpFitter fitter(mesh, opt);
+  MassSpec spec;
+  if (!a.mass.empty()) spec.mass = parse_mass(a.mass);
+  if (a.density > 0) spec.density = a.density;
+  const TimeStepMaterial material{a.shear_modulus, a.poisson};
+
+  FitResult result;
+  ClumpDocument doc;
+  const auto fit_n = [&](int count) {
+    result = fitter.fit(count);
+    doc = make_clump_document(mesh, result.spheres, spec, material);
+    if (!a.quiet)
+      std::cerr << fmt::format("{}  N={:<3} precision {:.4f}  ({:.2f} s)\n", tty ? "\r" : "", count,
+                               doc.metrics->precision, result.seconds);
+    return doc.metrics->precision;
+  };
+  if (automatic) {
+    int fail = 0, pass = 0;
+    for (int c : auto_counts) {
+      if (fit_n(c) >= a.target) {
+        pass = c;
+        break;
+      }
+      fail = c;
+    }
+    if (pass == 0)
+      throw Error(fmt::format("precision {} not reached with up to {} spheres (reached {:.4f}); lower "
+                              "--target-precision, use --containment free or a smaller --min-radius",
+                              a.target, fail, doc.metrics->precision));
+    while (pass - fail > 1) {  // bisect for the smallest count that reaches the target
+      const int mid = (pass + fail) / 2;
+      (fit_n(mid) >= a.target ? pass : fail) = mid;
+    }
+    if (static_cast<int>(result.spheres.size()) != pass) fit_n(pass);
+    n = pass;
+  } else {
+    fit_n(n);
+  }
+
+  const MeshProperties props = mesh_properties(mesh);
+  doc.source_mesh = {{"path", a.mesh},
+                     {"hash_fnv1a64", file_hash(a.mesh)},
+                     {"file_units", a.units},
+                     {"properties", to_json(props)}};
+  doc.fit = {{"spheres", n},
+             {"settings",
+              {{"n", a.count},
+               {"target_precision", a.target},
+               {"min_radius", result.min_radius},
+               {"containment", a.containment},
+               {"containment_tolerance", result.containment_tolerance},
+               {"waviness_weight", a.waviness},
+               {"inertia_weight", a.inertia},
+               {"seed", a.seed},
+               {"volume_samples", a.volume_samples},
+               {"surface_samples", a.surface_samples}}},
+             {"algorithm", result.algorithm},
+             {"history", fit_history_json(result)}};
+  write_clump_file(out, doc);
+  std::string preview;
+  if (!a.no_preview) {
+    preview = std::filesystem::path(out).replace_extension(".svg").string();
+    write_file_atomically(preview, clump_preview_svg(doc.clump, &mesh,
+                                                     fmt::format("{}: {} spheres, precision {:.3f}", a.mesh, n,
+                                                                 doc.metrics->precision)));
+  }
+  print_clump_summary(doc, unit);
+  fmt::print("wrote {}{}\n", a.output, preview.empty() ? "" : " and " + preview);
+}
+
+}  // namespace
+
+void add_fit_command(CLI::App& app, Status&) {
+  auto a = std::make_shared<FitArgs>();
+  CLI::App* cmd = app.add_subcommand("fit", "fit an N-sphere clump to a closed mesh and write the clump file");
+  cmd->add_option("MESH", a->mesh, "closed mesh (any format assimp reads)")->required();
+  cmd->add_option("-n,--spheres", a->count, "sphere count, or 'auto' with --target-precision")->required();
+  cmd->add_option("-o,--output", a->output, "clump file to write (JSON, SI units); a preview .svg goes beside it")
+      ->required();
+  add_units_option(*cmd, a->units);
+  cmd->add_option("--min-radius", a->min_radius, "smallest sphere radius, mesh units (default T/4; sets the DEM time step)");
+  cmd->add_option("--containment", a->containment, "inside: no sphere sticks out past the tolerance; free: no limit")
+      ->check(CLI::IsMember({"inside", "free"}))
+      ->default_val("inside");
+  cmd->add_option("--tolerance", a->tolerance, "how far a sphere may stick out, mesh units (default 1% of r_eq)");
+  cmd->add_option("--waviness-weight", a->waviness, "weight of the surface-waviness term")->default_val(0.2);
+  cmd->add_option("--inertia-weight", a->inertia, "weight of the inertia-mismatch term")->default_val(0.5);
+  cmd->add_option("--target-precision", a->target, "with -n auto: the smallest N reaching this precision");
+  cmd->add_option("--mass", a->mass, "mass of one real particle: 2.7mg, 0.0027g or 2.7e-6kg");
+  cmd->add_option("--density", a->density, "density of the real particle, kg/m^3 (default 1000)");
+  cmd->add_option("--shear-modulus", a->shear_modulus, "G for the stated Rayleigh time step, Pa")->default_val(1e7);
+  cmd->add_option("--poisson", a->poisson, "Poisson ratio for the stated time step")->default_val(0.3);
+  cmd->add_option("--seed", a->seed, "random seed (same input and seed give the same clump)")->default_val(1);
+  cmd->add_option("--volume-samples", a->volume_samples, "volume samples of the objective")->default_val(40000);
+  cmd->add_option("--surface-samples", a->surface_samples, "surface samples of the objective")->default_val(3000);
+  cmd->add_flag("--no-preview", a->no_preview, "do not write the .svg preview");
+  cmd->add_flag("-q,--quiet", a->quiet, "no progress output");
+  cmd->callback([a] { run_fit(*a); });
+}
+
+}  // namespace clumpkit::cli

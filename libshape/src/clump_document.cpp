@@ -1,0 +1,52 @@
+#include "clumpkit/shape/clump_document.hpp"
+
+#include "clumpkit/error.hpp"
+#include "clumpkit/shape/mesh_properties.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+namespace clumpkit::shape {
+
+void apply_mass(ClumpDocument& doc, double mesh_volume, const MassSpec& spec) {
+  constexpr double mg = 1e-6, mm3 = 1e-9;
+  if (spec.mass && !(*spec.mass > 0 && std::isfinite(*spec.mass))) throw Error("--mass must be a positive number");
+  if (spec.density && !(*spec.density > 0 && std::isfinite(*spec.density)))
+    throw Error("--density must be a positive number (kg/m^3)");
+  const double vc = doc.clump.union_unit.volume;
+  double mass = 0;
+  if (spec.mass) {
+    mass = *spec.mass;
+    if (spec.density) {
+      const double implied = mass / mesh_volume;
+      const double ratio = implied / *spec.density;
+      if (std::abs(ratio - 1) > 0.02)
+        doc.notes.push_back(fmt::format(
+            "inconsistent input: a particle of {:.4g} mg on the mesh volume {:.5g} mm^3 has density {:.4g} kg/m^3, "
+            "but the given density is {:.4g} kg/m^3 (a factor {:.3g}); the clump keeps the mass, so its effective "
+            "density is {:.4g} kg/m^3 on the union volume {:.5g} mm^3 (with the given density instead, each particle "
+            "would weigh {:.4g} mg)",
+            mass / mg, mesh_volume / mm3, implied, *spec.density, ratio, mass / vc, vc / mm3,
+            *spec.density * mesh_volume / mg));
+    }
+  } else {
+    const double rho = spec.density.value_or(1000.0);
+    if (!spec.density) doc.notes.push_back("no --mass or --density given: density 1000 kg/m^3 assumed");
+    mass = rho * mesh_volume;
+  }
+  doc.particle_mass = mass;
+  doc.clump.density = mass / vc;
+}
+
+ClumpDocument make_clump_document(const Mesh& mesh, const std::vector<Sphere>& spheres, const MassSpec& spec,
+                                  const TimeStepMaterial& material) {
+  ClumpDocument doc;
+  doc.clump = canonical_clump(spheres);
+  doc.material = material;
+  doc.metrics = clump_metrics(doc.clump, mesh);
+  apply_mass(doc, mesh_properties(mesh).volume, spec);
+  return doc;
+}
+
+}  // namespace clumpkit::shape

@@ -1,0 +1,199 @@
+#include "clumpkit/shape/clump_file.hpp"
+
+#include "clumpkit/atomic_file.hpp"
+#include "clumpkit/error.hpp"
+#include "clumpkit/shape/json_eigen.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+namespace clumpkit::shape {
+
+nlohmann::json to_json(const ClumpMetrics& m) {
+  return {{"precision", m.precision},
+          {"dice", m.dice},
+          {"iou", m.iou},
+          {"volume_ratio", m.volume_ratio},
+          {"inside_fraction", m.inside_fraction},
+          {"coverage", m.coverage},
+          {"inertia_ratio", to_json(m.inertia_ratio)},
+          {"inertia_ratio_mass_matched", to_json(m.inertia_ratio_mass_matched)},
+          {"com_offset", m.com_offset},
+          {"surface_deviation_rms", m.surface_deviation_rms},
+          {"surface_deviation_max", m.surface_deviation_max},
+          {"area_ratio", m.area_ratio},
+          {"sphericity", {{"clump", m.sphericity_clump}, {"mesh", m.sphericity_mesh}}},
+          {"min_radius", m.min_radius},
+          {"line_spacing", m.line_spacing},
+          {"definitions", "shared clump-metrics.md: precision 1-|C xor T|/|T|; ratios clump/mesh; com_offset and "
+                          "surface deviations over r_eq; inertia ratios per principal moment, raw at equal density "
+                          "and mass-matched (rho_eff = m_T/V_C)"}};
+}
+
+nlohmann::json to_json(const ClumpDocument& doc) {
+  const Clump& c = doc.clump;
+  nlohmann::json spheres = nlohmann::json::array();
+  for (const auto& s : c.spheres) spheres.push_back({s.centre.x(), s.centre.y(), s.centre.z(), s.radius});
+  nlohmann::json j;
+  j["format"] = "clumpkit-clump";
+  j["version"] = clump_file_version;
+  j["units"] = "SI: lengths m, volume m^3, mass kg, density kg/m^3, inertia kg m^2, time s";
+  j["frame"] = "body: origin at the centre of mass of the sphere union, axes along its principal axes, "
+               "I1 <= I2 <= I3, right-handed";
+  j["spheres"] = spheres;
+  j["body_from_mesh"] = {{"rotation", to_json(c.rotation)},
+                         {"translation", to_json(c.translation)},
+                         {"convention", "x_body = rotation * x_mesh + translation"}};
+  j["mass_properties"] = {
+      {"volume", c.union_unit.volume},
+      {"density", c.density},
+      {"mass", c.mass()},
+      {"inertia", to_json(c.inertia())},
+      {"principal_moments", to_json(Eigen::Vector3d(c.density * c.principal_moments))},
+      {"area", c.union_unit.area},
+      {"relative_error_bound", c.union_unit.relative_error},
+      {"method", "union of spheres, overlaps counted once: exact disk-union slices integrated by Gauss-Legendre "
+                 "between topology events; error bound from the 5- and 6-point rules"}};
+  j["sum_of_spheres"] = {{"volume", c.sum_unit.volume},
+                         {"mass", c.density * c.sum_unit.volume},
+                         {"inertia", to_json(Eigen::Matrix3d(c.density * c.sum_unit.inertia))},
+                         {"note", "what an engine computes if it adds the spheres up (LAMMPS default, Chrono, Yade "
+                                  "discretization=0): overlaps counted every time"}};
+  j["effective_density"] = c.density;
+  if (doc.particle_mass) j["particle_mass"] = *doc.particle_mass;
+  j["time_step"] = {{"rayleigh", rayleigh_time_step(c.min_radius(), c.density, doc.material.shear_modulus,
+                                                     doc.material.poisson_ratio)},
+                    {"min_radius", c.min_radius()},
+                    {"material", {{"density", c.density},
+                                  {"shear_modulus", doc.material.shear_modulus},
+                                  {"poisson_ratio", doc.material.poisson_ratio}}},
+                    {"formula", "T_R = pi R sqrt(rho/G) / (0.1631 nu + 0.8766), R the smallest sphere"}};
+  if (doc.metrics) j["metrics"] = to_json(*doc.metrics);
+  j["notes"] = doc.notes;
+  j["source_mesh"] = doc.source_mesh;
+  j["fit"] = doc.fit;
+  return j;
+}
+
+void write_clump_file(const std::filesystem::path& path, const ClumpDocument& doc) {
+  write_file_atomically(path, to_json(doc).dump(2) + "\n");
+}
+
+namespace {
+
+ClumpMetrics metrics_from_json(const nlohmann::json& j) {
+  ClumpMetrics m;
+  m.precision = j.value("precision", 0.0);
+  m.dice = j.value("dice", 0.0);
+  m.iou = j.value("iou", 0.0);
+  m.volume_ratio = j.value("volume_ratio", 0.0);
+  m.inside_fraction = j.value("inside_fraction", 0.0);
+  m.coverage = j.value("coverage", 0.0);
+  m.inertia_ratio = vector3_from_json(j.at("inertia_ratio"), "metrics.inertia_ratio");
+  m.inertia_ratio_mass_matched = vector3_from_json(j.at("inertia_ratio_mass_matched"), "metrics.inertia_ratio_mass_matched");
+  m.com_offset = j.value("com_offset", 0.0);
+  m.surface_deviation_rms = j.value("surface_deviation_rms", 0.0);
+  m.surface_deviation_max = j.value("surface_deviation_max", 0.0);
+  m.area_ratio = j.value("area_ratio", 0.0);
+  m.min_radius = j.value("min_radius", 0.0);
+  m.line_spacing = j.value("line_spacing", 0.0);
+  if (j.contains("sphericity")) {
+    m.sphericity_clump = j["sphericity"].value("clump", 0.0);
+    m.sphericity_mesh = j["sphericity"].value("mesh", 0.0);
+  }
+  return m;
+}
+
+}  // namespace
+
+ClumpDocument read_clump_file(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw Error(fmt::format("cannot read '{}': no such file; check the path", path.string()));
+  std::stringstream ss;
+  ss << in.rdbuf();
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(ss.str());
+  } catch (const nlohmann::json::parse_error& e) {
+    throw Error(fmt::format("'{}' is not valid JSON ({}); is it truncated? Re-run `clumpkit fit` to rewrite it",
+                            path.string(), e.what()));
+  }
+  const std::string where = fmt::format("'{}'", path.string());
+  if (!j.is_object() || j.value("format", "") != "clumpkit-clump")
+    throw Error(where + " is not a clumpkit clump file (no \"format\": \"clumpkit-clump\"); to bring in another "
+                        "tool's clump use `clumpkit import`");
+  if (!j.contains("version") || !j["version"].is_number_integer())
+    throw Error(where + " has no integer \"version\"");
+  const int version = j["version"].get<int>();
+  if (version > clump_file_version)
+    throw Error(fmt::format("{} is clump file version {}, newer than this clumpkit reads ({}); upgrade clumpkit",
+                            where, version, clump_file_version));
+  if (version < 1) throw Error(fmt::format("{} has an invalid version {}", where, version));
+  if (!j.contains("spheres") || !j["spheres"].is_array() || j["spheres"].empty())
+    throw Error(where + ": \"spheres\" must be a non-empty list of [x, y, z, r]");
+  std::vector<Sphere> body;
+  for (std::size_t i = 0; i < j["spheres"].size(); ++i) {
+    const auto& s = j["spheres"][i];
+    if (!s.is_array() || s.size() != 4)
+      throw Error(fmt::format("{}: sphere {} is not a list [x, y, z, r]", where, i));
+    double v[4];
+    for (int k = 0; k < 4; ++k) {
+      if (!s[k].is_number()) throw Error(fmt::format("{}: sphere {} has a value that is not a number", where, i));
+      v[k] = s[k].get<double>();
+      if (!std::isfinite(v[k])) throw Error(fmt::format("{}: sphere {} has a non-finite value", where, i));
+    }
+    if (!(v[3] > 0)) throw Error(fmt::format("{}: sphere {} has radius {} (must be positive)", where, i, v[3]));
+    body.push_back({{v[0], v[1], v[2]}, v[3]});
+  }
+  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d t = Eigen::Vector3d::Zero();
+  if (j.contains("body_from_mesh")) {
+    R = matrix3_from_json(j["body_from_mesh"].at("rotation"), where + " body_from_mesh.rotation");
+    t = vector3_from_json(j["body_from_mesh"].at("translation"), where + " body_from_mesh.translation");
+    if ((R * R.transpose() - Eigen::Matrix3d::Identity()).norm() > 1e-6 || R.determinant() < 0)
+      throw Error(where + ": body_from_mesh.rotation is not a rotation matrix");
+  }
+  // Recompute from the spheres laid back in the mesh frame; the canonical frame follows.
+  std::vector<Sphere> mesh_frame;
+  for (const auto& s : body) mesh_frame.push_back({R.transpose() * (s.centre - t), s.radius});
+  ClumpDocument doc;
+  doc.clump = canonical_clump(mesh_frame);
+  double density = 1000;
+  if (j.contains("mass_properties") && j["mass_properties"].contains("density")) {
+    if (!j["mass_properties"]["density"].is_number() || !(j["mass_properties"]["density"].get<double>() > 0))
+      throw Error(where + ": mass_properties.density must be a positive number");
+    density = j["mass_properties"]["density"].get<double>();
+  }
+  doc.clump.density = density;
+  if (j.contains("particle_mass") && j["particle_mass"].is_number()) doc.particle_mass = j["particle_mass"].get<double>();
+  if (j.contains("metrics") && j["metrics"].is_object()) doc.metrics = metrics_from_json(j["metrics"]);
+  if (j.contains("time_step") && j["time_step"].contains("material")) {
+    doc.material.shear_modulus = j["time_step"]["material"].value("shear_modulus", doc.material.shear_modulus);
+    doc.material.poisson_ratio = j["time_step"]["material"].value("poisson_ratio", doc.material.poisson_ratio);
+  }
+  if (j.contains("notes") && j["notes"].is_array())
+    for (const auto& n : j["notes"])
+      if (n.is_string()) doc.notes.push_back(n.get<std::string>());
+  if (j.contains("source_mesh")) doc.source_mesh = j["source_mesh"];
+  if (j.contains("fit")) doc.fit = j["fit"];
+  return doc;
+}
+
+std::string file_hash(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::uint64_t h = 0xcbf29ce484222325ULL;  // FNV-1a offset basis
+  char buf[65536];
+  while (in.read(buf, sizeof buf) || in.gcount() > 0) {
+    for (std::streamsize i = 0; i < in.gcount(); ++i) {
+      h ^= static_cast<unsigned char>(buf[i]);
+      h *= 0x100000001b3ULL;  // FNV prime
+    }
+    if (!in) break;
+  }
+  return fmt::format("{:016x}", h);
+}
+
+}  // namespace clumpkit::shape
