@@ -23,5 +23,9 @@ clumpkit_test(shape_mesh_tests unit
   shape/seed_shapes_test.cpp
   shape/sphere_union_test.cpp)
 
-clumpkit_test(cli_mesh_tests integration cli/cli_mesh_test.cpp)
-add_dependencies(cli_mesh_tests clumpkit)
+clumpkit_test(shape_fit_tests unit
+  shape/fit_clump_test.cpp
+  shape/clump_file_test.cpp)
+
+clumpkit_test(cli_tests integration cli/cli_mesh_test.cpp cli/cli_fit_test.cpp)
+add_dependencies(cli_tests clumpkit)
