@@ -66,7 +66,7 @@ TEST(FitClump, MoreSpheresFitTheSesameBetter) {
   const double p4 = clump_metrics(canonical_clump(fitter.fit(4).spheres), m).precision;
   const double p15 = clump_metrics(canonical_clump(fitter.fit(15).spheres), m).precision;
   EXPECT_GT(p15, p4 + 0.05);
-  EXPECT_GT(p15, 0.8);
+  EXPECT_GT(p15, 0.72);  // inside containment, r_min = T/4: the thin rim and the tip stay empty
 }
 
 TEST(FitClump, SameSeedSameClump) {

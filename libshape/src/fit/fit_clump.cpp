@@ -138,7 +138,7 @@ struct ClumpFitter::Impl {
   fit::ObjectiveData data;
   std::vector<Candidate> candidates;
   std::vector<std::vector<std::uint64_t>> covers;  // candidate -> bitset over coverage samples
-  std::size_t coverage_samples = 0;
+  std::vector<Eigen::Vector3d> coverage_points;  // inside samples behind the bitsets
   std::vector<Eigen::Vector3d> inside_points;  // volume samples inside the mesh
   double sample_spacing = 0;
   double max_inscribed = 0;
@@ -207,7 +207,7 @@ ClumpFitter::ClumpFitter(const Mesh& mesh, const FitOptions& options) : impl_(st
   const std::size_t cstride = std::max<std::size_t>(1, inside.size() / 8000);
   std::vector<Eigen::Vector3d> cov;
   for (std::size_t k = 0; k < inside.size(); k += cstride) cov.push_back(d.points[inside[k]]);
-  I.coverage_samples = cov.size();
+  I.coverage_points = cov;
   const std::size_t words = (cov.size() + 63) / 64;
   I.covers.assign(I.candidates.size(), std::vector<std::uint64_t>(words, 0));
   for (std::size_t c = 0; c < I.candidates.size(); ++c) {
@@ -253,7 +253,7 @@ std::vector<double> greedy_start(const std::vector<Candidate>& candidates,
 
 // Runs the three smoothing stages from x (in place); returns the stage records.
 std::vector<FitStage> ClumpFitter::optimise(std::vector<double>& x, const std::vector<double>& lower,
-                                            const std::vector<double>& upper, int start) const {
+                                            const std::vector<double>& upper, int start, int first_stage) const {
   const Impl& I = *impl_;
   const int n = static_cast<int>(x.size() / 4);
   struct Context {
@@ -287,7 +287,7 @@ std::vector<FitStage> ClumpFitter::optimise(std::vector<double>& x, const std::v
   };
 
   std::vector<FitStage> stages;
-  for (int s = 0; s < 3; ++s) {
+  for (int s = first_stage; s < 3; ++s) {
     const auto ts = Clock::now();
     ctx.stage = s;
     ctx.eps = eps_stages[s];
@@ -348,25 +348,83 @@ FitResult ClumpFitter::fit(int n) const {
     starts.push_back(clamped(x));
   }
   const double eps_final = I.sample_spacing;
+  const auto final_objective = [&](const std::vector<double>& x) {
+    return fit::evaluate_objective(I.data, eps_final, x, nullptr).total() +
+           (I.options.containment == Containment::inside
+                ? 1e4 * containment_penalty(I.data.surface, I.options.containment_tolerance, I.data.r_eq, x.data(),
+                                            dim, nullptr)
+                : 0.0);
+  };
   double best = 1e300;
+  std::vector<double> best_x;
   for (std::size_t s = 0; s < starts.size(); ++s) {
     std::vector<double> x = starts[s];
-    auto stages = optimise(x, lower, upper, static_cast<int>(s) + 1);
+    auto stages = optimise(x, lower, upper, static_cast<int>(s) + 1, 0);
     for (const auto& st : stages) result.evaluations += st.evaluations;
-    const double f = fit::evaluate_objective(I.data, eps_final, x, nullptr).total() +
-                     (I.options.containment == Containment::inside
-                          ? 1e4 * containment_penalty(I.data.surface, I.options.containment_tolerance, I.data.r_eq,
-                                                      x.data(), dim, nullptr)
-                          : 0.0);
-    if (f < best) {
+    if (const double f = final_objective(x); f < best) {
       best = f;
-      result.objective = f;
+      best_x = x;
       result.stages = stages;
       result.start = static_cast<int>(s) + 1;
-      result.spheres.clear();
-      for (int i = 0; i < n; ++i) result.spheres.push_back({{x[4 * i], x[4 * i + 1], x[4 * i + 2]}, x[4 * i + 3]});
     }
   }
+
+  // Relocation: spheres that cover almost nothing on their own (buried in others, so without
+  // gradient) move to the candidate ball that covers the most of what is still empty; the
+  // move is kept only when the re-optimised objective is lower.
+  for (int round = 0; round < I.options.relocation_rounds && n > 1; ++round) {
+    const std::size_t words = I.covers.front().size();
+    std::vector<int> owners(I.coverage_points.size(), 0), sole(I.coverage_points.size(), -1);
+    for (std::size_t k = 0; k < I.coverage_points.size(); ++k)
+      for (int i = 0; i < n; ++i)
+        if ((I.coverage_points[k] - Eigen::Vector3d(best_x[4 * i], best_x[4 * i + 1], best_x[4 * i + 2])).squaredNorm() <=
+            best_x[4 * i + 3] * best_x[4 * i + 3])
+          ++owners[k], sole[k] = i;
+    std::vector<int> unique(n, 0);
+    for (std::size_t k = 0; k < owners.size(); ++k)
+      if (owners[k] == 1) ++unique[sole[k]];
+    const int moves = std::max(1, n / 10);
+    std::vector<int> order(n);
+    for (int i = 0; i < n; ++i) order[i] = i;
+    std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return unique[a] < unique[b]; });
+    std::vector<double> x = best_x;
+    std::vector<std::uint64_t> covered(words, 0);
+    std::vector<char> moving(n, 0);
+    for (int m = 0; m < moves; ++m) moving[order[m]] = 1;
+    for (std::size_t k = 0; k < owners.size(); ++k)
+      for (int i = 0; i < n; ++i)
+        if (!moving[i] &&
+            (I.coverage_points[k] - Eigen::Vector3d(x[4 * i], x[4 * i + 1], x[4 * i + 2])).squaredNorm() <=
+                x[4 * i + 3] * x[4 * i + 3]) {
+          covered[k / 64] |= std::uint64_t(1) << (k % 64);
+          break;
+        }
+    for (int m = 0; m < moves; ++m) {
+      std::size_t pick = 0;
+      long gain_best = -1;
+      for (std::size_t c = 0; c < I.candidates.size(); ++c) {
+        long gain = 0;
+        for (std::size_t w = 0; w < words; ++w) gain += std::popcount(I.covers[c][w] & ~covered[w]);
+        if (gain > gain_best) gain_best = gain, pick = c;
+      }
+      for (std::size_t w = 0; w < words; ++w) covered[w] |= I.covers[pick][w];
+      const Candidate& c = I.candidates[pick];
+      const int i = order[m];
+      x[4 * i] = c.centre.x(), x[4 * i + 1] = c.centre.y(), x[4 * i + 2] = c.centre.z();
+      x[4 * i + 3] = std::clamp(c.radius, lower[4 * i + 3], upper[4 * i + 3]);
+    }
+    auto stages = optimise(x, lower, upper, 3 + round, 1);
+    for (const auto& st : stages) result.evaluations += st.evaluations;
+    const double f = final_objective(x);
+    ++result.relocation_rounds;
+    if (f >= best) break;
+    best = f;
+    best_x = x;
+    ++result.relocations_kept;
+  }
+  result.objective = best;
+  for (int i = 0; i < n; ++i)
+    result.spheres.push_back({{best_x[4 * i], best_x[4 * i + 1], best_x[4 * i + 2]}, best_x[4 * i + 3]});
 
   // Enforce containment exactly: shrink a sphere that still sticks out past the tolerance.
   if (I.options.containment == Containment::inside)
@@ -378,13 +436,14 @@ FitResult ClumpFitter::fit(int n) const {
   const double h = I.sample_spacing;
   result.algorithm = fmt::format(
       "two starts (greedy maximal inscribed balls by newly covered volume; k-means centres with inscribed radii), "
-      "each NLopt L-BFGS on 4N parameters{}; objective smooth |C xor T|/|T| + {:g} mean d^2/r_eq^2 + {:g} "
+      "each NLopt L-BFGS on 4N parameters{}; then up to {} relocation rounds (the N/10 spheres covering least on "
+      "their own moved to the emptiest candidate ball, kept when the objective falls); objective smooth |C xor T|/|T| + {:g} mean d^2/r_eq^2 + {:g} "
       "||G_C - G_T||^2/||G_T||^2 on {} volume and {} surface samples; soft-ball edge half-width eps {:.3g}, {:.3g}, {:.3g} m; best start kept",
       I.options.containment == Containment::inside
           ? " with containment (no surface sample deeper than tol inside a sphere) as a growing exterior penalty "
             "(1e2, 1e3, 1e4), then exact projection on the mesh distance"
           : "",
-      I.options.waviness_weight, I.options.inertia_weight, I.data.points.size(), I.data.surface.size(), 4 * h, 2 * h, h);
+      I.options.relocation_rounds, I.options.waviness_weight, I.options.inertia_weight, I.data.points.size(), I.data.surface.size(), 4 * h, 2 * h, h);
   return result;
 }
 

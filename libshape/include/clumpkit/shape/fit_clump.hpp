@@ -7,7 +7,8 @@
 // where the union's occupancy is o(p) = 1 - exp(-sum_i softplus((r_i - |p - c_i|)/eps)) on
 // stratified samples, d(q) is the soft-min signed distance of the union at surface samples
 // q, and G = I/V is the mass-normalised inertia tensor. eps shrinks over three stages; inside
-// containment is a growing exterior penalty, then an exact projection. The better start is kept.
+// containment is a growing exterior penalty, then an exact projection. The better start is kept,
+// then spheres that cover little on their own are relocated while that lowers the objective.
 // See docs/fitting.md.
 #include "clumpkit/shape/mesh.hpp"
 #include "clumpkit/shape/sphere_union.hpp"
@@ -41,6 +42,7 @@ struct FitOptions {
   int volume_samples = 40000;
   int surface_samples = 3000;
   int max_evaluations = 1500;         // per stage
+  int relocation_rounds = 1;          // restarts that move buried spheres to empty places
   std::function<void(const FitProgress&)> progress;
 };
 
@@ -56,6 +58,7 @@ struct FitResult {
   std::vector<FitStage> stages;  // of the start kept
   int start = 0;                 // which start was kept (1 greedy, 2 k-means)
   int evaluations = 0;           // over all starts
+  int relocation_rounds = 0, relocations_kept = 0;
   double objective = 0;                 // final value of E
   double seconds = 0;
   double min_radius = 0, containment_tolerance = 0;  // as used, m
@@ -77,7 +80,7 @@ public:
 
 private:
   std::vector<FitStage> optimise(std::vector<double>& x, const std::vector<double>& lower,
-                                 const std::vector<double>& upper, int start) const;
+                                 const std::vector<double>& upper, int start, int first_stage) const;
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
