@@ -30,4 +30,4 @@ else()
 endif()
 target_link_libraries(clumpkit_shape
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
-  PRIVATE CGAL::CGAL assimp::assimp ${CLUMPKIT_NLOPT} fmt::fmt OpenMP::OpenMP_CXX)
+  PRIVATE CGAL::CGAL assimp::assimp ${CLUMPKIT_NLOPT} fmt::fmt)

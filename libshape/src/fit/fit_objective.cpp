@@ -18,8 +18,9 @@ struct Touch {
   float slope;    // ds/du / (1 - s): the log-derivative of the survival
 };
 
-// Per-chunk partial sums, so that the reduction order (and the result) does not depend on
-// the number of threads.
+// Per-chunk partial sums, added in chunk order. (The chunks were run on OpenMP threads with
+// this fixed-order reduction; on this 2-core machine two threads were slower than one,
+// 3.9 s against 3.4 s for a 28-sphere sesame fit, so the loops now run serially.)
 struct Partial {
   double volume = 0, vc = 0;
   Eigen::Matrix3d ic = Eigen::Matrix3d::Zero();
@@ -86,7 +87,6 @@ ObjectiveTerms evaluate_objective(const ObjectiveData& d, double eps, const std:
   std::vector<std::vector<unsigned>> start(chunks);
 
   // Pass 1: occupancy, volume mismatch, and the clump's second moments about ref_centre.
-#pragma omp parallel for schedule(dynamic)
   for (std::size_t c = 0; c < chunks; ++c) {
     Partial& P = part[c];
     auto& T = touches[c];
@@ -144,7 +144,6 @@ ObjectiveTerms evaluate_objective(const ObjectiveData& d, double eps, const std:
 
   // Pass 2: dE/do_k, do_k/du_ik = (1 - o_k) s'/(1 - s), du/dr = 1/eps, du/dc = (p - c)/(|p - c| eps).
   if (grad) {
-#pragma omp parallel for schedule(dynamic)
     for (std::size_t c = 0; c < chunks; ++c) {
       Partial& P = part[c];
       P.grad.assign(x.size(), 0.0);
@@ -182,7 +181,6 @@ ObjectiveTerms evaluate_objective(const ObjectiveData& d, double eps, const std:
   const std::size_t M = d.surface.size();
   const std::size_t schunks = (M + chunk - 1) / chunk;
   std::vector<Partial> wpart(d.waviness_weight > 0 ? schunks : 0);
-#pragma omp parallel for schedule(dynamic)
   for (std::size_t c = 0; c < wpart.size(); ++c) {
     Partial& P = wpart[c];
     if (grad) P.grad.assign(x.size(), 0.0);

@@ -42,7 +42,7 @@ struct FitOptions {
   int volume_samples = 40000;
   int surface_samples = 3000;
   int max_evaluations = 1500;         // per stage
-  int relocation_rounds = 1;          // restarts that move buried spheres to empty places
+  int relocation_rounds = 0;          // restarts that move buried spheres to empty places (measured: no gain on the benchmark shapes, so off)
   std::function<void(const FitProgress&)> progress;
 };
 

@@ -1,0 +1,5 @@
+# Benchmarks: speed and quality, never asserted in tests. Results: bench/RESULTS.md.
+add_executable(bench_union_properties bench_union_properties.cpp)
+target_link_libraries(bench_union_properties PRIVATE clumpkit::shape fmt::fmt)
+add_executable(bench_fit_quality bench_fit_quality.cpp)
+target_link_libraries(bench_fit_quality PRIVATE clumpkit::shape fmt::fmt)
