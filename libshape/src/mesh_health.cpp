@@ -66,7 +66,9 @@ MeshHealth mesh_health(const Mesh& mesh) {
   // Self-intersections on the oriented surface mesh (non-manifold vertices duplicated).
   if (h.degenerate_faces == 0 && !mesh.faces.empty()) {
     const cgal::SurfaceMesh sm = cgal::to_surface_mesh(cgal::to_soup(mesh));
-    if (CGAL::is_triangle_mesh(sm)) {
+    // Orienting duplicates non-manifold vertices; the copies touch and would be counted as
+    // intersections, so such a mesh is reported as not checked.
+    if (CGAL::is_triangle_mesh(sm) && sm.number_of_vertices() == mesh.vertices.size()) {
       std::vector<std::pair<cgal::SurfaceMesh::Face_index, cgal::SurfaceMesh::Face_index>> pairs;
       PMP::self_intersections(sm, std::back_inserter(pairs));
       h.self_intersecting_pairs = pairs.size();
@@ -94,7 +96,8 @@ std::vector<std::string> MeshHealth::problems() const {
     p.push_back(fmt::format("self-intersecting: {} pairs of faces cross; run `clumpkit mesh repair` (alpha wrap)",
                             self_intersecting_pairs));
   else if (!self_intersection_checked && faces > 0)
-    p.push_back("self-intersections not checked (degenerate faces first); run `clumpkit mesh repair`");
+    p.push_back("self-intersections not checked (degenerate faces or non-manifold vertices first); run "
+                "`clumpkit mesh repair`");
   return p;
 }
 
