@@ -20,6 +20,14 @@ add_library(clumpkit_shape
   src/clump_file.cpp
   src/clump_document.cpp
   src/preview_svg.cpp
+  src/export/clump_export.cpp
+  src/export/export_liggghts.cpp
+  src/export/export_lammps.cpp
+  src/export/export_yade.cpp
+  src/export/export_vendor.cpp
+  src/export/export_open_codes.cpp
+  src/export/export_generic.cpp
+  src/clump_import.cpp
 )
 add_library(clumpkit::shape ALIAS clumpkit_shape)
 target_include_directories(clumpkit_shape PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -3,6 +3,8 @@ add_executable(clumpkit
   cmd_mesh.cpp
   cmd_fit.cpp
   cmd_info.cpp
+  cmd_export.cpp
+  cmd_import.cpp
   report.cpp
 )
 target_compile_definitions(clumpkit PRIVATE CLUMPKIT_VERSION="${PROJECT_VERSION}")

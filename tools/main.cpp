@@ -26,6 +26,8 @@ int main(int argc, char** argv) {
   clumpkit::cli::add_mesh_command(app, status);
   clumpkit::cli::add_fit_command(app, status);
   clumpkit::cli::add_info_command(app, status);
+  clumpkit::cli::add_export_command(app, status);
+  clumpkit::cli::add_import_command(app, status);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

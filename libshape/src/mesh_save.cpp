@@ -80,19 +80,25 @@ std::string off(const Mesh& m, double k, const std::string& unit) {
 
 }  // namespace
 
-void save_mesh(const Mesh& mesh, const std::filesystem::path& path, LengthUnit unit) {
+std::string encode_mesh(const Mesh& mesh, const std::string& extension, LengthUnit unit) {
   const double k = 1.0 / metres_per(unit);
   const std::string u = to_string(unit);
-  std::string ext = path.extension().string();
+  std::string ext = extension;
   for (auto& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (ext == ".stl") return binary_stl(mesh, k, u);
+  if (ext == ".obj") return obj(mesh, k, u);
+  if (ext == ".ply") return ply(mesh, k, u);
+  if (ext == ".off") return off(mesh, k, u);
+  throw Error(fmt::format("unknown mesh format '{}'; use .stl, .obj, .ply or .off", ext));
+}
+
+void save_mesh(const Mesh& mesh, const std::filesystem::path& path, LengthUnit unit) {
   std::string bytes;
-  if (ext == ".stl") bytes = binary_stl(mesh, k, u);
-  else if (ext == ".obj") bytes = obj(mesh, k, u);
-  else if (ext == ".ply") bytes = ply(mesh, k, u);
-  else if (ext == ".off") bytes = off(mesh, k, u);
-  else
-    throw Error(fmt::format("cannot write '{}': unknown mesh format '{}'; use .stl, .obj, .ply or .off",
-                            path.string(), ext));
+  try {
+    bytes = encode_mesh(mesh, path.extension().string(), unit);
+  } catch (const Error& e) {
+    throw Error(fmt::format("cannot write '{}': {}", path.string(), e.what()));
+  }
   write_file_atomically(path, bytes);
 }
 

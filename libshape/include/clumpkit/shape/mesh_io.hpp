@@ -26,6 +26,8 @@ Mesh load_mesh(const std::filesystem::path& path, LengthUnit unit = LengthUnit::
 // Writes the mesh in the format named by the extension (.stl binary, .obj, .ply, .off),
 // converting metres to `unit`; atomic (temporary file, then rename).
 void save_mesh(const Mesh& mesh, const std::filesystem::path& path, LengthUnit unit = LengthUnit::mm);
+// The bytes save_mesh would write for the extension `ext` (".stl", ".obj", ".ply", ".off").
+std::string encode_mesh(const Mesh& mesh, const std::string& ext, LengthUnit unit = LengthUnit::mm);
 // As save_mesh, but STL in its ASCII form.
 void save_mesh_ascii_stl(const Mesh& mesh, const std::filesystem::path& path, LengthUnit unit = LengthUnit::mm);
 

@@ -1,0 +1,154 @@
+#include "clumpkit/shape/clump_import.hpp"
+
+#include "clumpkit/error.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+namespace clumpkit::shape {
+namespace {
+
+std::vector<std::string> lines_of(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  if (!in) throw Error(fmt::format("cannot read '{}': no such file; check the path", path.string()));
+  std::vector<std::string> lines;
+  for (std::string l; std::getline(in, l);) {
+    if (!l.empty() && l.back() == '\r') l.pop_back();
+    lines.push_back(l);
+  }
+  return lines;
+}
+
+std::string strip_comment(const std::string& l) { return l.substr(0, l.find('#')); }
+
+bool blank(const std::string& l) { return l.find_first_not_of(" \t") == std::string::npos; }
+
+// Parses `count` numbers from the fields of a line; false if there are fewer or one is not a number.
+bool numbers(const std::vector<std::string>& f, std::size_t from, std::size_t count, std::vector<double>& out) {
+  out.clear();
+  if (f.size() < from + count) return false;
+  for (std::size_t i = from; i < from + count; ++i) {
+    std::size_t used = 0;
+    try {
+      out.push_back(std::stod(f[i], &used));
+    } catch (const std::exception&) {
+      return false;
+    }
+    if (used != f[i].size()) return false;
+  }
+  return true;
+}
+
+std::vector<std::string> fields(const std::string& l, char sep) {
+  std::vector<std::string> f;
+  if (sep == ',') {
+    std::stringstream ss(l);
+    for (std::string x; std::getline(ss, x, ',');) {
+      const auto a = x.find_first_not_of(" \t"), b = x.find_last_not_of(" \t");
+      f.push_back(a == std::string::npos ? "" : x.substr(a, b - a + 1));
+    }
+  } else {
+    std::stringstream ss(l);
+    for (std::string x; ss >> x;) f.push_back(x);
+  }
+  return f;
+}
+
+Sphere checked(const std::vector<double>& v, double scale, const std::string& where) {
+  for (double x : v)
+    if (!std::isfinite(x)) throw Error(where + ": a value is not finite");
+  if (!(v[3] > 0)) throw Error(fmt::format("{}: radius {} must be positive", where, v[3]));
+  return {{v[0] * scale, v[1] * scale, v[2] * scale}, v[3] * scale};
+}
+
+std::vector<Sphere> columns(const std::vector<std::string>& lines, const std::string& name, char sep, double scale,
+                            bool header_allowed, bool yade) {
+  std::vector<Sphere> out;
+  std::vector<double> v;
+  std::string clump_id;
+  for (std::size_t i = 0; i < lines.size(); ++i) {
+    const std::string l = strip_comment(lines[i]);
+    if (blank(l)) continue;
+    const auto f = fields(l, sep);
+    const std::string where = fmt::format("{} line {}", name, i + 1);
+    if (!numbers(f, 0, 4, v)) {
+      if (header_allowed && out.empty()) continue;  // a header such as x,y,z,r
+      throw Error(where + ": expected 4 numbers x y z r" + (sep == ',' ? " separated by commas" : ""));
+    }
+    if (yade) {
+      if (f.size() < 5) throw Error(where + ": a Yade textClumps line has 5 columns, x y z r clumpId");
+      if (clump_id.empty()) clump_id = f[4];
+      if (f[4] != clump_id)
+        throw Error(fmt::format("{}: the file holds more than one clump (ids {} and {}); split it, one clump per file",
+                                where, clump_id, f[4]));
+    }
+    out.push_back(checked(v, scale, where));
+  }
+  return out;
+}
+
+// LAMMPS molecule file: header lines, then sections "Coords" and "Diameters" (keyword line,
+// a skipped line, N rows "id values").
+std::vector<Sphere> lammps_molecule(const std::vector<std::string>& lines, const std::string& name, double scale) {
+  std::map<int, Eigen::Vector3d> coords;
+  std::map<int, double> diameters;
+  std::string section;
+  std::vector<double> v;
+  for (std::size_t i = 1; i < lines.size(); ++i) {  // the first line is a title
+    const std::string l = strip_comment(lines[i]);
+    if (blank(l)) continue;
+    const auto f = fields(l, ' ');
+    if (f.size() == 1 && !numbers(f, 0, 1, v)) {
+      section = f[0];
+      continue;
+    }
+    const std::string where = fmt::format("{} line {}", name, i + 1);
+    if (section == "Coords") {
+      if (!numbers(f, 0, 4, v)) throw Error(where + ": a Coords row is: id x y z");
+      coords[static_cast<int>(v[0])] = Eigen::Vector3d(v[1], v[2], v[3]);
+    } else if (section == "Diameters") {
+      if (!numbers(f, 0, 2, v)) throw Error(where + ": a Diameters row is: id diameter");
+      diameters[static_cast<int>(v[0])] = v[1];
+    }
+  }
+  if (coords.empty()) throw Error(name + ": no Coords section; is it a LAMMPS molecule file?");
+  std::vector<Sphere> out;
+  for (const auto& [id, c] : coords) {
+    if (!diameters.count(id)) throw Error(fmt::format("{}: atom {} has no diameter (Diameters section)", name, id));
+    out.push_back(checked({c.x(), c.y(), c.z(), 0.5 * diameters[id]}, scale, fmt::format("{} atom {}", name, id)));
+  }
+  return out;
+}
+
+}  // namespace
+
+std::vector<std::string> import_format_names() { return {"liggghts", "lammps", "yade", "csv"}; }
+
+ImportFormat parse_import_format(const std::string& name) {
+  if (name == "liggghts") return ImportFormat::liggghts;
+  if (name == "lammps") return ImportFormat::lammps;
+  if (name == "yade") return ImportFormat::yade;
+  if (name == "csv") return ImportFormat::csv;
+  throw Error(fmt::format("unknown import format '{}'; use liggghts, lammps, yade or csv", name));
+}
+
+std::vector<Sphere> import_spheres(const std::filesystem::path& path, ImportFormat format, LengthUnit unit) {
+  const auto lines = lines_of(path);
+  const std::string name = fmt::format("'{}'", path.string());
+  const double s = metres_per(unit);
+  std::vector<Sphere> out;
+  switch (format) {
+    case ImportFormat::liggghts: out = columns(lines, name, ' ', s, false, false); break;
+    case ImportFormat::yade: out = columns(lines, name, ' ', s, false, true); break;
+    case ImportFormat::csv: out = columns(lines, name, ',', s, true, false); break;
+    case ImportFormat::lammps: out = lammps_molecule(lines, name, s); break;
+  }
+  if (out.empty()) throw Error(name + " holds no spheres");
+  return out;
+}
+
+}  // namespace clumpkit::shape

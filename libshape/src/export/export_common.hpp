@@ -1,0 +1,45 @@
+#pragma once
+// What every exporter needs: the clump scaled and at its final density, in the body frame.
+#include "clumpkit/shape/clump_export.hpp"
+
+#include <fmt/format.h>
+
+#include <string>
+
+namespace clumpkit::shape::exporter {
+
+struct Scaled {
+  std::vector<Sphere> spheres;  // body frame (COM at origin, principal axes), m
+  double volume = 0;            // of the union, m^3
+  double density = 0;           // kg/m^3
+  double mass = 0;              // kg
+  Eigen::Matrix3d inertia;      // kg m^2 about the COM, body axes (diagonal)
+  Eigen::Vector3d moments;      // principal, ascending, kg m^2
+  double equivalent_diameter = 0;  // (6V/pi)^(1/3), m
+  std::string name;
+  std::size_t count() const { return spheres.size(); }
+};
+
+Scaled scaled_clump(const ClumpDocument& doc, const ExportOptions& options);
+
+// The header every snippet carries: units, frame, tensor order, quaternion convention.
+std::string header(const Scaled& c, const std::string& comment, const std::string& tensor_order,
+                   const std::string& extra = "");
+
+// Round-trip formatting of a double.
+inline std::string num(double x) { return fmt::format("{:.17g}", x); }
+
+ExportResult liggghts(const Scaled& c);
+ExportResult lammps(const Scaled& c);
+ExportResult yade(const Scaled& c);
+ExportResult edem(const Scaled& c);
+ExportResult pfc(const Scaled& c);
+ExportResult mercurydpm(const Scaled& c);
+ExportResult chrono(const Scaled& c);
+ExportResult demengine(const Scaled& c);
+ExportResult kratos(const Scaled& c);
+ExportResult csv(const Scaled& c);
+ExportResult vtp(const Scaled& c);
+ExportResult stl(const Scaled& c);
+
+}  // namespace clumpkit::shape::exporter

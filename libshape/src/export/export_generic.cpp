@@ -1,0 +1,134 @@
+// Generic files: CSV (x,y,z,r), VTK XML PolyData for ParaView, and an STL of the union surface.
+#include "../cgal_mesh.hpp"
+#include "clumpkit/shape/mesh_io.hpp"
+#include "export_common.hpp"
+
+#include <CGAL/alpha_wrap_3.h>
+
+#include <algorithm>
+#include <map>
+#include <cmath>
+#include <numbers>
+
+namespace clumpkit::shape::exporter {
+
+ExportResult csv(const Scaled& c) {
+  ExportResult r;
+  std::string t = header(c, "#", "not in this file");
+  t += "x,y,z,r\n";
+  for (const auto& s : c.spheres)
+    t += fmt::format("{},{},{},{}\n", num(s.centre.x()), num(s.centre.y()), num(s.centre.z()), num(s.radius));
+  r.files = {{c.name + ".csv", t}};
+  return r;
+}
+
+ExportResult vtp(const Scaled& c) {
+  // One vertex per sphere with radius, clump_id, sphere_id; the principal axes and moments as
+  // field data. In ParaView: Glyph > Sphere, Scale Array radius, Scale Factor 2 (vtkSphereSource
+  // has radius 0.5).
+  const auto list = [&](auto f) {
+    std::string s;
+    for (std::size_t i = 0; i < c.count(); ++i) s += f(i) + " ";
+    return s;
+  };
+  std::string t = "<?xml version=\"1.0\"?>\n<!--\n" + header(c, " ", "field data principal_moments (kg m^2)") +
+                  " In ParaView: Glyph > Sphere, Scale Array radius, Scale Factor 2.\n-->\n";
+  t += "<VTKFile type=\"PolyData\" version=\"0.1\" byte_order=\"LittleEndian\">\n<PolyData>\n<FieldData>\n";
+  t += "<DataArray type=\"Float64\" Name=\"principal_axes\" NumberOfComponents=\"3\" NumberOfTuples=\"3\" "
+       "format=\"ascii\">1 0 0 0 1 0 0 0 1</DataArray>\n";
+  t += fmt::format("<DataArray type=\"Float64\" Name=\"principal_moments\" NumberOfTuples=\"3\" format=\"ascii\">{} {} "
+                   "{}</DataArray>\n",
+                   num(c.moments[0]), num(c.moments[1]), num(c.moments[2]));
+  t += fmt::format("<DataArray type=\"Float64\" Name=\"mass\" NumberOfTuples=\"1\" format=\"ascii\">{}</DataArray>\n",
+                   num(c.mass));
+  t += fmt::format("</FieldData>\n<Piece NumberOfPoints=\"{0}\" NumberOfVerts=\"{0}\">\n<PointData Scalars=\"radius\">\n",
+                   c.count());
+  t += "<DataArray type=\"Float64\" Name=\"radius\" format=\"ascii\">" +
+       list([&](std::size_t i) { return num(c.spheres[i].radius); }) + "</DataArray>\n";
+  t += "<DataArray type=\"Int32\" Name=\"clump_id\" format=\"ascii\">" + list([](std::size_t) { return std::string("0"); }) +
+       "</DataArray>\n";
+  t += "<DataArray type=\"Int32\" Name=\"sphere_id\" format=\"ascii\">" +
+       list([](std::size_t i) { return std::to_string(i); }) + "</DataArray>\n</PointData>\n";
+  t += "<Points>\n<DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">" + list([&](std::size_t i) {
+         const auto& p = c.spheres[i].centre;
+         return num(p.x()) + " " + num(p.y()) + " " + num(p.z());
+       }) +
+       "</DataArray>\n</Points>\n";
+  t += "<Verts>\n<DataArray type=\"Int32\" Name=\"connectivity\" format=\"ascii\">" +
+       list([](std::size_t i) { return std::to_string(i); }) + "</DataArray>\n";
+  t += "<DataArray type=\"Int32\" Name=\"offsets\" format=\"ascii\">" +
+       list([](std::size_t i) { return std::to_string(i + 1); }) + "</DataArray>\n</Verts>\n";
+  t += "</Piece>\n</PolyData>\n</VTKFile>\n";
+  ExportResult r;
+  r.files = {{c.name + ".vtp", t}};
+  return r;
+}
+
+namespace {
+
+// The outward shell of largest volume: wrapping a point sample of a closed surface also makes
+// an inner, inward-facing shell, which this drops.
+Mesh outer_shell(const Mesh& m) {
+  std::vector<int> parent(m.vertices.size());
+  for (std::size_t i = 0; i < parent.size(); ++i) parent[i] = static_cast<int>(i);
+  const auto root = [&](int i) {
+    while (parent[i] != i) i = parent[i] = parent[parent[i]];
+    return i;
+  };
+  for (const auto& f : m.faces) parent[root(f[0])] = root(f[1]), parent[root(f[1])] = root(f[2]);
+  std::map<int, double> volume;
+  for (std::size_t f = 0; f < m.faces.size(); ++f)
+    volume[root(m.faces[f][0])] += m.corner(f, 0).dot(m.corner(f, 1).cross(m.corner(f, 2))) / 6;
+  int best = -1;
+  for (const auto& [r, v] : volume)
+    if (best < 0 || v > volume[best]) best = r;
+  Mesh out;
+  std::vector<int> index(m.vertices.size(), -1);
+  for (const auto& f : m.faces) {
+    if (root(f[0]) != best) continue;
+    std::array<int, 3> g{};
+    for (int k = 0; k < 3; ++k) {
+      if (index[f[k]] < 0) index[f[k]] = static_cast<int>(out.vertices.size()), out.vertices.push_back(m.vertices[f[k]]);
+      g[k] = index[f[k]];
+    }
+    out.faces.push_back(g);
+  }
+  return out;
+}
+
+}  // namespace
+
+ExportResult stl(const Scaled& c) {
+  // The union's surface: points on every sphere that no other sphere covers (Fibonacci
+  // lattice, about 2000 per sphere), wrapped by CGAL's alpha wrap (watertight, manifold).
+  std::vector<cgal::Point> points;
+  double r_min = 1e300;
+  for (const auto& s : c.spheres) r_min = std::min(r_min, s.radius);
+  for (const auto& s : c.spheres) {
+    const int n = std::max(200, static_cast<int>(2000 * (s.radius / r_min) * (s.radius / r_min)));
+    for (int k = 0; k < n; ++k) {
+      const double z = 1 - (2.0 * k + 1) / n, rho = std::sqrt(1 - z * z);
+      const double phi = k * std::numbers::pi * (3 - std::sqrt(5.0));  // golden angle
+      const Eigen::Vector3d p = s.centre + s.radius * Eigen::Vector3d(rho * std::cos(phi), rho * std::sin(phi), z);
+      bool covered = false;
+      for (const auto& o : c.spheres)
+        if (&o != &s && (p - o.centre).norm() < o.radius * (1 - 1e-9)) {
+          covered = true;
+          break;
+        }
+      if (!covered) points.emplace_back(p.x(), p.y(), p.z());
+    }
+  }
+  cgal::SurfaceMesh wrap;
+  CGAL::alpha_wrap_3(points, 0.15 * r_min, 0.005 * r_min, wrap);
+  const Mesh mesh = outer_shell(cgal::from_surface_mesh(wrap));
+  std::string bytes = encode_mesh(mesh, ".stl", LengthUnit::m);
+  // The binary header names the units; say what the surface is, in its 80 characters.
+  const std::string label = fmt::format("clumpkit union of {} spheres, units: m, body frame", c.count());
+  std::copy(label.begin(), label.begin() + std::min<std::size_t>(label.size(), 80), bytes.begin());
+  ExportResult r;
+  r.files = {{c.name + "_union.stl", bytes}};
+  return r;
+}
+
+}  // namespace clumpkit::shape::exporter

@@ -1,0 +1,134 @@
+// clumpkit export CLUMP.json --to TARGET|all [-o DIR] [--density RHO] [--scale S] [--sizes ...]
+#include "cli.hpp"
+#include "clumpkit/error.hpp"
+#include "clumpkit/shape/clump_export.hpp"
+#include "clumpkit/shape/clump_file.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <memory>
+#include <numbers>
+
+namespace clumpkit::cli {
+namespace {
+
+using namespace clumpkit::shape;
+
+struct ExportArgs {
+  std::string clump, to, dir = ".", sizes, name;
+  double density = 0, scale = 1;
+};
+
+// Inverse of the standard normal CDF by bisection on erfc (enough for bin centres).
+double normal_quantile(double p) {
+  double lo = -10, hi = 10;
+  for (int i = 0; i < 200; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (0.5 * std::erfc(-mid / std::numbers::sqrt2) < p ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+// "0.9,1,1.1" or "normal:MEAN,SD,BINS" (equal-probability bins, each at its median).
+std::vector<std::pair<double, double>> size_family(const std::string& spec) {
+  std::vector<std::pair<double, double>> out;  // scale factor, number fraction
+  const auto parse_list = [](const std::string& s) {
+    std::vector<double> v;
+    std::size_t start = 0;
+    while (start <= s.size()) {
+      const auto end = s.find(',', start);
+      const std::string item = s.substr(start, end == std::string::npos ? std::string::npos : end - start);
+      try {
+        std::size_t used = 0;
+        v.push_back(std::stod(item, &used));
+        if (used != item.size()) throw std::invalid_argument(item);
+      } catch (const std::exception&) {
+        throw Error(fmt::format("--sizes: '{}' is not a number", item));
+      }
+      if (end == std::string::npos) break;
+      start = end + 1;
+    }
+    return v;
+  };
+  if (spec.rfind("normal:", 0) == 0) {
+    const auto v = parse_list(spec.substr(7));
+    if (v.size() != 3 || !(v[0] > 0) || !(v[1] >= 0) || v[2] < 1 || v[2] != std::floor(v[2]))
+      throw Error("--sizes normal:MEAN,SD,BINS needs MEAN > 0, SD >= 0 and a whole BINS >= 1");
+    const int bins = static_cast<int>(v[2]);
+    for (int k = 0; k < bins; ++k) {
+      const double s = v[0] + v[1] * normal_quantile((k + 0.5) / bins);
+      if (!(s > 0)) throw Error("--sizes: the normal distribution reaches non-positive sizes; lower SD");
+      out.emplace_back(s, 1.0 / bins);
+    }
+  } else {
+    const auto v = parse_list(spec);
+    for (double s : v) {
+      if (!(s > 0)) throw Error(fmt::format("--sizes: scale {} must be positive", s));
+      out.emplace_back(s, 1.0 / v.size());
+    }
+  }
+  return out;
+}
+
+void run_export(const ExportArgs& a) {
+  const ClumpDocument doc = read_clump_file(a.clump);
+  std::vector<ExportTarget> targets;
+  if (a.to == "all") targets = all_export_targets();
+  else targets.push_back(parse_export_target(a.to));
+  std::vector<std::pair<double, double>> sizes{{a.scale, 1.0}};
+  if (!a.sizes.empty()) {
+    sizes = size_family(a.sizes);
+    for (auto& s : sizes) s.first *= a.scale;
+  }
+  const std::string stem = a.name.empty() ? std::filesystem::path(a.clump).stem().string() : a.name;
+  // Everything is made in memory first, so a bad option writes nothing.
+  std::vector<std::pair<ExportTarget, ExportResult>> results;
+  std::string family = "# size family: scale factor, number fraction, mass (kg), template name\n";
+  for (const auto& [scale, fraction] : sizes) {
+    ExportOptions o;
+    o.scale = scale;
+    if (a.density > 0) o.density = a.density;
+    o.name = sizes.size() == 1 ? stem : fmt::format("{}_s{:.4f}", stem, scale);
+    for (ExportTarget t : targets) results.emplace_back(t, export_clump(doc, t, o));
+    const double mass = (a.density > 0 ? a.density : doc.clump.density) * doc.clump.union_unit.volume * std::pow(scale, 3);
+    family += fmt::format("{:.6f} {:.6f} {:.9g} {}\n", scale, fraction, mass, o.name);
+  }
+  std::error_code ec;
+  std::filesystem::create_directories(a.dir, ec);
+  if (!std::filesystem::is_directory(a.dir))
+    throw Error(fmt::format("cannot write to '{}': it is not a directory and could not be created", a.dir));
+  std::size_t files = 0;
+  for (const auto& [t, r] : results) {
+    const auto paths = write_export(r, a.dir);
+    files += paths.size();
+    for (const auto& p : paths) fmt::print("{:<11} {}\n", to_string(t), p.string());
+    for (const auto& w : r.warnings) warn(w);
+  }
+  if (sizes.size() > 1) {
+    const auto p = std::filesystem::path(a.dir) / (stem + "_sizes.txt");
+    write_export({{{p.filename().string(), family}}, {}}, a.dir);
+    fmt::print("{:<11} {}\n", "sizes", p.string());
+  }
+  fmt::print("wrote {} files for {} target{} and {} size{}\n", files, targets.size(), targets.size() == 1 ? "" : "s",
+             sizes.size(), sizes.size() == 1 ? "" : "s");
+}
+
+}  // namespace
+
+void add_export_command(CLI::App& app, Status&) {
+  auto a = std::make_shared<ExportArgs>();
+  CLI::App* cmd = app.add_subcommand("export", "write a clump for a DEM code (exact union mass and inertia)");
+  cmd->add_option("CLUMP", a->clump, "clump file (JSON)")->required();
+  cmd->add_option("--to", a->to,
+                  "liggghts, lammps, yade, edem, pfc, mercurydpm, chrono, demengine, kratos, csv, vtp, stl, or all")
+      ->required();
+  cmd->add_option("-o,--output", a->dir, "output directory (created if missing)")->default_val(".");
+  cmd->add_option("--density", a->density, "density on the union volume, kg/m^3 (default: the clump's effective)");
+  cmd->add_option("--scale", a->scale, "length scale factor (mass x s^3, inertia x s^5)")->default_val(1.0);
+  cmd->add_option("--sizes", a->sizes, "size family: 0.9,1,1.1 or normal:MEAN,SD,BINS (scale factors)");
+  cmd->add_option("--name", a->name, "stem of the files (default: the clump file's)");
+  cmd->callback([a] { run_export(*a); });
+}
+
+}  // namespace clumpkit::cli

@@ -1,0 +1,50 @@
+// clumpkit import FILE --from liggghts|lammps|yade|csv -o CLUMP.json
+#include "cli.hpp"
+#include "clumpkit/shape/clump_document.hpp"
+#include "clumpkit/shape/clump_import.hpp"
+#include "report.hpp"
+
+#include <fmt/format.h>
+
+#include <memory>
+
+namespace clumpkit::cli {
+namespace {
+
+using namespace clumpkit::shape;
+
+struct ImportArgs {
+  std::string file, from, output, units = "m";
+  double density = 0;
+};
+
+void run_import(const ImportArgs& a) {
+  const LengthUnit unit = parse_length_unit(a.units);
+  const auto spheres = import_spheres(a.file, parse_import_format(a.from), unit);
+  ClumpDocument doc;
+  doc.clump = canonical_clump(spheres);
+  doc.clump.density = a.density > 0 ? a.density : 1000.0;
+  if (!(a.density > 0)) doc.notes.push_back("no --density given: 1000 kg/m^3 assumed on the union volume");
+  doc.source_mesh = {{"imported_from", a.file}, {"format", a.from}, {"file_units", a.units}};
+  write_clump_file(a.output, doc);
+  print_clump_summary(doc, LengthUnit::mm);
+  fmt::print("wrote {} (union properties computed; metrics: clumpkit info {} --against MESH)\n", a.output, a.output);
+}
+
+}  // namespace
+
+void add_import_command(CLI::App& app, Status&) {
+  auto a = std::make_shared<ImportArgs>();
+  CLI::App* cmd = app.add_subcommand("import", "read another tool's clump and compute its true union properties");
+  cmd->add_option("FILE", a->file, "sphere list: LIGGGHTS spheres file, LAMMPS molecule, Yade textClumps, CSV")
+      ->required();
+  cmd->add_option("--from", a->from, "liggghts, lammps, yade or csv")->required();
+  cmd->add_option("-o,--output", a->output, "clump file to write")->required();
+  cmd->add_option("--units", a->units, "length unit of the file (default m)")
+      ->check(CLI::IsMember({"mm", "cm", "m", "in"}))
+      ->default_val("m");
+  cmd->add_option("--density", a->density, "density on the union volume, kg/m^3 (default 1000)");
+  cmd->callback([a] { run_import(*a); });
+}
+
+}  // namespace clumpkit::cli
