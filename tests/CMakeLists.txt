@@ -2,7 +2,7 @@ include(GoogleTest)
 
 add_library(clumpkit_test_support STATIC support/test_meshes.cpp support/run_command.cpp)
 target_include_directories(clumpkit_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(clumpkit_test_support PUBLIC clumpkit::shape GTest::gtest)
+target_link_libraries(clumpkit_test_support PUBLIC clumpkit::shape GTest::gtest fmt::fmt)
 target_compile_definitions(clumpkit_test_support PUBLIC
   CLUMPKIT_BIN="$<TARGET_FILE:clumpkit>"
   CLUMPKIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -10,7 +10,7 @@ target_compile_definitions(clumpkit_test_support PUBLIC
 # clumpkit_test(NAME LABEL sources...): one GoogleTest executable, each test registered with CTest.
 function(clumpkit_test name label)
   add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE clumpkit_test_support clumpkit::shape GTest::gtest_main)
+  target_link_libraries(${name} PRIVATE clumpkit_test_support clumpkit::shape GTest::gtest_main fmt::fmt)
   gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
 endfunction()
 
@@ -25,7 +25,11 @@ clumpkit_test(shape_mesh_tests unit
 
 clumpkit_test(shape_fit_tests unit
   shape/fit_clump_test.cpp
-  shape/clump_file_test.cpp)
+  shape/clump_file_test.cpp
+  shape/clump_export_test.cpp)
+
+clumpkit_test(engine_tests engines engines/engines_test.cpp)
+set_tests_properties(${engine_tests_TESTS} PROPERTIES ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
 
 clumpkit_test(cli_tests integration cli/cli_mesh_test.cpp cli/cli_fit_test.cpp)
 add_dependencies(cli_tests clumpkit)

@@ -37,7 +37,7 @@ ExportResult lammps(const Scaled& c) {
   std::string infile = header(c, "#", "ixx iyy izz ixy ixz iyz (LAMMPS infile order)");
   infile += fmt::format(
       "# fix rigid/small infile: one line per body, for bodies made by create_atoms ... mol {0}. This one is the body\n"
-      "# created by `create_atoms 1 single 0 0 0 mol {0} SEED` (no rotation): its COM is the insertion point minus\n"
+      "# created by `create_atoms 0 single 0 0 0 mol {0} SEED` (no rotation): its COM is the insertion point minus\n"
       "# the geometric centre ({1} {2} {3}). For more bodies add a line each with their ID and COM (and the\n"
       "# inertia rotated into the box frame if the body is rotated).\n"
       "# ID masstotal xcm ycm zcm ixx iyy izz ixy ixz iyz vxcm vycm vzcm lx ly lz ixcm iycm izcm\n1\n"
@@ -47,7 +47,8 @@ ExportResult lammps(const Scaled& c) {
 
   std::string snippet = header(c, "#", "see the molecule file");
   snippet += fmt::format(
-      "# atom_style sphere; units si. Spheres of one body must not interact, and each needs a molecule ID:\n"
+      "# atom_style sphere; atom_modify map array; units si. Spheres of one body must not interact, and each\n"
+      "# needs a molecule ID:\n"
       "fix prop all property/atom mol ghost yes\n"
       "molecule {0} {0}.mol\n"
       "neigh_modify exclude molecule/intra all\n"
@@ -57,7 +58,7 @@ ExportResult lammps(const Scaled& c) {
       "#   fix dep all deposit 100 0 100 12345 region REGION mol {0} rigid rig\n"
       "# Path 2, create_atoms or read_data: LAMMPS ignores the header and sums the spheres (overlaps twice),\n"
       "# so hand the exact values over in the infile:\n"
-      "#   create_atoms 1 single 0 0 0 mol {0} 12345\n"
+      "#   create_atoms 0 single 0 0 0 mol {0} 12345   (type 0: the molecule's own types are offsets)\n"
       "#   fix rig all rigid/small molecule infile {0}.infile\n"
       "# Do not use rigid/nve*: those variants do not rotate granular bodies (lammps/lammps#1657).\n",
       c.name);

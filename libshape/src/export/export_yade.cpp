@@ -15,7 +15,7 @@ ExportResult yade(const Scaled& c) {
   py += "# Run inside Yade (yade -n -x this.py, or exec it). Yade sums overlapping spheres by default\n"
         "# (discretization=0), so the exact union values are set on the clump afterwards.\n"
         "from yade import utils\n"
-        "from minieigen import Vector3\n\n";
+        "from yade import Vector3\n\n";
   py += fmt::format("{}_spheres = [\n", c.name);
   for (const auto& s : c.spheres)
     py += fmt::format("    (({}, {}, {}), {}),\n", num(s.centre.x()), num(s.centre.y()), num(s.centre.z()), num(s.radius));
