@@ -31,5 +31,5 @@ clumpkit_test(shape_fit_tests unit
 clumpkit_test(engine_tests engines engines/engines_test.cpp)
 set_tests_properties(${engine_tests_TESTS} PROPERTIES ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
 
-clumpkit_test(cli_tests integration cli/cli_mesh_test.cpp cli/cli_fit_test.cpp)
+clumpkit_test(cli_tests integration cli/cli_mesh_test.cpp cli/cli_fit_test.cpp cli/cli_export_test.cpp)
 add_dependencies(cli_tests clumpkit)

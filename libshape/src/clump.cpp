@@ -3,6 +3,7 @@
 #include "clumpkit/shape/principal_frame.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 namespace clumpkit::shape {
 
@@ -24,6 +25,13 @@ Clump canonical_clump(const std::vector<Sphere>& mesh_spheres) {
   Clump c;
   c.rotation = frame.axes.transpose();
   c.translation = -c.rotation * u.centroid;
+  // Spheres already in their canonical frame (within the integration error) stay exactly where
+  // they are, so that export followed by import gives back the same numbers.
+  const double size = std::cbrt(u.volume);
+  if (u.centroid.norm() <= 1e-6 * size && (frame.axes - Eigen::Matrix3d::Identity()).norm() <= 1e-6) {
+    c.rotation.setIdentity();
+    c.translation.setZero();
+  }
   for (const auto& s : mesh_spheres) c.spheres.push_back({c.rotation * s.centre + c.translation, s.radius});
   c.union_unit = u;
   c.union_unit.centroid.setZero();

@@ -1,0 +1,85 @@
+// The real binary: clumpkit export and import, end to end, and their bad input.
+#include "clumpkit/shape/clump_file.hpp"
+#include "support/run_command.hpp"
+#include "support/test_meshes.hpp"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+using namespace clumpkit;
+using test::run_clumpkit;
+
+namespace {
+std::string q(const std::filesystem::path& p) {
+  std::string s(1, '\'');
+  s.append(p.string()).push_back('\'');
+  return s;
+}
+std::filesystem::path clump_file(const std::filesystem::path& dir) {
+  shape::ClumpDocument d;
+  d.clump = shape::canonical_clump({{{0, 0, 0}, 0.5e-3}, {{0.6e-3, 0.1e-3, 0}, 0.4e-3}, {{-0.5e-3, 0, 0.2e-3}, 0.3e-3}});
+  d.clump.density = 1100;
+  shape::write_clump_file(dir / "c.json", d);
+  return dir / "c.json";
+}
+}  // namespace
+
+TEST(CliExport, AllTargets) {
+  const auto dir = test::scratch_dir();
+  const auto r = run_clumpkit("export " + q(clump_file(dir)) + " --to all -o " + q(dir / "out"));
+  ASSERT_EQ(r.status, 0) << r.err;
+  for (const char* f : {"c.multisphere", "c.liggghts", "c.mol", "c.infile", "c.lammps", "c_yade.py", "c_yade.txt",
+                        "c_edem.txt", "c_pfc.p3dat", "c_mercurydpm/Clump/Clump.txt", "c_mercurydpm/Inertia/TOI.txt",
+                        "c_chrono.py", "c_demengine.csv", "c_demengine.cpp", "c.clu", "c.csv", "c.vtp", "c_union.stl"})
+    EXPECT_TRUE(std::filesystem::exists(dir / "out" / f)) << f;
+  EXPECT_NE(r.out.find("wrote 22 files for 12 targets"), std::string::npos) << r.out;
+}
+
+TEST(CliExport, SizeFamilyAndImportRoundTrip) {
+  const auto dir = test::scratch_dir();
+  auto r = run_clumpkit("export " + q(clump_file(dir)) + " --to csv --sizes normal:1,0.1,3 -o " + q(dir / "fam"));
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(std::filesystem::exists(dir / "fam" / "c_sizes.txt"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "fam" / "c_s1.0000.csv"));
+  r = run_clumpkit("export " + q(dir / "c.json") + " --to liggghts -o " + q(dir / "lig"));
+  ASSERT_EQ(r.status, 0) << r.err;
+  r = run_clumpkit("import " + q(dir / "lig" / "c.multisphere") + " --from liggghts --density 1100 -o " +
+                   q(dir / "back.json"));
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto a = shape::read_clump_file(dir / "c.json"), b = shape::read_clump_file(dir / "back.json");
+  ASSERT_EQ(a.clump.spheres.size(), b.clump.spheres.size());
+  for (std::size_t i = 0; i < a.clump.spheres.size(); ++i) {
+    EXPECT_EQ(a.clump.spheres[i].centre, b.clump.spheres[i].centre);
+    EXPECT_EQ(a.clump.spheres[i].radius, b.clump.spheres[i].radius);
+  }
+  // Same union, integrated in two frames: equal within the stated error bounds.
+  EXPECT_NEAR(b.clump.mass() / a.clump.mass(), 1, a.clump.union_unit.relative_error + b.clump.union_unit.relative_error);
+}
+
+TEST(CliExport, BadInput) {
+  const auto dir = test::scratch_dir();
+  const auto good = clump_file(dir);
+  test::write_text(dir / "trunc.json", "{\"format\": \"clumpkit-clump\", \"vers");
+  test::write_text(dir / "newer.json", R"({"format": "clumpkit-clump", "version": 3, "spheres": [[0, 0, 0, 1]]})");
+  test::write_text(dir / "negative.json", R"({"format": "clumpkit-clump", "version": 1, "spheres": [[0, 0, 0, -1]]})");
+  test::write_text(dir / "nan.json", R"({"format": "clumpkit-clump", "version": 1, "spheres": [[0, 0, NaN, 1]]})");
+  const std::pair<std::string, std::string> cases[] = {
+      {"export " + q(dir / "trunc.json") + " --to csv -o " + q(dir / "x"), "truncated"},
+      {"export " + q(dir / "newer.json") + " --to csv -o " + q(dir / "x"), "newer"},
+      {"export " + q(dir / "negative.json") + " --to csv -o " + q(dir / "x"), "must be positive"},
+      {"export " + q(dir / "nan.json") + " --to csv -o " + q(dir / "x"), "not valid JSON"},
+      {"export " + q(good) + " --to rocky -o " + q(dir / "x"), "unknown export target 'rocky'"},
+      {"export " + q(good) + " --to csv --scale -1 -o " + q(dir / "x"), "--scale must be positive"},
+      {"export " + q(good) + " --to csv --sizes normal:1,2 -o " + q(dir / "x"), "--sizes normal"},
+      {"export " + q(good) + " --to csv -o /proc/clumpkit-no", "cannot write"},
+      {"import " + q(dir / "trunc.json") + " --from edem -o " + q(dir / "x" / "y.json"), "unknown import format"},
+  };
+  for (const auto& [args, message] : cases) {
+    SCOPED_TRACE(args);
+    const auto r = run_clumpkit(args);
+    EXPECT_EQ(r.status, 1) << r.err;
+    EXPECT_NE(r.err.find(message), std::string::npos) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(dir / "x"));
+  }
+}
