@@ -6,6 +6,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <numbers>
@@ -85,14 +86,19 @@ void run_export(const ExportArgs& a) {
   // Everything is made in memory first, so a bad option writes nothing.
   std::vector<std::pair<ExportTarget, ExportResult>> results;
   std::string family = "# size family: scale factor, number fraction, mass (kg), template name\n";
+  std::string distribution;  // LIGGGHTS: one particledistribution over all templates
+  int index = 0;
   for (const auto& [scale, fraction] : sizes) {
     ExportOptions o;
+    o.template_index = ++index;
     o.scale = scale;
     if (a.density > 0) o.density = a.density;
     o.name = sizes.size() == 1 ? stem : fmt::format("{}_s{:.4f}", stem, scale);
     for (ExportTarget t : targets) results.emplace_back(t, export_clump(doc, t, o));
     const double mass = (a.density > 0 ? a.density : doc.clump.density) * doc.clump.union_unit.volume * std::pow(scale, 3);
     family += fmt::format("{:.6f} {:.6f} {:.9g} {}\n", scale, fraction, mass, o.name);
+    // particledistribution/discrete weights are mass fractions: number fraction x mass.
+    distribution += fmt::format(" pts_{} {:.9g}", o.name, fraction * mass);
   }
   std::error_code ec;
   std::filesystem::create_directories(a.dir, ec);
@@ -107,8 +113,17 @@ void run_export(const ExportArgs& a) {
   }
   if (sizes.size() > 1) {
     const auto p = std::filesystem::path(a.dir) / (stem + "_sizes.txt");
-    write_export({{{p.filename().string(), family}}, {}}, a.dir);
-    fmt::print("{:<11} {}\n", "sizes", p.string());
+    ExportResult extra{{{p.filename().string(), family}}, {}};
+    if (std::find(targets.begin(), targets.end(), ExportTarget::liggghts) != targets.end()) {
+      extra.files.push_back({stem + "_family.liggghts",
+                             "# LIGGGHTS size family: take the particletemplate/multisphere line of every size's\n"
+                             "# *.liggghts file (each has its own type and seed), then this one distribution instead\n"
+                             "# of theirs, then a single `fix integr all multisphere`. Weights are mass fractions\n"
+                             "# (number fraction x mass; LIGGGHTS normalises them).\n" +
+                                 fmt::format("fix pdd_{} all particledistribution/discrete 32452867 {}{}\n", stem,
+                                             sizes.size(), distribution)});
+    }
+    for (const auto& path : write_export(extra, a.dir)) fmt::print("{:<11} {}\n", "sizes", path.string());
   }
   fmt::print("wrote {} files for {} target{} and {} size{}\n", files, targets.size(), targets.size() == 1 ? "" : "s",
              sizes.size(), sizes.size() == 1 ? "" : "s");

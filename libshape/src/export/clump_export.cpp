@@ -86,6 +86,9 @@ Scaled scaled_clump(const ClumpDocument& doc, const ExportOptions& o) {
   const Clump& k = doc.clump;
   Scaled c;
   c.name = o.name;
+  if (o.template_index < 1 || o.template_index > 100)
+    throw Error(fmt::format("template index {} is out of range 1 to 100", o.template_index));
+  c.template_index = o.template_index;
   const double s = o.scale;
   for (const auto& sp : k.spheres) c.spheres.push_back({sp.centre * s, sp.radius * s});
   c.volume = k.union_unit.volume * s * s * s;                 // V ~ s^3

@@ -17,6 +17,7 @@ struct Scaled {
   Eigen::Vector3d moments;      // principal, ascending, kg m^2
   double equivalent_diameter = 0;  // (6V/pi)^(1/3), m
   std::string name;
+  int template_index = 1;
   std::size_t count() const { return spheres.size(); }
 };
 

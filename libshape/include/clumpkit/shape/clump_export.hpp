@@ -21,6 +21,7 @@ struct ExportOptions {
   double scale = 1;                // lengths x s, mass x s^3, inertia x s^5
   std::optional<double> density;   // kg/m^3 on the union volume; default the clump's effective density
   std::string name = "clump";      // stem of the files written
+  int template_index = 1;          // k-th template of a size family (LIGGGHTS multisphere type k)
 };
 
 // A file's name and full contents, before anything is written.
