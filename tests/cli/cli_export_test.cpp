@@ -11,11 +11,7 @@ using namespace clumpkit;
 using test::run_clumpkit;
 
 namespace {
-std::string q(const std::filesystem::path& p) {
-  std::string s(1, '\'');
-  s.append(p.string()).push_back('\'');
-  return s;
-}
+const auto q = test::shell_quote;
 std::filesystem::path clump_file(const std::filesystem::path& dir) {
   shape::ClumpDocument d;
   d.clump = shape::canonical_clump({{{0, 0, 0}, 0.5e-3}, {{0.6e-3, 0.1e-3, 0}, 0.4e-3}, {{-0.5e-3, 0, 0.2e-3}, 0.3e-3}});

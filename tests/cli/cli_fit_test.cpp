@@ -12,11 +12,7 @@ using namespace clumpkit;
 using test::run_clumpkit;
 
 namespace {
-std::string q(const std::filesystem::path& p) {
-  std::string s(1, '\'');
-  s.append(p.string()).push_back('\'');
-  return s;
-}
+const auto q = test::shell_quote;
 nlohmann::json read_json(const std::filesystem::path& p) {
   std::ifstream in(p);
   return nlohmann::json::parse(in);

@@ -11,12 +11,7 @@ using namespace clumpkit;
 using test::run_clumpkit;
 
 namespace {
-// Shell-quoted path (built by appending: GCC 12 warns falsely on "'" + s + "'").
-std::string q(const std::filesystem::path& p) {
-  std::string s(1, '\'');
-  s.append(p.string()).push_back('\'');
-  return s;
-}
+const auto q = test::shell_quote;
 }  // namespace
 
 TEST(CliMesh, VersionAndHelp) {

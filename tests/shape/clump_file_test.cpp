@@ -10,15 +10,7 @@ using namespace clumpkit;
 using namespace clumpkit::shape;
 
 namespace {
-template <class F>
-void expect_error(F&& f, const std::string& part) {
-  try {
-    f();
-    ADD_FAILURE() << "no error; expected '" << part << "'";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
-  }
-}
+using test::expect_error;
 
 ClumpDocument reference_body() {
   ClumpDocument d;

@@ -7,18 +7,6 @@
 using namespace clumpkit;
 using namespace clumpkit::shape;
 
-namespace {
-// Two unit cubes overlapping by half in each direction, as one mesh.
-Mesh overlapping_cubes() {
-  Mesh a = test::box(1, 1, 1);
-  const Mesh b = transformed(test::box(1, 1, 1), Eigen::Matrix3d::Identity(), Eigen::Vector3d::Constant(0.5));
-  const int off = static_cast<int>(a.vertices.size());
-  a.vertices.insert(a.vertices.end(), b.vertices.begin(), b.vertices.end());
-  for (auto f : b.faces) a.faces.push_back({f[0] + off, f[1] + off, f[2] + off});
-  return a;
-}
-}  // namespace
-
 TEST(MeshHealth, ClosedBoxIsASolid) {
   const MeshHealth h = mesh_health(test::box(1, 2, 3));
   EXPECT_TRUE(h.closed_solid());
@@ -74,7 +62,7 @@ TEST(MeshHealth, DegenerateFace) {
 }
 
 TEST(MeshHealth, SelfIntersection) {
-  const MeshHealth h = mesh_health(overlapping_cubes());
+  const MeshHealth h = mesh_health(test::overlapping_cubes());
   EXPECT_TRUE(h.watertight());
   EXPECT_TRUE(h.self_intersection_checked);
   EXPECT_GT(h.self_intersecting_pairs, 0u);

@@ -13,17 +13,8 @@ using namespace clumpkit;
 using namespace clumpkit::shape;
 
 namespace {
+using test::expect_error;
 
-// Runs f, expects clumpkit::Error whose message contains `part`.
-template <class F>
-void expect_error(F&& f, const std::string& part) {
-  try {
-    f();
-    ADD_FAILURE() << "no error thrown; expected one containing '" << part << "'";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
-  }
-}
 
 Mesh wheat() { return make_seed(seed_defaults(SeedKind::wheat), {24, 16}); }
 

@@ -62,13 +62,8 @@ TEST(MeshRepair, HoleIsClosedByAlphaWrap) {
 }
 
 TEST(MeshRepair, SelfIntersectingUnionIsWrapped) {
-  Mesh a = test::box(1, 1, 1);
-  const Mesh b = transformed(test::box(1, 1, 1), Eigen::Matrix3d::Identity(), Eigen::Vector3d::Constant(0.5));
-  const int off = static_cast<int>(a.vertices.size());
-  a.vertices.insert(a.vertices.end(), b.vertices.begin(), b.vertices.end());
-  for (auto f : b.faces) a.faces.push_back({f[0] + off, f[1] + off, f[2] + off});
   RepairReport rep;
-  const Mesh out = repair_mesh(a, {}, &rep);
+  const Mesh out = repair_mesh(test::overlapping_cubes(), {}, &rep);
   EXPECT_TRUE(rep.wrapped);
   EXPECT_TRUE(rep.after.closed_solid());
   EXPECT_NEAR(mesh_properties(out).volume / 1.875, 1, 0.03);  // union: 2 - 1/8

@@ -35,6 +35,12 @@ CommandResult run_clumpkit(const std::string& args) {
   return r;
 }
 
+std::string shell_quote(const std::filesystem::path& path) {
+  std::string s(1, '\'');  // built by appending: GCC 12 warns falsely on "'" + s + "'"
+  s.append(path.string()).push_back('\'');
+  return s;
+}
+
 std::string source_path(const std::string& relative) { return std::string(CLUMPKIT_SOURCE_DIR) + "/" + relative; }
 
 }  // namespace clumpkit::test

@@ -22,6 +22,15 @@ shape::Mesh unit_tetrahedron(double s) {
   return m;
 }
 
+shape::Mesh overlapping_cubes() {
+  shape::Mesh a = box(1, 1, 1);
+  const shape::Mesh b = shape::transformed(box(1, 1, 1), Eigen::Matrix3d::Identity(), Eigen::Vector3d::Constant(0.5));
+  const int off = static_cast<int>(a.vertices.size());
+  a.vertices.insert(a.vertices.end(), b.vertices.begin(), b.vertices.end());
+  for (auto f : b.faces) a.faces.push_back({f[0] + off, f[1] + off, f[2] + off});
+  return a;
+}
+
 std::filesystem::path scratch_dir() {
   const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
   std::string name = info ? std::string(info->test_suite_name()) + "_" + info->name() : "clumpkit";

@@ -1,6 +1,9 @@
 #pragma once
 // Small closed meshes with known mass properties, and scratch directories, for tests.
+#include "clumpkit/error.hpp"
 #include "clumpkit/shape/mesh.hpp"
+
+#include <gtest/gtest.h>
 
 #include <filesystem>
 #include <string>
@@ -11,9 +14,22 @@ namespace clumpkit::test {
 shape::Mesh box(double a, double b, double c);
 // Tetrahedron with corners 0, e_x, e_y, e_z (scaled by s), outward oriented.
 shape::Mesh unit_tetrahedron(double s = 1.0);
+// Two unit cubes overlapping by half in each direction, as one (self-intersecting) mesh.
+shape::Mesh overlapping_cubes();
 // A fresh empty directory under the system temp dir, named after the running test.
 std::filesystem::path scratch_dir();
 // Writes text (or bytes) to a file.
 void write_text(const std::filesystem::path& path, const std::string& text);
+
+// Runs f and expects clumpkit::Error whose message contains `part`.
+template <class F>
+void expect_error(F&& f, const std::string& part) {
+  try {
+    f();
+    ADD_FAILURE() << "no error thrown; expected one containing '" << part << "'";
+  } catch (const clumpkit::Error& e) {
+    EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
+  }
+}
 
 }  // namespace clumpkit::test

@@ -30,6 +30,16 @@ std::string header(const Scaled& c, const std::string& comment, const std::strin
 // Round-trip formatting of a double.
 inline std::string num(double x) { return fmt::format("{:.17g}", x); }
 
+
+
+// One line per sphere: x, y, z, r (m, round-trip precision) joined by `sep`, then `suffix`.
+inline std::string sphere_rows(const Scaled& c, const std::string& sep, const std::string& suffix = "") {
+  std::string rows;
+  for (const auto& s : c.spheres)
+    rows += num(s.centre.x()) + sep + num(s.centre.y()) + sep + num(s.centre.z()) + sep + num(s.radius) + suffix + "\n";
+  return rows;
+}
+
 ExportResult liggghts(const Scaled& c);
 ExportResult lammps(const Scaled& c);
 ExportResult yade(const Scaled& c);

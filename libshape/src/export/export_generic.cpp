@@ -15,9 +15,7 @@ namespace clumpkit::shape::exporter {
 ExportResult csv(const Scaled& c) {
   ExportResult r;
   std::string t = header(c, "#", "not in this file");
-  t += "x,y,z,r\n";
-  for (const auto& s : c.spheres)
-    t += fmt::format("{},{},{},{}\n", num(s.centre.x()), num(s.centre.y()), num(s.centre.z()), num(s.radius));
+  t += "x,y,z,r\n" + sphere_rows(c, ",");
   r.files = {{c.name + ".csv", t}};
   return r;
 }

@@ -21,8 +21,7 @@ ExportResult liggghts(const Scaled& c) {
   ExportResult r;
   std::string spheres = header(c, "#", "in the snippet, as LIGGGHTS orders it: Ixx Ixy Ixz Iyy Iyz Izz");
   spheres += "# x y z r (m), whitespace separated, one sphere per line\n";
-  for (const auto& s : c.spheres)
-    spheres += fmt::format("{} {} {} {}\n", num(s.centre.x()), num(s.centre.y()), num(s.centre.z()), num(s.radius));
+  spheres += sphere_rows(c, " ");
   const std::string file = c.name + ".multisphere";
   const auto& I = c.inertia;
   std::string snippet = header(c, "#", "Ixx Ixy Ixz Iyy Iyz Izz (LIGGGHTS order), about the COM, body axes");

@@ -7,9 +7,7 @@ namespace clumpkit::shape::exporter {
 ExportResult mercurydpm(const Scaled& c) {
   ExportResult r;
   const std::string d = c.name + "_mercurydpm/";
-  std::string pebbles;
-  for (const auto& s : c.spheres)
-    pebbles += fmt::format("{},{},{},{}\n", num(s.centre.x()), num(s.centre.y()), num(s.centre.z()), num(s.radius));
+  const std::string pebbles = sphere_rows(c, ",");
   const Eigen::Matrix3d Iu = c.inertia / c.density;  // MClump convention: density 1
   std::string toi, pd;
   for (int i = 0; i < 3; ++i) {
@@ -58,9 +56,7 @@ ExportResult chrono(const Scaled& c) {
 
 ExportResult demengine(const Scaled& c) {
   ExportResult r;
-  std::string csv = "x,y,z,r\n";
-  for (const auto& s : c.spheres)
-    csv += fmt::format("{},{},{},{}\n", num(s.centre.x()), num(s.centre.y()), num(s.centre.z()), num(s.radius));
+  const std::string csv = "x,y,z,r\n" + sphere_rows(c, ",");
   std::string cpp = header(c, "//", "principal moments float3 (x, y, z)");
   cpp += fmt::format("// DEM-Engine: mass and MOI are user-supplied; the CSV is COM-centred and principal-aligned.\n"
                      "auto {0}_type = DEMSim.LoadClumpType({1}, make_float3({2}, {3}, {4}),\n"
@@ -75,8 +71,7 @@ ExportResult kratos(const Scaled& c) {
   // The .clu format has no comment syntax we could verify: the header goes in a note beside it.
   const std::string note = header(c, "#", "principal inertia per unit mass (Kratos .clu)");
   std::string t = fmt::format("Name\n{}\n\nBegin centers_and_radii\n", c.name);
-  for (const auto& s : c.spheres)
-    t += fmt::format("{} {} {} {}\n", num(s.centre.x()), num(s.centre.y()), num(s.centre.z()), num(s.radius));
+  t += sphere_rows(c, " ");
   t += fmt::format("End centers_and_radii\n\nParticle_center_and_diameter\n0 0 0 {0}\n\nSize\n{0}\n\nVolume\n{1}\n\n"
                    "Inertia per unit mass\n{2} {3} {4}\n",
                    num(c.equivalent_diameter), num(c.volume), num(c.moments[0] / c.mass), num(c.moments[1] / c.mass),

@@ -9,8 +9,7 @@ ExportResult yade(const Scaled& c) {
   ExportResult r;
   std::string text = header(c, "#", "not in this file (see the .py)");
   text += "#format x_y_z_r_clumpId\n";
-  for (const auto& s : c.spheres)
-    text += fmt::format("{} {} {} {} 0\n", num(s.centre.x()), num(s.centre.y()), num(s.centre.z()), num(s.radius));
+  text += sphere_rows(c, " ", " 0");
   std::string py = header(c, "#", "principal moments (Yade state.inertia), ascending");
   py += "# Run inside Yade (yade -n -x this.py, or exec it). Yade sums overlapping spheres by default\n"
         "# (discretization=0), so the exact union values are set on the clump afterwards.\n"
