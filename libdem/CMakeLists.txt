@@ -1,5 +1,5 @@
-# libdem: the compact DEM (contact laws first; the engine comes with its issue).
-add_library(clumpkit_dem INTERFACE)
+# libdem: the compact multi-sphere DEM (contact laws, bodies, integration, plane walls).
+add_library(clumpkit_dem src/world.cpp src/step.cpp)
 add_library(clumpkit::dem ALIAS clumpkit_dem)
-target_include_directories(clumpkit_dem INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(clumpkit_dem INTERFACE clumpkit::shape Eigen3::Eigen)
+target_include_directories(clumpkit_dem PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(clumpkit_dem PUBLIC clumpkit::shape Eigen3::Eigen)

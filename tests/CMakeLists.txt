@@ -28,6 +28,9 @@ clumpkit_test(shape_fit_tests unit
   shape/clump_file_test.cpp
   shape/clump_export_test.cpp)
 
+clumpkit_test(dem_tests unit dem/contact_validation_test.cpp)
+target_link_libraries(dem_tests PRIVATE clumpkit::dem)
+
 clumpkit_test(engine_tests engines engines/engines_test.cpp)
 set_tests_properties(${engine_tests_TESTS} PROPERTIES ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
 

@@ -1,0 +1,113 @@
+#pragma once
+// Hertz-Mindlin (no slip) contact laws with restitution damping, exactly as LIGGGHTS
+// `model hertz tangential history` (src/normal_model_hertz.h, tangential_model_history.h)
+// and EDEM's Hertz-Mindlin (no slip); rolling friction models. Pure functions; sources and
+// symbols: shared dem-force-laws.md.
+#include <Eigen/Dense>
+
+#include <cmath>
+#include <numbers>
+
+namespace clumpkit::dem {
+
+struct ElasticProperties {
+  double youngs_modulus = 0;  // Pa
+  double poisson_ratio = 0;
+  double shear_modulus() const { return youngs_modulus / (2 * (1 + poisson_ratio)); }
+};
+
+// 1/E* = (1 - nu_i^2)/E_i + (1 - nu_j^2)/E_j
+inline double effective_youngs(const ElasticProperties& a, const ElasticProperties& b) {
+  return 1 / ((1 - a.poisson_ratio * a.poisson_ratio) / a.youngs_modulus +
+              (1 - b.poisson_ratio * b.poisson_ratio) / b.youngs_modulus);
+}
+
+// 1/G* = 2(2 - nu_i)(1 + nu_i)/E_i + 2(2 - nu_j)(1 + nu_j)/E_j (LIGGGHTS)
+inline double effective_shear(const ElasticProperties& a, const ElasticProperties& b) {
+  return 1 / (2 * (2 - a.poisson_ratio) * (1 + a.poisson_ratio) / a.youngs_modulus +
+              2 * (2 - b.poisson_ratio) * (1 + b.poisson_ratio) / b.youngs_modulus);
+}
+
+// 1/x* = 1/x_i + 1/x_j (radius or mass); a wall is x_j = infinity.
+inline double harmonic(double a, double b) { return std::isinf(b) ? a : std::isinf(a) ? b : a * b / (a + b); }
+
+// beta = ln e / sqrt(ln^2 e + pi^2), negative for e < 1 (0 for e = 1).
+inline double damping_ratio(double restitution) {
+  const double l = std::log(restitution);
+  return l / std::sqrt(l * l + std::numbers::pi * std::numbers::pi);
+}
+
+// The pair constants of one contact.
+struct PairParameters {
+  double youngs = 0;       // E*
+  double shear = 0;        // G*
+  double beta = 0;         // from the restitution
+  double friction = 0;     // mu_s
+  double rolling_friction = 0;  // mu_r
+};
+
+struct NormalForce {
+  double elastic = 0;  // k_n delta_n = 4/3 E* sqrt(R*) delta^(3/2)
+  double total = 0;    // elastic - gamma_n v_n (not clamped: LIGGGHTS' default)
+  double stiffness_t = 0;  // S_t = 8 G* sqrt(R* delta), for the tangential law
+  double damping_t = 0;    // gamma_t = -2 sqrt(5/6) beta sqrt(S_t m*)
+};
+
+// Hertz normal force on i along n (n from j to i): delta overlap, vn = (v_i - v_j).n
+// F_n = 4/3 E* sqrt(R* delta) delta - gamma_n vn, gamma_n = -2 sqrt(5/6) beta sqrt(S_n m*),
+// S_n = 2 E* sqrt(R* delta).
+inline NormalForce hertz_normal(const PairParameters& p, double r_eff, double m_eff, double delta, double vn) {
+  const double sqrtval = std::sqrt(r_eff * delta);
+  const double sn = 2 * p.youngs * sqrtval, st = 8 * p.shear * sqrtval;
+  const double kn = 4.0 / 3.0 * p.youngs * sqrtval;
+  const double c = 2 * std::sqrt(5.0 / 6.0);
+  const double gamma_n = -c * p.beta * std::sqrt(sn * m_eff);
+  NormalForce f;
+  f.elastic = kn * delta;
+  f.total = f.elastic - gamma_n * vn;
+  f.stiffness_t = st;
+  f.damping_t = -c * p.beta * std::sqrt(st * m_eff);
+  return f;
+}
+
+// Tangential history (LIGGGHTS): shear += vt dt, projected on the tangent plane; F_t = -k_t shear;
+// Coulomb: if |F_t| > mu |F_n| scale to the limit and set shear = -F_t/k_t (no damping when
+// slipping), else F_t -= gamma_t vt. Returns F_t; updates `shear`.
+inline Eigen::Vector3d tangential_history(Eigen::Vector3d& shear, const Eigen::Vector3d& vt, const Eigen::Vector3d& n,
+                                          double dt, const NormalForce& fn, double mu) {
+  shear += vt * dt;
+  shear -= shear.dot(n) * n;
+  Eigen::Vector3d ft = -fn.stiffness_t * shear;
+  const double limit = mu * std::abs(fn.total);
+  if (ft.norm() > limit) {
+    ft *= limit / ft.norm();
+    shear = -ft / fn.stiffness_t;
+  } else {
+    ft -= fn.damping_t * vt;
+  }
+  return ft;
+}
+
+enum class RollingModel { none, standard, cdt };
+
+// EDEM standard (Sakaguchi): tau_i = -mu_r F_n R_i w_hat_i, R_i contact point to COM distance,
+// w_i the body's own angular velocity.
+inline Eigen::Vector3d rolling_standard(double mu_r, double fn, double lever, const Eigen::Vector3d& omega) {
+  const double w = omega.norm();
+  return w > 0 ? Eigen::Vector3d(-mu_r * std::abs(fn) * lever * omega / w) : Eigen::Vector3d::Zero();
+}
+
+// LIGGGHTS cdt: w_r = w_i - w_j on the tangent plane; tau_i = -mu_r k_n delta R* w_r_hat.
+inline Eigen::Vector3d rolling_cdt(double mu_r, double fn_elastic, double r_eff, const Eigen::Vector3d& omega_rel,
+                                   const Eigen::Vector3d& n) {
+  const Eigen::Vector3d wr = omega_rel - omega_rel.dot(n) * n;
+  const double w = wr.norm();
+  return w > 0 ? Eigen::Vector3d(-mu_r * fn_elastic * r_eff * wr / w) : Eigen::Vector3d::Zero();
+}
+
+// Hertz contact time of a head-on impact at speed v: T = 2.87 (m*^2 / (R* E*^2 v))^(1/5).
+inline double hertz_contact_time(double m_eff, double r_eff, double youngs_eff, double v) {
+  return 2.87 * std::pow(m_eff * m_eff / (r_eff * youngs_eff * youngs_eff * v), 0.2);
+}
+
+}  // namespace clumpkit::dem

@@ -1,0 +1,188 @@
+// libdem against closed forms: Hertz impacts (contact time, restitution), sliding on an
+// incline, a free rigid body, an elastic gas in a box.
+#include "clumpkit/dem/step.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+#include <random>
+
+using namespace clumpkit::dem;
+
+namespace {
+
+constexpr double pi = std::numbers::pi;
+
+World world_with(double restitution, double friction) {
+  World w;
+  w.materials = {{{5e6, 0.3}, 2500}};  // E 5 MPa, nu 0.3
+  set_interaction(w, 0, 0, {restitution, friction, 0});
+  return w;
+}
+
+struct Impact {
+  double restitution, contact_time, expected_time;
+};
+
+// A sphere (r 1 mm) hits a plane, or an equal sphere head-on, at v0; gravity off.
+Impact impact(double e, bool on_sphere) {
+  World w = world_with(e, 0.0);
+  const double r = 1e-3, v0 = 0.5;
+  const int a = add_sphere(w, r, 2500, 0, {0, 0, 1.001 * r});
+  int b = -1;
+  if (on_sphere) {
+    w.bodies[a].x = {0, 0, 1.001 * r};
+    b = add_sphere(w, r, 2500, 0, {0, 0, -1.001 * r});
+    w.bodies[a].v = {0, 0, -v0 / 2};
+    w.bodies[b].v = {0, 0, v0 / 2};
+  } else {
+    w.planes.push_back({{0, 0, 0}, {0, 0, 1}, 0});
+    w.bodies[a].v = {0, 0, -v0};
+  }
+  const double m = w.bodies[a].mass;
+  const double m_eff = on_sphere ? m / 2 : m, r_eff = on_sphere ? r / 2 : r;
+  const double E = effective_youngs(w.materials[0].elastic, w.materials[0].elastic);
+  const double T = hertz_contact_time(m_eff, r_eff, E, v0);
+  w.dt = T / 400;
+  double t_in = -1, t_out = -1;
+  for (int k = 0; k < 400000 && t_out < 0; ++k) {
+    step(w);
+    const bool touching = on_sphere ? (w.bodies[a].x - w.bodies[b].x).norm() < 2 * r : w.bodies[a].x.z() < r;
+    if (touching && t_in < 0) t_in = w.time;
+    if (!touching && t_in >= 0) t_out = w.time;
+  }
+  const double v_out = on_sphere ? w.bodies[a].v.z() - w.bodies[b].v.z() : w.bodies[a].v.z();
+  return {v_out / v0, t_out - t_in, T};
+}
+
+}  // namespace
+
+TEST(HertzImpact, RestitutionOnAPlaneAndOnASphere) {
+  for (bool on_sphere : {false, true})
+    for (double e : {0.3, 0.5, 0.9}) {
+      SCOPED_TRACE(std::string(on_sphere ? "sphere" : "plane") + " e=" + std::to_string(e));
+      const Impact i = impact(e, on_sphere);
+      EXPECT_NEAR(i.restitution / e, 1, 0.02) << "restitution " << i.restitution;
+      std::printf("e %.2f %s: restitution %.4f, contact time %.4g s (undamped Hertz %.4g s)\n", e, on_sphere ? "sphere" : "plane", i.restitution, i.contact_time, i.expected_time);
+    }
+}
+
+TEST(HertzImpact, ContactTimeMatchesHertz) {
+  for (bool on_sphere : {false, true}) {
+    const Impact i = impact(1.0, on_sphere);  // undamped: Hertz's T = 2.87 (m*^2/(R* E*^2 v))^(1/5)
+    EXPECT_NEAR(i.contact_time / i.expected_time, 1, 0.02) << (on_sphere ? "sphere" : "plane");
+    EXPECT_NEAR(i.restitution, 1, 1e-3);
+  }
+}
+
+namespace {
+// A flat three-sphere clump (equilateral, r 1 mm, centres 1.2 mm apart) resting on a plane
+// tilted by theta: gravity at theta from the plane normal.
+double slide_distance(double theta_deg, double mu, double seconds, double* acceleration) {
+  World w = world_with(0.3, mu);
+  w.planes.push_back({{0, 0, 0}, {0, 0, 1}, 0});
+  const double th = theta_deg * pi / 180, g = 9.81;
+  w.gravity = {g * std::sin(th), 0, -g * std::cos(th)};
+  const double r = 1e-3, a = 1.2e-3 / std::sqrt(3.0);  // centre distance from the COM
+  std::vector<std::pair<Eigen::Vector3d, double>> s;
+  for (int k = 0; k < 3; ++k) s.push_back({{a * std::cos(2 * pi * k / 3), a * std::sin(2 * pi * k / 3), 0}, r});
+  const double m = 3 * 2500 * 4.0 / 3 * pi * r * r * r;
+  // Inertia of three point-like spheres plus their own 2/5 m r^2 (a test body: exact values do not matter here).
+  const double mi = m / 3, ip = 3 * mi * (0.4 * r * r) + 3 * mi * a * a / 2;
+  add_body(w, s, m, {ip, ip, 3 * mi * (0.4 * r * r) + 3 * mi * a * a}, 0, {0, 0, r * 0.999});
+  const double E = effective_youngs(w.materials[0].elastic, w.materials[0].elastic);
+  w.dt = 0.05 * hertz_contact_time(m / 3, r, E, 0.05);
+  // Settle with the slope off first, so the clump starts at rest on the plane.
+  const Eigen::Vector3d g_slope = w.gravity;
+  w.gravity = {0, 0, -g};
+  while (w.time < 0.05) step(w);
+  for (auto& b : w.bodies) b.v.setZero(), b.L.setZero();
+  w.gravity = g_slope;
+  const double x0 = w.bodies[0].x.x(), t0 = w.time;
+  double v_half = 0;
+  while (w.time < t0 + seconds) {
+    step(w);
+    if (v_half == 0 && w.time >= t0 + seconds / 2) v_half = w.bodies[0].v.x();
+  }
+  if (acceleration) *acceleration = (w.bodies[0].v.x() - v_half) / (seconds / 2);
+  return w.bodies[0].x.x() - x0;
+}
+}  // namespace
+
+TEST(Incline, ClumpSticksBelowTheFrictionAngleAndSlidesAbove) {
+  const double mu = 0.5, g = 9.81;  // friction angle atan(0.5) = 26.6 degrees
+  double acc = 0;
+  const double stuck = slide_distance(20, mu, 0.1, &acc);
+  // Below the friction angle only the tangential spring yields (a micrometre), no sliding.
+  EXPECT_LT(std::abs(stuck), 5e-6) << "moved " << stuck << " m below the friction angle";
+  EXPECT_LT(std::abs(acc), 1e-3);
+  const double th = 35 * pi / 180;
+  const double slid = slide_distance(35, mu, 0.1, &acc);
+  EXPECT_GT(slid, 1e-3);
+  EXPECT_NEAR(acc / (g * (std::sin(th) - mu * std::cos(th))), 1, 0.05) << "a = " << acc;  // a = g (sin - mu cos)
+}
+
+TEST(FreeBody, AsymmetricTopKeepsAngularMomentumAndEnergy) {
+  World w = world_with(0.5, 0.5);
+  add_body(w, {{{0, 0, 0}, 1e-3}}, 1.0, {1.0, 2.0, 3.0}, 0, {0, 0, 0},
+           Eigen::Quaterniond(Eigen::AngleAxisd(0.4, Eigen::Vector3d(1, 1, 0).normalized())));
+  w.bodies[0].L = {0.3, 2.0, 0.7};  // near the unstable middle axis: tumbling
+  w.dt = 1e-3;
+  const Eigen::Vector3d L0 = total_angular_momentum(w);
+  const double E0 = kinetic_energy(w);
+  double worst = 0;
+  for (int k = 0; k < 100000; ++k) {
+    step(w);
+    worst = std::max(worst, std::abs(kinetic_energy(w) / E0 - 1));
+  }
+  EXPECT_LT((total_angular_momentum(w) - L0).norm() / L0.norm(), 1e-10);  // round-off over 1e5 steps
+  EXPECT_LT(worst, 1e-5) << worst;  // symplectic splitting: bounded, no drift
+}
+
+TEST(FreeBody, SymmetricTopPrecessesAtTheEulerRate) {
+  // I1 = I2 = 1, I3 = 2: Euler's equations in the body frame, dL/dt = L x w, turn (L_x, L_y)
+  // about the symmetry axis at Omega = L3 (1/I1 - 1/I3), counter-clockwise seen from +z.
+  World w = world_with(0.5, 0.5);
+  add_body(w, {{{0, 0, 0}, 1e-3}}, 1.0, {1.0, 1.0, 2.0}, 0, {0, 0, 0});
+  w.bodies[0].L = {0.3, 0.0, 1.0};
+  w.dt = 1e-3;
+  const double Omega = 1.0 * (2.0 - 1.0) / (1.0 * 2.0);
+  for (int k = 0; k < 5000; ++k) step(w);
+  const Eigen::Vector3d Lb = w.bodies[0].q.conjugate() * w.bodies[0].L;
+  const double angle = std::atan2(Lb.y(), Lb.x());
+  EXPECT_NEAR(angle, std::remainder(Omega * w.time, 2 * pi), 1e-4);
+  EXPECT_NEAR(Lb.z(), 1.0, 1e-8);  // the X/Y sub-rotations move L_z by O(dt^2), bounded
+  EXPECT_NEAR(std::hypot(Lb.x(), Lb.y()), 0.3, 1e-8);
+}
+
+TEST(ElasticGas, EnergyIsConservedWithoutDampingOrFriction) {
+  World w = world_with(1.0, 0.0);
+  const double L = 8e-3, r = 0.5e-3;
+  for (int k = 0; k < 3; ++k) {
+    w.planes.push_back({Eigen::Vector3d::Zero(), Eigen::Vector3d::Unit(k), 0});
+    w.planes.push_back({Eigen::Vector3d::Constant(L), -Eigen::Vector3d::Unit(k), 0});
+  }
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 4; ++j)
+      for (int k = 0; k < 4; ++k) {
+        const int b = add_sphere(w, r, 2500, 0, {(i + 0.5) * L / 4, (j + 0.5) * L / 4, (k + 0.5) * L / 4});
+        w.bodies[b].v = {u(rng), u(rng), u(rng)};
+      }
+  const double E = effective_youngs(w.materials[0].elastic, w.materials[0].elastic);
+  w.dt = hertz_contact_time(w.bodies[0].mass / 2, r / 2, E, 2.0) / 100;
+  const double E0 = kinetic_energy(w);
+  int contacts = 0;
+  for (int s = 0; s < 20000; ++s) {
+    step(w);
+    contacts += static_cast<int>(w.shear.size());
+  }
+  EXPECT_GT(contacts, 100);  // the spheres did collide
+  // Compare at an instant with no contact open, when no energy is stored in an overlap.
+  for (int s = 0; s < 100000 && !w.shear.empty(); ++s) step(w);
+  ASSERT_TRUE(w.shear.empty());
+  EXPECT_NEAR(kinetic_energy(w) / E0, 1, 2e-3);
+}
