@@ -5,7 +5,8 @@ add_executable(clumpkit
   cmd_info.cpp
   cmd_export.cpp
   cmd_import.cpp
+  cmd_run.cpp
   report.cpp
 )
 target_compile_definitions(clumpkit PRIVATE CLUMPKIT_VERSION="${PROJECT_VERSION}")
-target_link_libraries(clumpkit PRIVATE clumpkit::shape CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)
+target_link_libraries(clumpkit PRIVATE clumpkit::shape clumpkit::dem CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)

@@ -28,6 +28,7 @@ int main(int argc, char** argv) {
   clumpkit::cli::add_info_command(app, status);
   clumpkit::cli::add_export_command(app, status);
   clumpkit::cli::add_import_command(app, status);
+  clumpkit::cli::add_run_command(app, status);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -86,6 +86,8 @@ void compute_forces(World& w) {
     r_max = std::max(r_max, w.spheres[i].radius);
   }
   std::unordered_set<std::uint64_t> alive;
+  w.max_overlap_ratio = 0;
+  w.plane_forces.assign(w.planes.size(), Eigen::Vector3d::Zero());
 
   // Sphere-sphere: linked cells of size 2 r_max, pairs of spheres of different bodies.
   if (n > 1) {
@@ -110,6 +112,7 @@ void compute_forces(World& w) {
               const Eigen::Vector3d d = s[i].p - s[j].p;
               const double dist = d.norm(), delta = si.radius + sj.radius - dist;
               if (delta <= 0 || dist == 0) continue;
+              w.max_overlap_ratio = std::max(w.max_overlap_ratio, delta / std::min(si.radius, sj.radius));
               ContactGeometry g;
               g.delta = delta;
               g.n = d / dist;
@@ -130,6 +133,7 @@ void compute_forces(World& w) {
       const Sphere& si = w.spheres[i];
       const double h = (s[i].p - pl.point).dot(pl.normal), delta = si.radius - h;
       if (delta <= 0) continue;
+      w.max_overlap_ratio = std::max(w.max_overlap_ratio, delta / si.radius);
       const Body& b = w.bodies[si.body];
       ContactGeometry g;
       g.delta = delta;
@@ -138,7 +142,9 @@ void compute_forces(World& w) {
       g.r_eff = si.radius;
       g.m_eff = b.mass;
       g.v_rel = point_velocity(b, g.point);
+      const Eigen::Vector3d before = w.bodies[si.body].force;
       apply_contact(w, g, parameters(w, si.material, pl.material), (n * n) + k * n + i, si.body, -1, alive);
+      w.plane_forces[k] -= w.bodies[si.body].force - before;
     }
   }
   // Contact history lasts as long as the contact.

@@ -64,6 +64,9 @@ struct World {
   RollingModel rolling = RollingModel::none;
   std::unordered_map<std::uint64_t, Eigen::Vector3d> shear;  // tangential history per contact
   bool forces_ready = false;
+  // Diagnostics of the last force evaluation.
+  double max_overlap_ratio = 0;             // largest overlap / sphere radius
+  std::vector<Eigen::Vector3d> plane_forces;  // total force on each plane (reaction)
 
   const Interaction& interaction(int a, int b) const {
     return interactions[static_cast<std::size_t>(a) * materials.size() + static_cast<std::size_t>(b)];

@@ -1,0 +1,45 @@
+#pragma once
+// Scenarios described in TOML (docs/scenarios.md): materials, interactions, walls, bodies
+// (clump files or spheres) inserted in regions, duration, time step and output. SI units.
+// Unknown keys and out-of-range values are errors that name the key.
+#include "clumpkit/dem/world.hpp"
+
+#include <filesystem>
+#include <functional>
+#include <string>
+
+namespace clumpkit::dem {
+
+struct OutputSettings {
+  double every = 0.01;   // s between frames and time-series rows
+  bool frames = true;    // VTP frames + .pvd
+};
+
+struct Scenario {
+  World world;
+  double duration = 0;           // s
+  double max_overlap = 0.15;     // blow-up limit: overlap / radius
+  OutputSettings output;
+  std::vector<std::string> notes;  // e.g. bodies that did not fit in their region
+};
+
+// Throws clumpkit::Error naming the file, the key and what is expected.
+Scenario load_scenario(const std::filesystem::path& path);
+
+struct RunProgress {
+  double time = 0, duration = 0, kinetic_energy = 0, wall_seconds = 0;
+};
+
+struct RunSummary {
+  long steps = 0;
+  double wall_seconds = 0;
+  double final_kinetic_energy = 0;
+  std::size_t frames = 0;
+};
+
+// Runs to the duration, writing frames and series.csv into dir. Stops with clumpkit::Error at a
+// blow-up (non-finite state, or overlap beyond max_overlap of a radius).
+RunSummary run_scenario(Scenario& s, const std::filesystem::path& dir,
+                        const std::function<void(const RunProgress&)>& progress = {});
+
+}  // namespace clumpkit::dem

@@ -1,0 +1,303 @@
+#include "clumpkit/dem/scenario.hpp"
+
+#include "clumpkit/atomic_file.hpp"
+#include "clumpkit/dem/insertion.hpp"
+#include "clumpkit/dem/output.hpp"
+#include "clumpkit/dem/step.hpp"
+#include "clumpkit/dem/time_step.hpp"
+#include "clumpkit/error.hpp"
+#include "clumpkit/shape/clump_file.hpp"
+
+#include <fmt/format.h>
+#include <toml++/toml.h>
+
+#include <chrono>
+#include <cmath>
+#include <map>
+#include <numbers>
+#include <set>
+
+namespace clumpkit::dem {
+namespace {
+
+struct Reader {
+  std::string file;
+
+  [[noreturn]] void fail(const std::string& key, const std::string& what) const {
+    throw Error(fmt::format("{}: {}: {}", file, key, what));
+  }
+
+  void only(const toml::table& t, const std::string& where, const std::set<std::string>& allowed) const {
+    for (const auto& [k, v] : t)
+      if (!allowed.count(std::string(k.str()))) {
+        std::string list;
+        for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+        fail(where + std::string(k.str()), "unknown key; allowed here: " + list);
+      }
+  }
+
+  double number(const toml::table& t, const std::string& where, const std::string& key, std::optional<double> fallback,
+                double lo = -INFINITY, double hi = INFINITY) const {
+    const auto* node = t.get(key);
+    if (!node) {
+      if (fallback) return *fallback;
+      fail(where + key, "missing (a number is required)");
+    }
+    const auto v = node->value<double>();
+    if (!v) fail(where + key, "must be a number");
+    if (!std::isfinite(*v) || *v < lo || *v > hi)
+      fail(where + key, fmt::format("{} is out of range [{:g}, {:g}]", *v, lo, hi));
+    return *v;
+  }
+
+  Eigen::Vector3d vec3(const toml::table& t, const std::string& where, const std::string& key,
+                       std::optional<Eigen::Vector3d> fallback) const {
+    const auto* node = t.get(key);
+    if (!node) {
+      if (fallback) return *fallback;
+      fail(where + key, "missing (a list of 3 numbers is required)");
+    }
+    const auto* a = node->as_array();
+    if (!a || a->size() != 3) fail(where + key, "must be a list of 3 numbers");
+    Eigen::Vector3d v;
+    for (int i = 0; i < 3; ++i) {
+      const auto x = (*a)[i].value<double>();
+      if (!x || !std::isfinite(*x)) fail(where + key, "must be a list of 3 finite numbers");
+      v[i] = *x;
+    }
+    return v;
+  }
+
+  std::string text(const toml::table& t, const std::string& where, const std::string& key,
+                   std::optional<std::string> fallback) const {
+    const auto* node = t.get(key);
+    if (!node) {
+      if (fallback) return *fallback;
+      fail(where + key, "missing (a string is required)");
+    }
+    const auto v = node->value<std::string>();
+    if (!v) fail(where + key, "must be a string");
+    return *v;
+  }
+
+  const toml::array* tables(const toml::table& root, const std::string& key) const {
+    const auto* node = root.get(key);
+    if (!node) return nullptr;
+    const auto* a = node->as_array();
+    if (!a || !a->is_array_of_tables()) fail(key, "must be an array of tables ([[" + key + "]])");
+    return a;
+  }
+};
+
+}  // namespace
+
+Scenario load_scenario(const std::filesystem::path& path) {
+  Reader r{path.string()};
+  toml::table root;
+  try {
+    root = toml::parse_file(path.string());
+  } catch (const toml::parse_error& e) {
+    throw Error(fmt::format("{}: not valid TOML at line {}: {}", path.string(), e.source().begin.line,
+                            std::string(e.description())));
+  }
+  r.only(root, "", {"simulation", "material", "interaction", "wall", "bodies", "output"});
+  Scenario s;
+  World& w = s.world;
+
+  // Materials by name.
+  std::map<std::string, int> material;
+  if (const auto* mats = r.tables(root, "material"))
+    for (std::size_t i = 0; i < mats->size(); ++i) {
+      const auto& t = *(*mats)[i].as_table();
+      const std::string at = fmt::format("material[{}].", i);
+      r.only(t, at, {"name", "youngs_modulus", "shear_modulus", "poisson_ratio", "density"});
+      const std::string name = r.text(t, at, "name", std::nullopt);
+      const double nu = r.number(t, at, "poisson_ratio", 0.3, 0.0, 0.5);
+      double E = 0;
+      if (t.contains("youngs_modulus") && t.contains("shear_modulus"))
+        r.fail(at + "shear_modulus", "give youngs_modulus or shear_modulus, not both");
+      if (t.contains("shear_modulus")) E = 2 * (1 + nu) * r.number(t, at, "shear_modulus", std::nullopt, 1.0, 1e13);
+      else E = r.number(t, at, "youngs_modulus", std::nullopt, 1.0, 1e13);
+      const double rho = r.number(t, at, "density", std::nullopt, 1.0, 1e5);
+      if (material.count(name)) r.fail(at + "name", "'" + name + "' is defined twice");
+      material[name] = static_cast<int>(w.materials.size());
+      w.materials.push_back({{E, nu}, rho});
+    }
+  if (w.materials.empty()) r.fail("material", "at least one [[material]] is required");
+  w.interactions.assign(w.materials.size() * w.materials.size(), Interaction{});
+  const auto material_of = [&](const std::string& where, const std::string& name) {
+    const auto it = material.find(name);
+    if (it == material.end()) r.fail(where, "unknown material '" + name + "'");
+    return it->second;
+  };
+  if (const auto* its = r.tables(root, "interaction"))
+    for (std::size_t i = 0; i < its->size(); ++i) {
+      const auto& t = *(*its)[i].as_table();
+      const std::string at = fmt::format("interaction[{}].", i);
+      r.only(t, at, {"materials", "restitution", "friction", "rolling_friction"});
+      const auto* m = t.get("materials") ? t.get("materials")->as_array() : nullptr;
+      if (!m || m->size() != 2 || !(*m)[0].is_string() || !(*m)[1].is_string())
+        r.fail(at + "materials", "must be a list of two material names");
+      const int a = material_of(at + "materials", *(*m)[0].value<std::string>());
+      const int b = material_of(at + "materials", *(*m)[1].value<std::string>());
+      set_interaction(w, a, b,
+                      {r.number(t, at, "restitution", 0.5, 1e-3, 1.0), r.number(t, at, "friction", 0.5, 0.0, 10.0),
+                       r.number(t, at, "rolling_friction", 0.0, 0.0, 1.0)});
+    }
+
+  // Simulation settings.
+  double fraction = 0.2, dt = 0, impact_speed = 1.0;
+  bool force = false;
+  if (const auto* sim = root["simulation"].as_table()) {
+    r.only(*sim, "simulation.", {"duration", "time_step", "time_step_fraction", "force_time_step", "gravity",
+                                 "rolling_model", "impact_speed", "max_overlap"});
+    s.duration = r.number(*sim, "simulation.", "duration", std::nullopt, 0.0, 1e6);
+    fraction = r.number(*sim, "simulation.", "time_step_fraction", 0.2, 1e-4, 1.0);
+    dt = r.number(*sim, "simulation.", "time_step", 0.0, 0.0, 1.0);
+    impact_speed = r.number(*sim, "simulation.", "impact_speed", 1.0, 0.0, 1e4);
+    s.max_overlap = r.number(*sim, "simulation.", "max_overlap", 0.15, 1e-4, 0.5);
+    w.gravity = r.vec3(*sim, "simulation.", "gravity", Eigen::Vector3d(0, 0, -9.81));
+    const auto* f = sim->get("force_time_step");
+    if (f && !f->is_boolean()) r.fail("simulation.force_time_step", "must be true or false");
+    force = f && *f->value<bool>();
+    const std::string rm = r.text(*sim, "simulation.", "rolling_model", std::string("none"));
+    if (rm == "none") w.rolling = RollingModel::none;
+    else if (rm == "standard") w.rolling = RollingModel::standard;
+    else if (rm == "cdt") w.rolling = RollingModel::cdt;
+    else r.fail("simulation.rolling_model", "'" + rm + "' is not one of none, standard, cdt");
+  } else {
+    r.fail("simulation", "a [simulation] table with at least duration is required");
+  }
+
+  // Walls.
+  if (const auto* walls = r.tables(root, "wall"))
+    for (std::size_t i = 0; i < walls->size(); ++i) {
+      const auto& t = *(*walls)[i].as_table();
+      const std::string at = fmt::format("wall[{}].", i);
+      const std::string type = r.text(t, at, "type", std::nullopt);
+      if (type == "plane") {
+        r.only(t, at, {"type", "point", "normal", "material"});
+        const Eigen::Vector3d n = r.vec3(t, at, "normal", std::nullopt);
+        if (n.norm() == 0) r.fail(at + "normal", "must not be zero");
+        w.planes.push_back({r.vec3(t, at, "point", Eigen::Vector3d::Zero()), n.normalized(),
+                            material_of(at + "material", r.text(t, at, "material", std::nullopt))});
+      } else if (type == "box") {
+        r.only(t, at, {"type", "lo", "hi", "open_top", "material"});
+        const Eigen::Vector3d lo = r.vec3(t, at, "lo", std::nullopt), hi = r.vec3(t, at, "hi", std::nullopt);
+        if ((hi - lo).minCoeff() <= 0) r.fail(at + "hi", "must exceed lo in every coordinate");
+        const int m = material_of(at + "material", r.text(t, at, "material", std::nullopt));
+        const auto* ot = t.get("open_top");
+        const bool open_top = ot && ot->value<bool>().value_or(false);
+        for (int k = 0; k < 3; ++k) {
+          w.planes.push_back({lo, Eigen::Vector3d::Unit(k), m});
+          if (k < 2 || !open_top) w.planes.push_back({hi, -Eigen::Vector3d::Unit(k), m});
+        }
+      } else {
+        r.fail(at + "type", "'" + type + "' is not one of plane, box");
+      }
+    }
+
+  // Bodies.
+  const auto* groups = r.tables(root, "bodies");
+  if (!groups) r.fail("bodies", "at least one [[bodies]] group is required");
+  for (std::size_t i = 0; i < groups->size(); ++i) {
+    const auto& t = *(*groups)[i].as_table();
+    const std::string at = fmt::format("bodies[{}].", i);
+    r.only(t, at, {"clump", "sphere_radius", "density", "count", "lo", "hi", "material", "size_sd", "seed", "velocity",
+                   "random_orientation"});
+    const int m = material_of(at + "material", r.text(t, at, "material", std::nullopt));
+    BodyTemplate tpl;
+    if (t.contains("clump") == t.contains("sphere_radius")) r.fail(at + "clump", "give exactly one of clump, sphere_radius");
+    if (t.contains("clump")) {
+      auto file = std::filesystem::path(r.text(t, at, "clump", std::nullopt));
+      if (file.is_relative()) file = path.parent_path() / file;
+      const shape::ClumpDocument doc = shape::read_clump_file(file);
+      for (const auto& sp : doc.clump.spheres) tpl.spheres.push_back({sp.centre, sp.radius});
+      tpl.mass = doc.clump.mass();
+      tpl.inertia = doc.clump.density * doc.clump.principal_moments;
+    } else {
+      const double rad = r.number(t, at, "sphere_radius", std::nullopt, 1e-7, 10.0);
+      const double rho = r.number(t, at, "density", w.materials[m].density, 1.0, 1e5);
+      tpl.spheres.push_back({Eigen::Vector3d::Zero(), rad});
+      tpl.mass = rho * 4.0 / 3.0 * std::numbers::pi * rad * rad * rad;
+      tpl.inertia = Eigen::Vector3d::Constant(0.4 * tpl.mass * rad * rad);
+    }
+    Insertion ins;
+    ins.lo = r.vec3(t, at, "lo", std::nullopt);
+    ins.hi = r.vec3(t, at, "hi", std::nullopt);
+    ins.count = static_cast<int>(r.number(t, at, "count", 1.0, 1.0, 1e7));
+    ins.size_sd = r.number(t, at, "size_sd", 0.0, 0.0, 0.3);
+    ins.seed = static_cast<std::uint64_t>(r.number(t, at, "seed", 1.0, 0.0, 1e15));
+    ins.velocity = r.vec3(t, at, "velocity", Eigen::Vector3d::Zero());
+    const auto* ro = t.get("random_orientation");
+    ins.random_orientation = !ro || ro->value<bool>().value_or(true);
+    ins.material = m;
+    const InsertionResult res = insert_bodies(w, tpl, ins);
+    if (res.inserted < ins.count)
+      s.notes.push_back(fmt::format("bodies[{}]: only {} of {} bodies fit in the region", i, res.inserted, ins.count));
+  }
+
+  // Time step: explicit, or a fraction of the Rayleigh step; checked either way.
+  const TimeStepEstimate e = estimate_time_step(w, impact_speed);
+  w.dt = dt > 0 ? dt : fraction * e.rayleigh;
+  try {
+    check_time_step(w, w.dt, 0.4, impact_speed, force);
+  } catch (const Error& err) {
+    throw Error(fmt::format("{}: simulation.time_step: {}", path.string(), err.what()));
+  }
+
+  if (const auto* out = root["output"].as_table()) {
+    r.only(*out, "output.", {"every", "frames"});
+    s.output.every = r.number(*out, "output.", "every", 0.01, 1e-9, 1e6);
+    const auto* f = out->get("frames");
+    s.output.frames = !f || f->value<bool>().value_or(true);
+  }
+  return s;
+}
+
+RunSummary run_scenario(Scenario& s, const std::filesystem::path& dir,
+                        const std::function<void(const RunProgress&)>& progress) {
+  World& w = s.world;
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (!std::filesystem::is_directory(dir)) throw Error("cannot create the output directory " + dir.string());
+  const auto t0 = std::chrono::steady_clock::now();
+  FrameSeries frames(dir, "frame");
+  std::string series = time_series_header(w);
+  RunSummary sum;
+  double next_output = 0;
+  const long total_steps = static_cast<long>(std::ceil(s.duration / w.dt));
+  compute_forces(w);
+  for (long k = 0; k <= total_steps; ++k) {
+    if (w.time >= next_output - 0.5 * w.dt) {
+      series += time_series_row(w);
+      if (s.output.frames) frames.write(w);
+      next_output += s.output.every;
+      if (progress)
+        progress({w.time, s.duration, kinetic_energy(w),
+                  std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()});
+    }
+    if (k == total_steps) break;
+    step(w);
+    ++sum.steps;
+    bool finite = true;
+    for (const auto& b : w.bodies) finite = finite && b.x.allFinite() && b.v.allFinite() && b.L.allFinite();
+    if (!finite || w.max_overlap_ratio > s.max_overlap) {
+      write_file_atomically(dir / "series.csv", series);
+      throw Error(fmt::format("blow-up at t = {:.6g} s (step {}): {}; the series so far is in {}; reduce the time "
+                              "step (simulation.time_step_fraction) or stiffen the materials",
+                              w.time, sum.steps,
+                              finite ? fmt::format("overlap {:.1f} % of a radius exceeds simulation.max_overlap "
+                                                   "{:.1f} %", 100 * w.max_overlap_ratio, 100 * s.max_overlap)
+                                     : std::string("a body's state is not finite"),
+                              (dir / "series.csv").string()));
+    }
+  }
+  write_file_atomically(dir / "series.csv", series);
+  sum.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  sum.final_kinetic_energy = kinetic_energy(w);
+  sum.frames = frames.frames();
+  return sum;
+}
+
+}  // namespace clumpkit::dem

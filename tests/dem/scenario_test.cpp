@@ -1,0 +1,164 @@
+#include "clumpkit/dem/insertion.hpp"
+#include "clumpkit/dem/scenario.hpp"
+#include "clumpkit/dem/step.hpp"
+#include "clumpkit/error.hpp"
+#include "support/run_command.hpp"
+#include "support/test_meshes.hpp"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+using namespace clumpkit;
+using namespace clumpkit::dem;
+
+namespace {
+
+const std::string base = R"(
+[simulation]
+duration = 0.01
+
+[[material]]
+name = "seed"
+shear_modulus = 1e7
+density = 1000
+
+[[bodies]]
+sphere_radius = 0.001
+count = 5
+lo = [0, 0, 0]
+hi = [0.01, 0.01, 0.01]
+material = "seed"
+)";
+
+std::filesystem::path write(const std::string& text) {
+  const auto dir = test::scratch_dir();
+  test::write_text(dir / "s.toml", text);
+  return dir / "s.toml";
+}
+
+}  // namespace
+
+TEST(Insertion, NoOverlapAndRandomOrientationAndSizes) {
+  World w;
+  w.materials = {{{1e7, 0.3}, 1000}};
+  set_interaction(w, 0, 0, {});
+  BodyTemplate t;
+  t.spheres = {{{-0.5e-3, 0, 0}, 0.6e-3}, {{0.5e-3, 0, 0}, 0.6e-3}};
+  t.mass = 1e-6;
+  t.inertia = {1e-13, 2e-13, 2e-13};
+  Insertion how;
+  how.lo = {0, 0, 0};
+  how.hi = {0.02, 0.02, 0.02};
+  how.count = 150;
+  how.size_sd = 0.1;
+  const InsertionResult r = insert_bodies(w, t, how);
+  EXPECT_EQ(r.inserted, 150);
+  for (std::size_t i = 0; i < w.spheres.size(); ++i)
+    for (std::size_t j = i + 1; j < w.spheres.size(); ++j) {
+      if (w.spheres[i].body == w.spheres[j].body) continue;
+      const auto& a = w.bodies[w.spheres[i].body];
+      const auto& b = w.bodies[w.spheres[j].body];
+      const double d = (a.x + a.q * w.spheres[i].offset - b.x - b.q * w.spheres[j].offset).norm();
+      ASSERT_GE(d, w.spheres[i].radius + w.spheres[j].radius);
+    }
+  // Mass scales as s^3 with the sampled size factor.
+  for (std::size_t k = 0; k < r.scales.size(); ++k)
+    EXPECT_NEAR(w.bodies[k].mass / (t.mass * std::pow(r.scales[k], 3)), 1, 1e-12);
+  EXPECT_GT(std::abs(w.bodies[0].q.w()), 0.0);
+  EXPECT_NE(w.bodies[0].q.coeffs(), w.bodies[1].q.coeffs());
+}
+
+TEST(Scenario, LoadsAndChoosesTheTimeStep) {
+  const Scenario s = load_scenario(write(base));
+  EXPECT_EQ(s.world.bodies.size(), 5u);
+  // 0.2 of the Rayleigh step: pi r sqrt(rho/G)/(0.1631 nu + 0.8766).
+  const double tr = 3.141592653589793 * 1e-3 * std::sqrt(1000 / 1e7) / (0.1631 * 0.3 + 0.8766);
+  EXPECT_NEAR(s.world.dt / (0.2 * tr), 1, 1e-12);
+}
+
+TEST(Scenario, UnknownKeysAndBadValuesNameTheKey) {
+  const std::pair<std::string, std::string> cases[] = {
+      {base + "\n[output]\nevery = 0.001\nfrmaes = true\n", "output.frmaes: unknown key"},
+      {base + "\n[[wall]]\ntype = \"cylinder\"\nmaterial = \"seed\"\n", "wall[0].type"},
+      {base + "\n[[interaction]]\nmaterials = [\"seed\", \"glass\"]\n", "unknown material 'glass'"},
+      {base + "\n[[interaction]]\nmaterials = [\"seed\", \"seed\"]\nrestitution = 1.5\n", "out of range"},
+      {std::string("[simulation]\nduration = 0.1\n"), "at least one [[material]]"},
+      {base + "[simulation2]\n", "unknown key"},
+      {"[simulation\n", "not valid TOML"},
+  };
+  for (const auto& [text, message] : cases) {
+    SCOPED_TRACE(message);
+    test::expect_error([&] { load_scenario(write(text)); }, message);
+  }
+}
+
+TEST(Scenario, UnsafeTimeStepIsRefusedUnlessForced) {
+  std::string text = base;
+  text.replace(text.find("duration = 0.01"), 15, "duration = 0.01\ntime_step = 1e-3");
+  test::expect_error([&] { load_scenario(write(text)); }, "beyond the safe 40 %");
+  text.replace(text.find("time_step = 1e-3"), 16, "time_step = 1e-3\nforce_time_step = true");
+  EXPECT_NO_THROW(load_scenario(write(text)));
+}
+
+TEST(Scenario, BlowUpStopsTheRunWithAClearError) {
+  // Two spheres thrown together with a forced, far too large time step.
+  std::string text = R"(
+[simulation]
+duration = 0.01
+time_step = 2e-4
+force_time_step = true
+gravity = [0, 0, 0]
+[[material]]
+name = "seed"
+shear_modulus = 1e7
+density = 1000
+[[bodies]]
+sphere_radius = 0.001
+count = 40
+lo = [0, 0, 0]
+hi = [0.006, 0.006, 0.006]
+velocity = [0, 0, 0]
+material = "seed"
+[[wall]]
+type = "box"
+lo = [0, 0, 0]
+hi = [0.006, 0.006, 0.006]
+material = "seed"
+)";
+  Scenario s = load_scenario(write(text));
+  for (auto& b : s.world.bodies) b.v = {3, -2, 1};
+  const auto dir = test::scratch_dir() / "out";
+  test::expect_error([&] { run_scenario(s, dir); }, "blow-up at t");
+  EXPECT_TRUE(std::filesystem::exists(dir / "series.csv"));
+}
+
+TEST(CliRun, ImpactExampleWritesFramesAndSeries) {
+  const auto dir = test::scratch_dir();
+  const auto r = test::run_clumpkit("run " + test::source_path("examples/impact.toml") + " -q -o " +
+                                    test::shell_quote(dir / "out"));
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(std::filesystem::exists(dir / "out" / "frame.pvd"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "out" / "frame_00000.vtp"));
+  std::ifstream in(dir / "out" / "series.csv");
+  std::string header;
+  std::getline(in, header);
+  EXPECT_EQ(header.rfind("time_s,kinetic_energy_J,contacts", 0), 0u) << header;
+  int rows = 0;
+  for (std::string l; std::getline(in, l);) ++rows;
+  EXPECT_GT(rows, 20);
+  const auto bad = test::run_clumpkit("run " + test::shell_quote(dir / "missing.toml"));
+  EXPECT_EQ(bad.status, 1);
+}
+
+TEST(CliRun, EveryExampleRuns) {
+  for (const char* name : {"impact", "pour", "clump_drop"}) {
+    SCOPED_TRACE(name);
+    const auto dir = test::scratch_dir() / name;
+    const auto r = test::run_clumpkit(std::string("run ") + test::source_path("examples/") + name + ".toml -q -o " +
+                                      test::shell_quote(dir));
+    ASSERT_EQ(r.status, 0) << r.err;
+    EXPECT_NE(r.out.find("final kinetic energy"), std::string::npos);
+    EXPECT_TRUE(std::filesystem::exists(dir / "series.csv"));
+  }
+}

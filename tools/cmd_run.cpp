@@ -1,0 +1,49 @@
+// clumpkit run SCENARIO.toml [-o DIR]
+#include "cli.hpp"
+#include "clumpkit/dem/scenario.hpp"
+
+#include <fmt/format.h>
+
+#include <iostream>
+#include <memory>
+#include <unistd.h>
+
+namespace clumpkit::cli {
+namespace {
+
+struct RunArgs {
+  std::string scenario, dir = "out/run";
+  bool quiet = false;
+};
+
+void run(const RunArgs& a) {
+  dem::Scenario s = dem::load_scenario(a.scenario);
+  for (const auto& n : s.notes) warn(n);
+  fmt::print("{}: {} bodies, {} spheres, {} walls; dt {:.3g} s, {} steps for {:g} s\n", a.scenario,
+             s.world.bodies.size(), s.world.spheres.size(), s.world.planes.size(), s.world.dt,
+             static_cast<long>(std::ceil(s.duration / s.world.dt)), s.duration);
+  const bool tty = !a.quiet && ::isatty(STDERR_FILENO);
+  const auto summary = dem::run_scenario(s, a.dir, [tty](const dem::RunProgress& p) {
+    if (!tty) return;
+    const double eta = p.time > 0 ? p.wall_seconds * (p.duration - p.time) / p.time : 0;
+    std::cerr << fmt::format("\r  t {:.4f}/{:.4f} s  KE {:.3e} J  ETA {:.0f} s   ", p.time, p.duration, p.kinetic_energy,
+                             eta)
+              << std::flush;
+  });
+  if (tty) std::cerr << "\n";
+  fmt::print("{} steps in {:.2f} s; final kinetic energy {:.4g} J; {} frames, frame.pvd and series.csv in {}\n",
+             summary.steps, summary.wall_seconds, summary.final_kinetic_energy, summary.frames, a.dir);
+}
+
+}  // namespace
+
+void add_run_command(CLI::App& app, Status&) {
+  auto a = std::make_shared<RunArgs>();
+  CLI::App* cmd = app.add_subcommand("run", "run a DEM scenario described in TOML (docs/scenarios.md)");
+  cmd->add_option("SCENARIO", a->scenario, "scenario file (TOML, SI units)")->required();
+  cmd->add_option("-o,--output", a->dir, "output directory (frames, series.csv)")->default_val("out/run");
+  cmd->add_flag("-q,--quiet", a->quiet, "no progress output");
+  cmd->callback([a] { run(*a); });
+}
+
+}  // namespace clumpkit::cli
