@@ -168,7 +168,7 @@ TEST(Engines, LiggghtsTakesOurMassAndTheClumpSettles) {
   EXPECT_LT(row[6], 2e-3);
 }
 
-TEST(Engines, LammpsInfileCarriesOurMassAndInertia) {
+TEST(Engines, LammpsInfileAndDepositCarryOurMassAndInertia) {
   REQUIRE_PROGRAM("lmp");
   for (const auto& [name, doc] : {std::pair{"asymmetric", asymmetric()}, std::pair{"sesame", sesame()}}) {
     SCOPED_TRACE(name);
@@ -200,13 +200,34 @@ TEST(Engines, LammpsInfileCarriesOurMassAndInertia) {
     EXPECT_NEAR(row[6], -g.z(), 1e-9);
 
     // Without the infile LAMMPS recomputes from the atoms: the per-sphere masses we wrote add up
-    // to the right mass, but the inertia is the sum over spheres, not the union's.
+    // to the right mass, but the inertia is the sum over spheres, not the union's (the trap the
+    // infile avoids).
     std::filesystem::remove(dir / "bodies.txt");
     test::write_text(dir / "in.plain", deck("fix rig all rigid/small molecule"));
     ASSERT_EQ(run_in(dir, "lmp -in in.plain"), 0) << slurp(dir / "run.log");
     row = last_row(dir / "bodies.txt");
     ASSERT_GE(row.size(), 4u);
     expect_rel(row[0], doc.clump.mass(), 1e-5, "summed mass (from our per-sphere Masses)");
+    std::vector<double> summed{row[1], row[2], row[3]};
+    std::sort(summed.begin(), summed.end());
+    EXPECT_GT(std::abs(summed[0] / (doc.clump.density * doc.clump.principal_moments[0]) - 1), 0.01);
+
+    // fix deposit with the molecule template: LAMMPS takes the header's mass and inertia.
+    std::filesystem::remove(dir / "bodies.txt");
+    std::string dep = deck("fix rig all rigid/small molecule mol clump\n"
+                           "region ins block -0.004 0.004 -0.004 0.004 -0.004 0.004\n"
+                           "fix dep all deposit 1 0 1 12345 region ins mol clump rigid rig near 0.001");
+    const std::string create = "create_atoms 0 single 0 0 0 mol clump 12345\n";
+    dep.replace(dep.find(create), create.size(), "");
+    dep.replace(dep.find("run 1"), 5, "run 2");
+    test::write_text(dir / "in.deposit", dep);
+    ASSERT_EQ(run_in(dir, "lmp -in in.deposit"), 0) << slurp(dir / "run.log");
+    row = last_row(dir / "bodies.txt");
+    ASSERT_GE(row.size(), 4u) << slurp(dir / "run.log");
+    expect_rel(row[0], doc.clump.mass(), 1e-5, "deposit mass");
+    std::vector<double> dg{row[1], row[2], row[3]};
+    std::sort(dg.begin(), dg.end());
+    for (int k = 0; k < 3; ++k) expect_rel(dg[k], doc.clump.density * doc.clump.principal_moments[k], 1e-5, "deposit moment");
   }
 }
 
