@@ -186,3 +186,83 @@ TEST(ElasticGas, EnergyIsConservedWithoutDampingOrFriction) {
   ASSERT_TRUE(w.shear.empty());
   EXPECT_NEAR(kinetic_energy(w) / E0, 1, 2e-3);
 }
+
+namespace {
+// A sphere (r 1 mm) rolling without slip on a plane at v0 under rolling friction mu_r.
+// (m + I/R^2) a = -mu_r N gives a = -(5/7) mu_r g and the stop distance v0^2 / (2 |a|).
+double rolling_stop_distance(RollingModel model, double mu_r, double v0) {
+  World w = world_with(0.3, 0.8);
+  set_interaction(w, 0, 0, {0.3, 0.8, mu_r});
+  w.rolling = model;
+  w.gravity = {0, 0, -9.81};
+  w.planes.push_back({{0, 0, 0}, {0, 0, 1}, 0});
+  const double r = 1e-3;
+  const int b = add_sphere(w, r, 2500, 0, {0, 0, r});
+  const double E = effective_youngs(w.materials[0].elastic, w.materials[0].elastic);
+  w.dt = 0.02 * hertz_contact_time(w.bodies[b].mass, r, E, 0.05);
+  while (w.time < 0.05) step(w);  // settle on the plane
+  Body& s = w.bodies[b];
+  s.v = {v0, 0, 0};
+  s.L = s.inertia.x() * Eigen::Vector3d(0, v0 / r, 0);  // rolling: w = v/r about +y
+  const double x0 = s.x.x();
+  double last = x0;
+  for (int k = 0; k < 5000000; ++k) {
+    step(w);
+    if (w.bodies[b].v.x() <= 1e-5) break;
+    last = w.bodies[b].x.x();
+  }
+  return last - x0;
+}
+}  // namespace
+
+TEST(RollingFriction, RollingSphereStopsWhereTheModelPredicts) {
+  const double mu_r = 0.1, v0 = 0.05, g = 9.81;
+  const double predicted = v0 * v0 / (2 * 5.0 / 7.0 * mu_r * g);
+  for (RollingModel m : {RollingModel::standard, RollingModel::cdt}) {
+    const double d = rolling_stop_distance(m, mu_r, v0);
+    EXPECT_NEAR(d / predicted, 1, 0.03) << (m == RollingModel::standard ? "standard" : "cdt") << ": " << d << " m";
+  }
+  EXPECT_GT(rolling_stop_distance(RollingModel::none, mu_r, v0), 5 * predicted);  // without it, it rolls on
+}
+
+TEST(Packing, SettledEqualSpheresReachARandomPackingFraction) {
+  World w = world_with(0.3, 0.3);
+  w.gravity = {0, 0, -9.81};
+  const double L = 10e-3, r = 0.5e-3;
+  for (int k = 0; k < 3; ++k) {
+    w.planes.push_back({Eigen::Vector3d::Zero(), Eigen::Vector3d::Unit(k), 0});
+    if (k < 2) w.planes.push_back({Eigen::Vector3d::Constant(L), -Eigen::Vector3d::Unit(k), 0});
+  }
+  // A loose cubic lattice with random jitter, dropped into the box.
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-0.15, 0.15);
+  int n = 0;
+  for (int k = 0; k < 10; ++k)
+    for (int i = 0; i < 8; ++i)
+      for (int j = 0; j < 8; ++j, ++n)
+        add_sphere(w, r, 2500, 0, {(i + 0.5 + u(rng)) * 1.2 * r * 2 * 0.98, (j + 0.5 + u(rng)) * 1.2 * r * 2 * 0.98,
+                                    (k + 0.5) * 2.6 * r});
+  const double E = effective_youngs(w.materials[0].elastic, w.materials[0].elastic);
+  w.dt = 0.08 * hertz_contact_time(w.bodies[0].mass / 2, r / 2, E, 0.5);
+  while (w.time < 0.3) step(w);
+  EXPECT_LT(kinetic_energy(w), 1e-9);
+  // Solid fraction in a core away from the walls and the free surface: sample points.
+  double top = 0;
+  for (const auto& b : w.bodies) top = std::max(top, b.x.z());
+  const Eigen::Vector3d lo(3 * r, 3 * r, 3 * r), hi(L - 3 * r, L - 3 * r, top - 3 * r);
+  ASSERT_GT(hi.z(), lo.z() + 4 * r);
+  std::uniform_real_distribution<double> uu(0, 1);
+  int in = 0, total = 40000;
+  for (int s = 0; s < total; ++s) {
+    const Eigen::Vector3d p = lo + Eigen::Vector3d(uu(rng), uu(rng), uu(rng)).cwiseProduct(hi - lo);
+    for (const auto& b : w.bodies)
+      if ((b.x - p).squaredNorm() < r * r) {
+        ++in;
+        break;
+      }
+  }
+  const double phi = static_cast<double>(in) / total;
+  EXPECT_GT(phi, 0.55) << "solid fraction " << phi;  // random loose packing ~0.55-0.60,
+  EXPECT_LT(phi, 0.66) << "solid fraction " << phi;  // random close packing 0.64
+  std::printf("settled solid fraction %.3f (%d spheres)\n", phi, n);
+}
