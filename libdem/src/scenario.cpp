@@ -7,6 +7,7 @@
 #include "clumpkit/dem/time_step.hpp"
 #include "clumpkit/error.hpp"
 #include "clumpkit/shape/clump_file.hpp"
+#include "clumpkit/shape/mesh_io.hpp"
 
 #include <fmt/format.h>
 #include <toml++/toml.h>
@@ -192,8 +193,29 @@ Scenario load_scenario(const std::filesystem::path& path) {
           w.planes.push_back({lo, Eigen::Vector3d::Unit(k), m});
           if (k < 2 || !open_top) w.planes.push_back({hi, -Eigen::Vector3d::Unit(k), m});
         }
+      } else if (type == "mesh") {
+        r.only(t, at, {"type", "file", "units", "material", "motion"});
+        auto file = std::filesystem::path(r.text(t, at, "file", std::nullopt));
+        if (file.is_relative()) file = path.parent_path() / file;
+        const shape::Mesh mesh =
+            shape::load_mesh(file, shape::parse_length_unit(r.text(t, at, "units", std::string("mm"))));
+        WallMotion motion;
+        if (const auto* m = t["motion"].as_table()) {
+          const std::string mt = at + "motion.";
+          r.only(*m, mt, {"velocity", "axis_point", "axis", "angular_velocity", "start", "end"});
+          motion.velocity = r.vec3(*m, mt, "velocity", Eigen::Vector3d::Zero());
+          motion.axis_point = r.vec3(*m, mt, "axis_point", Eigen::Vector3d::Zero());
+          motion.axis = r.vec3(*m, mt, "axis", Eigen::Vector3d::UnitZ());
+          if (motion.axis.norm() == 0) r.fail(mt + "axis", "must not be zero");
+          motion.angular_velocity = r.number(*m, mt, "angular_velocity", 0.0, -1e4, 1e4);
+          motion.start = r.number(*m, mt, "start", 0.0, 0.0, 1e6);
+          motion.end = r.number(*m, mt, "end", 1e300, motion.start, 1e300);
+        }
+        w.meshes.push_back(make_mesh_wall(mesh.vertices, mesh.faces,
+                                          material_of(at + "material", r.text(t, at, "material", std::nullopt)),
+                                          motion));
       } else {
-        r.fail(at + "type", "'" + type + "' is not one of plane, box");
+        r.fail(at + "type", "'" + type + "' is not one of plane, box, mesh");
       }
     }
 

@@ -22,6 +22,14 @@ struct ContactGeometry {
 
 Eigen::Vector3d point_velocity(const Body& b, const Eigen::Vector3d& c) { return b.v + b.omega().cross(c - b.x); }
 
+// splitmix64 finaliser: spreads contact-history keys.
+std::uint64_t mix(std::uint64_t x) {
+  x += 0x9e3779b97f4a7c15ULL;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
+  return x ^ (x >> 31);
+}
+
 PairParameters parameters(const World& w, int ma, int mb) {
   const Interaction& it = w.interaction(ma, mb);
   return {effective_youngs(w.materials[ma].elastic, w.materials[mb].elastic),
@@ -147,6 +155,33 @@ void compute_forces(World& w) {
       w.plane_forces[k] -= w.bodies[si.body].force - before;
     }
   }
+  // Sphere-mesh walls: one contact per touched face, edge or vertex.
+  w.mesh_forces.assign(w.meshes.size(), Eigen::Vector3d::Zero());
+  for (std::size_t k = 0; k < w.meshes.size(); ++k) {
+    const MeshWall& mw = w.meshes[k];
+    for (std::size_t i = 0; i < n; ++i) {
+      const Sphere& si = w.spheres[i];
+      for (const MeshContact& mc : mesh_contacts(mw, s[i].p, si.radius)) {
+        const double dist = mc.distance, delta = si.radius - dist;
+        if (dist <= 0) continue;
+        w.max_overlap_ratio = std::max(w.max_overlap_ratio, delta / si.radius);
+        const Body& b = w.bodies[si.body];
+        ContactGeometry g;
+        g.delta = delta;
+        g.n = (s[i].p - mc.point) / dist;
+        g.point = mc.point - 0.5 * delta * g.n;  // midway between the wall and the sphere surface
+        g.r_eff = si.radius;
+        g.m_eff = b.mass;
+        g.v_rel = point_velocity(b, g.point) - wall_velocity(mw, mc.point, w.time);
+        // History key: top bit set (disjoint from sphere pairs), then sphere, wall, feature.
+        const std::uint64_t key = (std::uint64_t(1) << 63) ^ mix(i) ^ mix((k << 2) | static_cast<std::uint64_t>(mc.feature)) * 3 ^
+                                  mix(mc.feature_id + 0x9e3779b97f4a7c15ULL * (k + 1));
+        const Eigen::Vector3d before = w.bodies[si.body].force;
+        apply_contact(w, g, parameters(w, si.material, mw.material), key, si.body, -1, alive);
+        w.mesh_forces[k] -= w.bodies[si.body].force - before;
+      }
+    }
+  }
   // Contact history lasts as long as the contact.
   for (auto it = w.shear.begin(); it != w.shear.end();)
     it = alive.count(it->first) ? std::next(it) : w.shear.erase(it);
@@ -169,13 +204,14 @@ void step(World& w) {
     rotate_about(b, Lb, 0, 0.5 * h);
     b.L = b.q * Lb;
   }
+  w.time += h;  // forces below belong to the end of the step (walls moved there)
+  for (auto& m : w.meshes) move_wall(m, w.time);
   compute_forces(w);
   for (auto& b : w.bodies) {
     if (b.fixed) continue;
     b.v += 0.5 * h * b.force / b.mass;  // second half kick
     b.L += 0.5 * h * b.torque;
   }
-  w.time += h;
 }
 
 double kinetic_energy(const World& w) {

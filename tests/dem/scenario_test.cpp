@@ -152,7 +152,7 @@ TEST(CliRun, ImpactExampleWritesFramesAndSeries) {
 }
 
 TEST(CliRun, EveryExampleRuns) {
-  for (const char* name : {"impact", "pour", "clump_drop"}) {
+  for (const char* name : {"impact", "pour", "clump_drop", "plate_lift"}) {
     SCOPED_TRACE(name);
     const auto dir = test::scratch_dir() / name;
     const auto r = test::run_clumpkit(std::string("run ") + test::source_path("examples/") + name + ".toml -q -o " +

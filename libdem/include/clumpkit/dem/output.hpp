@@ -10,6 +10,7 @@
 namespace clumpkit::dem {
 
 std::string spheres_vtp(const World& w);
+std::string walls_vtp(const World& w);  // mesh walls as polygons, where the world has any
 
 class FrameSeries {
 public:
@@ -23,7 +24,8 @@ private:
   std::vector<double> times_;
 };
 
-// CSV columns: time, kinetic energy, contacts, max overlap / radius, and the force on each plane.
+// CSV columns: time, kinetic energy, contacts, max overlap / radius, the force on each plane and
+// on each mesh wall.
 std::string time_series_header(const World& w);
 std::string time_series_row(const World& w);
 

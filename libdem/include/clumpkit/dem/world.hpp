@@ -2,6 +2,7 @@
 // The DEM state: rigid bodies (single spheres or clumps), their spheres, plane walls,
 // materials and pair interactions. Plain data; stepping is free functions (step.hpp).
 #include "clumpkit/dem/contact_laws.hpp"
+#include "clumpkit/dem/mesh_wall.hpp"
 
 #include <Eigen/Dense>
 #include <Eigen/Geometry>
@@ -56,6 +57,7 @@ struct World {
   std::vector<Body> bodies;
   std::vector<Sphere> spheres;
   std::vector<Plane> planes;
+  std::vector<MeshWall> meshes;
   std::vector<Material> materials;
   std::vector<Interaction> interactions;  // materials.size()^2, row-major by material pair
   Eigen::Vector3d gravity = Eigen::Vector3d::Zero();
@@ -67,6 +69,7 @@ struct World {
   // Diagnostics of the last force evaluation.
   double max_overlap_ratio = 0;             // largest overlap / sphere radius
   std::vector<Eigen::Vector3d> plane_forces;  // total force on each plane (reaction)
+  std::vector<Eigen::Vector3d> mesh_forces;   // total force on each mesh wall (reaction)
 
   const Interaction& interaction(int a, int b) const {
     return interactions[static_cast<std::size_t>(a) * materials.size() + static_cast<std::size_t>(b)];
