@@ -13,7 +13,8 @@ namespace {
 
 struct RunArgs {
   std::string scenario, dir = "out/run";
-  bool quiet = false;
+  bool quiet = false, resume = false;
+  double until = -1;
 };
 
 void run(const RunArgs& a) {
@@ -23,15 +24,19 @@ void run(const RunArgs& a) {
              s.world.bodies.size(), s.world.spheres.size(), s.world.planes.size(), s.world.dt,
              static_cast<long>(std::ceil(s.duration / s.world.dt)), s.duration);
   const bool tty = !a.quiet && ::isatty(STDERR_FILENO);
+  dem::RunControl control;
+  control.resume = a.resume;
+  control.until = a.until;
   const auto summary = dem::run_scenario(s, a.dir, [tty](const dem::RunProgress& p) {
     if (!tty) return;
     const double eta = p.time > 0 ? p.wall_seconds * (p.duration - p.time) / p.time : 0;
     std::cerr << fmt::format("\r  t {:.4f}/{:.4f} s  KE {:.3e} J  ETA {:.0f} s   ", p.time, p.duration, p.kinetic_energy,
                              eta)
               << std::flush;
-  });
+  }, control);
   if (tty) std::cerr << "\n";
-  fmt::print("{} steps in {:.2f} s; final kinetic energy {:.4g} J; {} frames, frame.pvd and series.csv in {}\n",
+  fmt::print("{} steps in {:.2f} s; final kinetic energy {:.4g} J; {} frames, frame.pvd, series.csv and "
+             "checkpoint.bin in {}\n",
              summary.steps, summary.wall_seconds, summary.final_kinetic_energy, summary.frames, a.dir);
 }
 
@@ -43,6 +48,8 @@ void add_run_command(CLI::App& app, Status&) {
   cmd->add_option("SCENARIO", a->scenario, "scenario file (TOML, SI units)")->required();
   cmd->add_option("-o,--output", a->dir, "output directory (frames, series.csv)")->default_val("out/run");
   cmd->add_flag("-q,--quiet", a->quiet, "no progress output");
+  cmd->add_flag("--resume", a->resume, "continue from DIR/checkpoint.bin (written at every output time)");
+  cmd->add_option("--until", a->until, "stop at this simulated time (s), with a checkpoint");
   cmd->callback([a] { run(*a); });
 }
 

@@ -35,7 +35,8 @@ std::string spheres_vtp(const World& w) {
       w.time, w.spheres.size(), rad, body, vel, pts, conn, off);
 }
 
-FrameSeries::FrameSeries(std::filesystem::path dir, std::string prefix) : dir_(std::move(dir)), prefix_(std::move(prefix)) {}
+FrameSeries::FrameSeries(std::filesystem::path dir, std::string prefix, std::vector<double> times)
+    : dir_(std::move(dir)), prefix_(std::move(prefix)), times_(std::move(times)) {}
 
 std::string walls_vtp(const World& w) {
   std::string pts, conn, off;

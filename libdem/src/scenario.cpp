@@ -1,6 +1,7 @@
 #include "clumpkit/dem/scenario.hpp"
 
 #include "clumpkit/atomic_file.hpp"
+#include "clumpkit/dem/checkpoint.hpp"
 #include "clumpkit/dem/insertion.hpp"
 #include "clumpkit/dem/output.hpp"
 #include "clumpkit/dem/step.hpp"
@@ -13,6 +14,8 @@
 #include <toml++/toml.h>
 
 #include <chrono>
+#include <fstream>
+#include <sstream>
 #include <cmath>
 #include <map>
 #include <numbers>
@@ -278,44 +281,61 @@ Scenario load_scenario(const std::filesystem::path& path) {
 }
 
 RunSummary run_scenario(Scenario& s, const std::filesystem::path& dir,
-                        const std::function<void(const RunProgress&)>& progress) {
+                        const std::function<void(const RunProgress&)>& progress, const RunControl& control) {
   World& w = s.world;
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (!std::filesystem::is_directory(dir)) throw Error("cannot create the output directory " + dir.string());
   const auto t0 = std::chrono::steady_clock::now();
-  FrameSeries frames(dir, "frame");
-  std::string series = time_series_header(w);
+  const auto checkpoint = dir / "checkpoint.bin";
+  RunCursor cursor;
+  std::string series;
+  if (control.resume) {
+    read_checkpoint(checkpoint, w, cursor);
+    std::ifstream old(dir / "series.csv");
+    std::stringstream ss;
+    ss << old.rdbuf();
+    series = ss.str();
+  } else {
+    series = time_series_header(w);
+  }
+  FrameSeries frames(dir, "frame", cursor.frame_times);
   RunSummary sum;
-  double next_output = 0;
-  const long total_steps = static_cast<long>(std::ceil(s.duration / w.dt));
-  compute_forces(w);
-  for (long k = 0; k <= total_steps; ++k) {
-    if (w.time >= next_output - 0.5 * w.dt) {
+  const double end = control.until >= 0 ? std::min(control.until, s.duration) : s.duration;
+  if (!w.forces_ready) compute_forces(w);
+  const auto save = [&] {
+    cursor.frame_times = frames.times();
+    write_checkpoint(checkpoint, w, cursor);
+    write_file_atomically(dir / "series.csv", series);
+  };
+  while (true) {
+    if (w.time >= cursor.next_output - 0.5 * w.dt) {
       series += time_series_row(w);
       if (s.output.frames) frames.write(w);
-      next_output += s.output.every;
+      cursor.next_output += s.output.every;
+      save();
       if (progress)
         progress({w.time, s.duration, kinetic_energy(w),
                   std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()});
     }
-    if (k == total_steps) break;
+    if (w.time >= end - 0.5 * w.dt) break;
     step(w);
     ++sum.steps;
     bool finite = true;
     for (const auto& b : w.bodies) finite = finite && b.x.allFinite() && b.v.allFinite() && b.L.allFinite();
     if (!finite || w.max_overlap_ratio > s.max_overlap) {
       write_file_atomically(dir / "series.csv", series);
-      throw Error(fmt::format("blow-up at t = {:.6g} s (step {}): {}; the series so far is in {}; reduce the time "
-                              "step (simulation.time_step_fraction) or stiffen the materials",
+      throw Error(fmt::format("blow-up at t = {:.6g} s (step {}): {}; the series so far is in {} and the last good "
+                              "state in {}; reduce the time step (simulation.time_step_fraction) or stiffen the "
+                              "materials",
                               w.time, sum.steps,
                               finite ? fmt::format("overlap {:.1f} % of a radius exceeds simulation.max_overlap "
                                                    "{:.1f} %", 100 * w.max_overlap_ratio, 100 * s.max_overlap)
                                      : std::string("a body's state is not finite"),
-                              (dir / "series.csv").string()));
+                              (dir / "series.csv").string(), checkpoint.string()));
     }
   }
-  write_file_atomically(dir / "series.csv", series);
+  save();
   sum.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   sum.final_kinetic_energy = kinetic_energy(w);
   sum.frames = frames.frames();

@@ -43,7 +43,7 @@ void apply_contact(World& w, const ContactGeometry& g, const PairParameters& p, 
   const double vn = g.v_rel.dot(g.n);
   const Eigen::Vector3d vt = g.v_rel - vn * g.n;
   const NormalForce fn = hertz_normal(p, g.r_eff, g.m_eff, g.delta, vn);
-  Eigen::Vector3d& shear = w.shear[key];
+  Eigen::Vector3d& shear = w.shear.try_emplace(key, Eigen::Vector3d::Zero()).first->second;  // new contact: no history
   alive.insert(key);
   const Eigen::Vector3d ft = tangential_history(shear, vt, g.n, w.dt, fn, p.friction);
   const Eigen::Vector3d f = fn.total * g.n + ft;

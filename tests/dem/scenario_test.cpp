@@ -162,3 +162,53 @@ TEST(CliRun, EveryExampleRuns) {
     EXPECT_TRUE(std::filesystem::exists(dir / "series.csv"));
   }
 }
+
+TEST(CliRun, ResumedRunContinuesBitForBit) {
+  const std::string text = R"(
+[simulation]
+duration = 0.05
+rolling_model = "cdt"
+[[material]]
+name = "seed"
+shear_modulus = 1e7
+density = 1000
+[[interaction]]
+materials = ["seed", "seed"]
+restitution = 0.4
+friction = 0.5
+rolling_friction = 0.05
+[[wall]]
+type = "box"
+lo = [0, 0, 0]
+hi = [0.008, 0.008, 0.02]
+open_top = true
+material = "seed"
+[[bodies]]
+sphere_radius = 0.0008
+count = 40
+size_sd = 0.1
+lo = [0, 0, 0]
+hi = [0.008, 0.008, 0.02]
+material = "seed"
+[output]
+every = 0.01
+)";
+  const auto file = write(text);
+  const auto dir = file.parent_path();
+  const auto once = test::run_clumpkit("run " + test::shell_quote(file) + " -q -o " + test::shell_quote(dir / "once"));
+  ASSERT_EQ(once.status, 0) << once.err;
+  auto part = test::run_clumpkit("run " + test::shell_quote(file) + " -q --until 0.023 -o " + test::shell_quote(dir / "split"));
+  ASSERT_EQ(part.status, 0) << part.err;
+  part = test::run_clumpkit("run " + test::shell_quote(file) + " -q --resume -o " + test::shell_quote(dir / "split"));
+  ASSERT_EQ(part.status, 0) << part.err;
+  const auto slurp = [](const std::filesystem::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    return std::string((std::istreambuf_iterator<char>(in)), {});
+  };
+  EXPECT_TRUE(slurp(dir / "once" / "checkpoint.bin") == slurp(dir / "split" / "checkpoint.bin"))
+      << "the resumed run's final state differs from the uninterrupted one";
+  EXPECT_EQ(slurp(dir / "once" / "series.csv"), slurp(dir / "split" / "series.csv"));
+  const auto bad = test::run_clumpkit("run " + test::shell_quote(file) + " -q --resume -o " + test::shell_quote(dir / "none"));
+  EXPECT_EQ(bad.status, 1);
+  EXPECT_NE(bad.err.find("no checkpoint"), std::string::npos) << bad.err;
+}

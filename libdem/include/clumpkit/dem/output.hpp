@@ -14,9 +14,10 @@ std::string walls_vtp(const World& w);  // mesh walls as polygons, where the wor
 
 class FrameSeries {
 public:
-  FrameSeries(std::filesystem::path dir, std::string prefix);
+  FrameSeries(std::filesystem::path dir, std::string prefix, std::vector<double> times = {});
   void write(const World& w);  // frame_NNNNN.vtp, and the .pvd index rewritten
   std::size_t frames() const { return times_.size(); }
+  const std::vector<double>& times() const { return times_; }
 
 private:
   std::filesystem::path dir_;

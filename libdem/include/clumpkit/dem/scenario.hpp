@@ -37,9 +37,15 @@ struct RunSummary {
   std::size_t frames = 0;
 };
 
-// Runs to the duration, writing frames and series.csv into dir. Stops with clumpkit::Error at a
-// blow-up (non-finite state, or overlap beyond max_overlap of a radius).
+struct RunControl {
+  bool resume = false;   // continue from dir/checkpoint.bin (series.csv is appended to)
+  double until = -1;     // stop at this simulated time (s) with a checkpoint; < 0: the duration
+};
+
+// Runs to the duration (or control.until), writing frames, series.csv and, at every output
+// time, dir/checkpoint.bin. Stops with clumpkit::Error at a blow-up (non-finite state, or
+// overlap beyond max_overlap of a radius), naming the last checkpoint.
 RunSummary run_scenario(Scenario& s, const std::filesystem::path& dir,
-                        const std::function<void(const RunProgress&)>& progress = {});
+                        const std::function<void(const RunProgress&)>& progress = {}, const RunControl& control = {});
 
 }  // namespace clumpkit::dem

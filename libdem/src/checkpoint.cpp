@@ -1,0 +1,114 @@
+#include "clumpkit/dem/checkpoint.hpp"
+
+#include "clumpkit/atomic_file.hpp"
+#include "clumpkit/error.hpp"
+
+#include <fmt/format.h>
+
+#include <cstring>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+namespace clumpkit::dem {
+namespace {
+
+constexpr char magic[8] = {'C', 'K', 'D', 'E', 'M', 'C', 'P', '1'};
+
+struct Out {
+  std::string bytes;
+  template <class T>
+  void put(const T& v) {
+    static_assert(std::is_trivially_copyable_v<T>);
+    bytes.append(reinterpret_cast<const char*>(&v), sizeof(T));
+  }
+  void vec(const Eigen::Vector3d& v) { put(v.x()), put(v.y()), put(v.z()); }
+};
+
+struct In {
+  const std::string& bytes;
+  std::size_t at = 0;
+  std::string name;
+  template <class T>
+  T get() {
+    if (at + sizeof(T) > bytes.size())
+      throw Error(fmt::format("checkpoint '{}' is truncated; rerun from the start or from an older checkpoint", name));
+    T v;
+    std::memcpy(&v, bytes.data() + at, sizeof(T));
+    at += sizeof(T);
+    return v;
+  }
+  Eigen::Vector3d vec() {
+    const double x = get<double>(), y = get<double>(), z = get<double>();
+    return {x, y, z};
+  }
+  std::size_t count(std::size_t limit) {
+    const auto n = get<std::uint64_t>();
+    if (n > limit) throw Error(fmt::format("checkpoint '{}' is corrupt (a count of {})", name, n));
+    return static_cast<std::size_t>(n);
+  }
+};
+
+}  // namespace
+
+void write_checkpoint(const std::filesystem::path& path, const World& w, const RunCursor& c) {
+  Out o;
+  o.bytes.append(magic, sizeof magic);
+  o.put(w.time), o.put(w.dt), o.put(static_cast<int>(w.rolling)), o.put(static_cast<int>(w.forces_ready));
+  o.vec(w.gravity);
+  o.put(static_cast<std::uint64_t>(w.bodies.size()));
+  for (const auto& b : w.bodies) {
+    o.vec(b.x), o.vec(b.v), o.put(b.q.w()), o.put(b.q.x()), o.put(b.q.y()), o.put(b.q.z()), o.vec(b.L);
+    o.put(b.mass), o.vec(b.inertia), o.put(static_cast<int>(b.fixed)), o.vec(b.force), o.vec(b.torque);
+  }
+  // Shear history in key order, so the file itself is deterministic.
+  const std::map<std::uint64_t, Eigen::Vector3d> shear(w.shear.begin(), w.shear.end());
+  o.put(static_cast<std::uint64_t>(shear.size()));
+  for (const auto& [k, s] : shear) o.put(k), o.vec(s);
+  o.put(c.next_output);
+  o.put(static_cast<std::uint64_t>(c.frame_times.size()));
+  for (double t : c.frame_times) o.put(t);
+  o.put(static_cast<std::uint64_t>(w.spheres.size()));  // a check against the scenario's spheres
+  write_file_atomically(path, o.bytes);
+}
+
+void read_checkpoint(const std::filesystem::path& path, World& w, RunCursor& c) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) throw Error(fmt::format("no checkpoint '{}' to resume from; run without --resume first", path.string()));
+  std::stringstream ss;
+  ss << f.rdbuf();
+  const std::string bytes = ss.str();
+  if (bytes.size() < sizeof magic || std::memcmp(bytes.data(), magic, sizeof magic) != 0)
+    throw Error(fmt::format("'{}' is not a clumpkit checkpoint", path.string()));
+  In in{bytes, sizeof magic, path.string()};
+  w.time = in.get<double>();
+  w.dt = in.get<double>();
+  w.rolling = static_cast<RollingModel>(in.get<int>());
+  w.forces_ready = in.get<int>() != 0;
+  w.gravity = in.vec();
+  const std::size_t nb = in.count(100000000);
+  if (nb != w.bodies.size())
+    throw Error(fmt::format("checkpoint '{}' holds {} bodies but the scenario makes {}; resume with the scenario that "
+                            "wrote it", path.string(), nb, w.bodies.size()));
+  for (auto& b : w.bodies) {
+    b.x = in.vec(), b.v = in.vec();
+    const double qw = in.get<double>(), qx = in.get<double>(), qy = in.get<double>(), qz = in.get<double>();
+    b.q = Eigen::Quaterniond(qw, qx, qy, qz);
+    b.L = in.vec(), b.mass = in.get<double>(), b.inertia = in.vec(), b.fixed = in.get<int>() != 0;
+    b.force = in.vec(), b.torque = in.vec();
+  }
+  w.shear.clear();
+  const std::size_t ns = in.count(1000000000);
+  for (std::size_t i = 0; i < ns; ++i) {
+    const auto k = in.get<std::uint64_t>();
+    w.shear[k] = in.vec();
+  }
+  c.next_output = in.get<double>();
+  c.frame_times.resize(in.count(100000000));
+  for (double& t : c.frame_times) t = in.get<double>();
+  if (in.get<std::uint64_t>() != w.spheres.size())
+    throw Error(fmt::format("checkpoint '{}' does not match the scenario's spheres", path.string()));
+  for (auto& m : w.meshes) move_wall(m, w.time);
+}
+
+}  // namespace clumpkit::dem
