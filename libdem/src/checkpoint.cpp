@@ -13,7 +13,7 @@
 namespace clumpkit::dem {
 namespace {
 
-constexpr char magic[8] = {'C', 'K', 'D', 'E', 'M', 'C', 'P', '1'};
+constexpr char magic[8] = {'C', 'K', 'D', 'E', 'M', 'C', 'P', '2'};
 
 struct Out {
   std::string bytes;
@@ -62,9 +62,11 @@ void write_checkpoint(const std::filesystem::path& path, const World& w, const R
     o.put(b.mass), o.vec(b.inertia), o.put(static_cast<int>(b.fixed)), o.vec(b.force), o.vec(b.torque);
   }
   // Shear history in key order, so the file itself is deterministic.
-  const std::map<std::uint64_t, Eigen::Vector3d> shear(w.shear.begin(), w.shear.end());
-  o.put(static_cast<std::uint64_t>(shear.size()));
-  for (const auto& [k, s] : shear) o.put(k), o.vec(s);
+  for (const auto* history : {&w.shear, &w.rolling_spring}) {
+    const std::map<std::uint64_t, Eigen::Vector3d> sorted(history->begin(), history->end());
+    o.put(static_cast<std::uint64_t>(sorted.size()));
+    for (const auto& [k, s] : sorted) o.put(k), o.vec(s);
+  }
   o.put(c.next_output);
   o.put(static_cast<std::uint64_t>(c.frame_times.size()));
   for (double t : c.frame_times) o.put(t);
@@ -97,11 +99,13 @@ void read_checkpoint(const std::filesystem::path& path, World& w, RunCursor& c) 
     b.L = in.vec(), b.mass = in.get<double>(), b.inertia = in.vec(), b.fixed = in.get<int>() != 0;
     b.force = in.vec(), b.torque = in.vec();
   }
-  w.shear.clear();
-  const std::size_t ns = in.count(1000000000);
-  for (std::size_t i = 0; i < ns; ++i) {
-    const auto k = in.get<std::uint64_t>();
-    w.shear[k] = in.vec();
+  for (auto* history : {&w.shear, &w.rolling_spring}) {
+    history->clear();
+    const std::size_t ns = in.count(1000000000);
+    for (std::size_t i = 0; i < ns; ++i) {
+      const auto k = in.get<std::uint64_t>();
+      (*history)[k] = in.vec();
+    }
   }
   c.next_output = in.get<double>();
   c.frame_times.resize(in.count(100000000));

@@ -138,7 +138,7 @@ Scenario load_scenario(const std::filesystem::path& path) {
     for (std::size_t i = 0; i < its->size(); ++i) {
       const auto& t = *(*its)[i].as_table();
       const std::string at = fmt::format("interaction[{}].", i);
-      r.only(t, at, {"materials", "restitution", "friction", "rolling_friction"});
+      r.only(t, at, {"materials", "restitution", "friction", "rolling_friction", "rolling_damping"});
       const auto* m = t.get("materials") ? t.get("materials")->as_array() : nullptr;
       if (!m || m->size() != 2 || !(*m)[0].is_string() || !(*m)[1].is_string())
         r.fail(at + "materials", "must be a list of two material names");
@@ -146,7 +146,8 @@ Scenario load_scenario(const std::filesystem::path& path) {
       const int b = material_of(at + "materials", *(*m)[1].value<std::string>());
       set_interaction(w, a, b,
                       {r.number(t, at, "restitution", 0.5, 1e-3, 1.0), r.number(t, at, "friction", 0.5, 0.0, 10.0),
-                       r.number(t, at, "rolling_friction", 0.0, 0.0, 1.0)});
+                       r.number(t, at, "rolling_friction", 0.0, 0.0, 1.0),
+                       r.number(t, at, "rolling_damping", 0.3, 0.0, 10.0)});
     }
 
   // Simulation settings.
@@ -168,7 +169,8 @@ Scenario load_scenario(const std::filesystem::path& path) {
     if (rm == "none") w.rolling = RollingModel::none;
     else if (rm == "standard") w.rolling = RollingModel::standard;
     else if (rm == "cdt") w.rolling = RollingModel::cdt;
-    else r.fail("simulation.rolling_model", "'" + rm + "' is not one of none, standard, cdt");
+    else if (rm == "epsd") w.rolling = RollingModel::epsd;
+    else r.fail("simulation.rolling_model", "'" + rm + "' is not one of none, standard, cdt, epsd");
   } else {
     r.fail("simulation", "a [simulation] table with at least duration is required");
   }

@@ -17,6 +17,7 @@ struct ContactGeometry {
   Eigen::Vector3d n;         // unit normal, from j (or the wall) to i
   Eigen::Vector3d point;     // contact point
   double r_eff = 0, m_eff = 0;
+  double r_i = 0, r_j = 0;   // sphere radii (r_j = 0 for a wall)
   Eigen::Vector3d v_rel;     // velocity of i's material point relative to j's, at the contact
 };
 
@@ -58,6 +59,17 @@ void apply_contact(World& w, const ContactGeometry& g, const PairParameters& p, 
       const Eigen::Vector3d wj = bj >= 0 ? w.bodies[bj].omega() : Eigen::Vector3d::Zero();
       tau_roll = rolling_cdt(p.rolling_friction, fn.elastic, g.r_eff, a.omega() - wj, g.n);
       a.torque += tau_roll;
+    } else if (w.rolling == RollingModel::epsd) {
+      const Eigen::Vector3d wj = bj >= 0 ? w.bodies[bj].omega() : Eigen::Vector3d::Zero();
+      // I_r = 1.4 (m_i R_i^2)(m_j R_j^2)/(m_i R_i^2 + m_j R_j^2); a wall: 1.4 m_i R_i^2.
+      const double ri = g.r_i, rj = g.r_j;
+      const double ai = a.mass * ri * ri;
+      const double inertia_r = bj >= 0 ? 1.4 * ai * (w.bodies[bj].mass * rj * rj) / (ai + w.bodies[bj].mass * rj * rj)
+                                       : 1.4 * ai;
+      Eigen::Vector3d& spring = w.rolling_spring.try_emplace(key, Eigen::Vector3d::Zero()).first->second;
+      tau_roll = rolling_epsd(spring, p.rolling_friction, p.rolling_damping, fn.kn, fn.total, g.r_eff, inertia_r,
+                              a.omega() - wj, g.n, w.dt);
+      a.torque += tau_roll;
     }
   }
   if (bj >= 0) {
@@ -66,7 +78,7 @@ void apply_contact(World& w, const ContactGeometry& g, const PairParameters& p, 
     b.torque -= (g.point - b.x).cross(f);
     if (w.rolling == RollingModel::standard && p.rolling_friction > 0)
       b.torque += rolling_standard(p.rolling_friction, fn.total, (g.point - b.x).norm(), b.omega());
-    if (w.rolling == RollingModel::cdt) b.torque -= tau_roll;
+    if (w.rolling == RollingModel::cdt || w.rolling == RollingModel::epsd) b.torque -= tau_roll;
   }
 }
 
@@ -126,6 +138,7 @@ void compute_forces(World& w) {
               g.n = d / dist;
               g.point = s[j].p + g.n * (sj.radius - 0.5 * delta);
               g.r_eff = harmonic(si.radius, sj.radius);
+              g.r_i = si.radius, g.r_j = sj.radius;
               const Body& bi = w.bodies[si.body];
               const Body& bj = w.bodies[sj.body];
               g.m_eff = harmonic(bi.fixed ? INFINITY : bi.mass, bj.fixed ? INFINITY : bj.mass);
@@ -148,6 +161,7 @@ void compute_forces(World& w) {
       g.n = pl.normal;
       g.point = s[i].p - g.n * (si.radius - 0.5 * delta);
       g.r_eff = si.radius;
+      g.r_i = si.radius;
       g.m_eff = b.mass;
       g.v_rel = point_velocity(b, g.point);
       const Eigen::Vector3d before = w.bodies[si.body].force;
@@ -171,6 +185,7 @@ void compute_forces(World& w) {
         g.n = (s[i].p - mc.point) / dist;
         g.point = mc.point - 0.5 * delta * g.n;  // midway between the wall and the sphere surface
         g.r_eff = si.radius;
+        g.r_i = si.radius;
         g.m_eff = b.mass;
         g.v_rel = point_velocity(b, g.point) - wall_velocity(mw, mc.point, w.time);
         // History key: top bit set (disjoint from sphere pairs), then sphere, wall, feature.
@@ -183,8 +198,9 @@ void compute_forces(World& w) {
     }
   }
   // Contact history lasts as long as the contact.
-  for (auto it = w.shear.begin(); it != w.shear.end();)
-    it = alive.count(it->first) ? std::next(it) : w.shear.erase(it);
+  for (auto* history : {&w.shear, &w.rolling_spring})
+    for (auto it = history->begin(); it != history->end();)
+      it = alive.count(it->first) ? std::next(it) : history->erase(it);
   w.forces_ready = true;
 }
 

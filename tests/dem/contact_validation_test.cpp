@@ -218,9 +218,10 @@ double rolling_stop_distance(RollingModel model, double mu_r, double v0) {
 TEST(RollingFriction, RollingSphereStopsWhereTheModelPredicts) {
   const double mu_r = 0.1, v0 = 0.05, g = 9.81;
   const double predicted = v0 * v0 / (2 * 5.0 / 7.0 * mu_r * g);
-  for (RollingModel m : {RollingModel::standard, RollingModel::cdt}) {
+  for (RollingModel m : {RollingModel::standard, RollingModel::cdt, RollingModel::epsd}) {
     const double d = rolling_stop_distance(m, mu_r, v0);
-    EXPECT_NEAR(d / predicted, 1, 0.03) << (m == RollingModel::standard ? "standard" : "cdt") << ": " << d << " m";
+    // EPSD: the spring first loads elastically, then slides at the same limit torque.
+    EXPECT_NEAR(d / predicted, 1, m == RollingModel::epsd ? 0.05 : 0.03) << static_cast<int>(m) << ": " << d << " m";
   }
   EXPECT_GT(rolling_stop_distance(RollingModel::none, mu_r, v0), 5 * predicted);  // without it, it rolls on
 }

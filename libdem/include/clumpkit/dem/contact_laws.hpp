@@ -44,9 +44,11 @@ struct PairParameters {
   double beta = 0;         // from the restitution
   double friction = 0;     // mu_s
   double rolling_friction = 0;  // mu_r
+  double rolling_damping = 0;   // eta_r (EPSD)
 };
 
 struct NormalForce {
+  double kn = 0;       // 4/3 E* sqrt(R* delta)
   double elastic = 0;  // k_n delta_n = 4/3 E* sqrt(R*) delta^(3/2)
   double total = 0;    // elastic - gamma_n v_n (not clamped: LIGGGHTS' default)
   double stiffness_t = 0;  // S_t = 8 G* sqrt(R* delta), for the tangential law
@@ -63,6 +65,7 @@ inline NormalForce hertz_normal(const PairParameters& p, double r_eff, double m_
   const double c = 2 * std::sqrt(5.0 / 6.0);
   const double gamma_n = -c * p.beta * std::sqrt(sn * m_eff);
   NormalForce f;
+  f.kn = kn;
   f.elastic = kn * delta;
   f.total = f.elastic - gamma_n * vn;
   f.stiffness_t = st;
@@ -88,7 +91,7 @@ inline Eigen::Vector3d tangential_history(Eigen::Vector3d& shear, const Eigen::V
   return ft;
 }
 
-enum class RollingModel { none, standard, cdt };
+enum class RollingModel { none, standard, cdt, epsd };
 
 // EDEM standard (Sakaguchi): tau_i = -mu_r F_n R_i w_hat_i, R_i contact point to COM distance,
 // w_i the body's own angular velocity.
@@ -103,6 +106,26 @@ inline Eigen::Vector3d rolling_cdt(double mu_r, double fn_elastic, double r_eff,
   const Eigen::Vector3d wr = omega_rel - omega_rel.dot(n) * n;
   const double w = wr.norm();
   return w > 0 ? Eigen::Vector3d(-mu_r * fn_elastic * r_eff * wr / w) : Eigen::Vector3d::Zero();
+}
+
+// Ai et al. 2011 type C, elastic-plastic spring-dashpot (LIGGGHTS rolling_model_epsd.h):
+// k_r = 2.25 k_n mu_r^2 R*^2 (k_n = 4/3 E* sqrt(R* delta)); M_k += k_r w_r,t dt; limited to
+// mu_r R* |F_n| (no damping when fully mobilised), else the dashpot eta_r 2 sqrt(I_r k_r) w_r,t;
+// I_r = 1.4 (m_i R_i^2)(m_j R_j^2)/(m_i R_i^2 + m_j R_j^2). Returns the torque on i; updates
+// the spring torque `spring` (per contact, reset when it opens).
+inline Eigen::Vector3d rolling_epsd(Eigen::Vector3d& spring, double mu_r, double eta_r, double kn, double fn,
+                                    double r_eff, double inertia_r, const Eigen::Vector3d& omega_rel,
+                                    const Eigen::Vector3d& n, double dt) {
+  const Eigen::Vector3d wr = omega_rel - omega_rel.dot(n) * n;
+  const double kr = 2.25 * kn * mu_r * mu_r * r_eff * r_eff;
+  spring -= spring.dot(n) * n;  // keep the spring torque in the tangent plane
+  spring += kr * wr * dt;
+  const double limit = mu_r * r_eff * std::abs(fn);
+  if (spring.norm() > limit) {
+    spring *= limit / spring.norm();
+    return -spring;
+  }
+  return -(spring + eta_r * 2 * std::sqrt(inertia_r * kr) * wr);
 }
 
 // Hertz contact time of a head-on impact at speed v: T = 2.87 (m*^2 / (R* E*^2 v))^(1/5).

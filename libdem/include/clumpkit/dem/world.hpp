@@ -23,6 +23,7 @@ struct Interaction {
   double restitution = 0.5;
   double friction = 0.5;
   double rolling_friction = 0;
+  double rolling_damping = 0.3;  // eta_r of the EPSD model
 };
 
 struct Body {
@@ -65,6 +66,7 @@ struct World {
   double time = 0;
   RollingModel rolling = RollingModel::none;
   std::unordered_map<std::uint64_t, Eigen::Vector3d> shear;  // tangential history per contact
+  std::unordered_map<std::uint64_t, Eigen::Vector3d> rolling_spring;  // EPSD spring torque per contact
   bool forces_ready = false;
   // Diagnostics of the last force evaluation.
   double max_overlap_ratio = 0;             // largest overlap / sphere radius
