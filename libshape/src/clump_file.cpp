@@ -169,7 +169,13 @@ ClumpDocument read_clump_file(const std::filesystem::path& path) {
   }
   doc.clump.density = density;
   if (j.contains("particle_mass") && j["particle_mass"].is_number()) doc.particle_mass = j["particle_mass"].get<double>();
-  if (j.contains("metrics") && j["metrics"].is_object()) doc.metrics = metrics_from_json(j["metrics"]);
+  if (j.contains("metrics") && j["metrics"].is_object()) {
+    try {
+      doc.metrics = metrics_from_json(j["metrics"]);
+    } catch (const nlohmann::json::exception&) {
+      throw Error(where + ": the \"metrics\" section is malformed; recompute it with `clumpkit info FILE --against MESH`");
+    }
+  }
   if (j.contains("time_step") && j["time_step"].contains("material")) {
     doc.material.shear_modulus = j["time_step"]["material"].value("shear_modulus", doc.material.shear_modulus);
     doc.material.poisson_ratio = j["time_step"]["material"].value("poisson_ratio", doc.material.poisson_ratio);
