@@ -107,21 +107,7 @@ ClumpMetrics metrics_from_json(const nlohmann::json& j) {
   return m;
 }
 
-}  // namespace
-
-ClumpDocument read_clump_file(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error(fmt::format("cannot read '{}': no such file; check the path", path.string()));
-  std::stringstream ss;
-  ss << in.rdbuf();
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(ss.str());
-  } catch (const nlohmann::json::parse_error& e) {
-    throw Error(fmt::format("'{}' is not valid JSON ({}); is it truncated? Re-run `clumpkit fit` to rewrite it",
-                            path.string(), e.what()));
-  }
-  const std::string where = fmt::format("'{}'", path.string());
+ClumpDocument document_from_json(const nlohmann::json& j, const std::string& where) {
   if (!j.is_object() || j.value("format", "") != "clumpkit-clump")
     throw Error(where + " is not a clumpkit clump file (no \"format\": \"clumpkit-clump\"); to bring in another "
                         "tool's clump use `clumpkit import`");
@@ -186,6 +172,29 @@ ClumpDocument read_clump_file(const std::filesystem::path& path) {
   if (j.contains("source_mesh")) doc.source_mesh = j["source_mesh"];
   if (j.contains("fit")) doc.fit = j["fit"];
   return doc;
+}
+
+}  // namespace
+
+ClumpDocument read_clump_file(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw Error(fmt::format("cannot read '{}': no such file; check the path", path.string()));
+  std::stringstream ss;
+  ss << in.rdbuf();
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(ss.str());
+  } catch (const nlohmann::json::parse_error& e) {
+    throw Error(fmt::format("'{}' is not valid JSON ({}); is it truncated? Re-run `clumpkit fit` to rewrite it",
+                            path.string(), e.what()));
+  }
+  const std::string where = fmt::format("'{}'", path.string());
+  try {
+    return document_from_json(j, where);
+  } catch (const nlohmann::json::exception& e) {
+    throw Error(fmt::format("{}: {}; the file does not follow the clumpkit-clump format (docs/clump-file.md)", where,
+                            e.what()));
+  }
 }
 
 std::string file_hash(const std::filesystem::path& path) {
