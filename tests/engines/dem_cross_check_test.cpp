@@ -1,6 +1,11 @@
 // libdem against LIGGGHTS (Debian's liggghts) on identical input: a Hertz impact on a wall and
 // a small pour of equal spheres from the same lattice.
+#include "clumpkit/dem/insertion.hpp"
 #include "clumpkit/dem/step.hpp"
+#include "clumpkit/shape/clump.hpp"
+#include "clumpkit/shape/fit_clump.hpp"
+#include "clumpkit/shape/mesh_io.hpp"
+#include "support/run_command.hpp"
 #include "support/test_meshes.hpp"
 
 #include <fmt/format.h>
@@ -146,4 +151,93 @@ TEST(DemCrossCheck, SmallPourSettlesLikeLiggghts) {
   EXPECT_NEAR(z / lig_z, 1, 0.03) << "settled mean height: clumpkit " << z << " m, LIGGGHTS " << lig_z << " m";
   EXPECT_LT(kinetic_energy(w), 1e-7);
   EXPECT_LT(lig_ke, 1e-7);
+}
+
+TEST(DemCrossCheck, ClumpPourSettlesLikeLiggghts) {
+  if (!have_liggghts()) GTEST_SKIP() << "liggghts is not installed (scripts/install-deps installs it)";
+  // Twenty 9-sphere sesame clumps, inserted at random (each code its own draws, three each) in
+  // the same region of a 6 x 6 mm box, settle; the beds' mean centre height is compared.
+  const shape::Mesh mesh = shape::load_mesh(test::source_path("meshes/sesame.stl"));
+  shape::FitOptions o;
+  o.volume_samples = 15000;
+  o.surface_samples = 1500;
+  shape::Clump c = shape::canonical_clump(shape::fit_clump(mesh, 9, o).spheres);
+  c.density = 1161;
+  const double L = 6e-3, dt = 3e-6, T = 0.25;
+  const int count = 20;
+  const auto root = test::scratch_dir();
+  const long lig_seeds[] = {32452843, 32452867, 49979687};  // primes, as LIGGGHTS requires
+  double lig_z = 0;
+  int lig_n = 0;
+  for (long seed : lig_seeds) {
+  const auto dir = root / fmt::format("clumps_{}", seed);
+  std::filesystem::create_directories(dir);
+  std::string spheres;
+  for (const auto& s : c.spheres) spheres += fmt::format("{:.17g} {:.17g} {:.17g} {:.17g}\n", s.centre.x(), s.centre.y(), s.centre.z(), s.radius);
+  test::write_text(dir / "clump.multisphere", spheres);
+  const Eigen::Matrix3d I = c.inertia();
+  std::string walls;
+  for (const char* p : {"xplane 0.0", "yplane 0.0", "zplane 0.0"})
+    walls += fmt::format("fix w_{0} all wall/gran model hertz tangential history primitive type 1 {1}\n", p[0], p);
+  walls += fmt::format("fix w_X all wall/gran model hertz tangential history primitive type 1 xplane {0}\n"
+                       "fix w_Y all wall/gran model hertz tangential history primitive type 1 yplane {0}\n", L);
+  test::write_text(
+      dir / "in.deck",
+      "atom_style sphere\natom_modify map array\nboundary f f f\nnewton off\ncommunicate single vel yes\nunits si\n" +
+          fmt::format("region domain block 0 {0} 0 {0} 0 0.02 units box\n", L) +
+          "create_box 1 domain\nneighbor 0.0002 bin\nneigh_modify delay 0\n" + fmt::format(fmt::runtime(materials), 0.4, 0.5) +
+          "fix gravi all gravity 9.81 vector 0.0 0.0 -1.0\n" + walls +
+          fmt::format("fix pts1 all particletemplate/multisphere 15485863 atom_type 1 density constant {0:.17g} "
+                      "volume_limit 1e-18 nspheres 9 ntry 1000000 spheres file clump.multisphere scale 1.0 type 1 "
+                      "mass {1:.17g} inertia_tensor {2:.17g} 0 0 {3:.17g} 0 {4:.17g} use_density\n",
+                      c.density, c.mass(), I(0, 0), I(1, 1), I(2, 2)) +
+          "fix pdd1 all particledistribution/discrete 15485867 1 pts1 1.0\n" +
+          fmt::format("region ins block 0 {0} 0 {0} 0.002 0.018 units box\n", L) +
+          fmt::format("fix ins all insert/pack seed {} distributiontemplate pdd1 insert_every once overlapcheck "
+                      "yes orientation random all_in yes particles_in_region {} region ins ntry_mc 10000\n", seed, count) +
+          "fix integr all multisphere\ncompute cx all multisphere property xcm\n" +
+          fmt::format("timestep {}\nrun {}\n", dt, static_cast<int>(T / dt)) +
+          "dump bd all local 1 bodies.txt c_cx[1] c_cx[2] c_cx[3]\nrun 1\n");
+  ASSERT_EQ(run_liggghts(dir), 0);
+  {
+    std::ifstream in(dir / "bodies.txt");
+    for (std::string l; std::getline(in, l);) {
+      if (l.rfind("ITEM", 0) == 0) continue;
+      std::stringstream ss(l);
+      double x, y, z;
+      if (ss >> x >> y >> z) lig_z += z, ++lig_n;
+    }
+  }
+  }
+  ASSERT_EQ(lig_n, 3 * 2 * count) << "LIGGGHTS did not insert every clump";  // 3 runs, two dumps of 20 bodies each
+  lig_z /= lig_n;
+
+  double z = 0, ke = 0;
+  for (std::uint64_t seed : {5, 6, 7}) {
+  World w;
+  w.materials = {{{5e6, 0.3}, 1161}};
+  set_interaction(w, 0, 0, {0.4, 0.5, 0});
+  w.gravity = {0, 0, -9.81};
+  w.planes = {{{0, 0, 0}, {0, 0, 1}, 0}, {{0, 0, 0}, {1, 0, 0}, 0}, {{L, 0, 0}, {-1, 0, 0}, 0},
+              {{0, 0, 0}, {0, 1, 0}, 0}, {{0, L, 0}, {0, -1, 0}, 0}};
+  BodyTemplate t;
+  for (const auto& s : c.spheres) t.spheres.push_back({s.centre, s.radius});
+  t.mass = c.mass();
+  t.inertia = c.density * c.principal_moments;
+  Insertion how;
+  how.lo = {0, 0, 0.002};
+  how.hi = {L, L, 0.018};
+  how.count = count;
+  how.seed = seed;
+  ASSERT_EQ(insert_bodies(w, t, how).inserted, count);
+  w.dt = dt;
+  while (w.time < T - 0.5 * dt) step(w);
+  for (const auto& b : w.bodies) z += b.x.z();
+  ke = std::max(ke, kinetic_energy(w));
+  }
+  z /= 3 * count;
+  std::printf("clump bed mean centre height over 3 insertions each: clumpkit %.4g mm, LIGGGHTS %.4g mm; KE %.3g J\n",
+              z * 1e3, lig_z * 1e3, ke);
+  EXPECT_NEAR(z / lig_z, 1, 0.10);  // each code its own random insertions: 10 %
+  EXPECT_LT(ke, 1e-8);
 }
