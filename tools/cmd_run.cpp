@@ -20,8 +20,8 @@ struct RunArgs {
 void run(const RunArgs& a) {
   dem::Scenario s = dem::load_scenario(a.scenario);
   for (const auto& n : s.notes) warn(n);
-  fmt::print("{}: {} bodies, {} spheres, {} walls; dt {:.3g} s, {} steps for {:g} s\n", a.scenario,
-             s.world.bodies.size(), s.world.spheres.size(), s.world.planes.size(), s.world.dt,
+  fmt::print("{}: {} bodies, {} spheres, {} plane and {} mesh walls; dt {:.3g} s, {} steps for {:g} s\n", a.scenario,
+             s.world.bodies.size(), s.world.spheres.size(), s.world.planes.size(), s.world.meshes.size(), s.world.dt,
              static_cast<long>(std::ceil(s.duration / s.world.dt)), s.duration);
   const bool tty = !a.quiet && ::isatty(STDERR_FILENO);
   dem::RunControl control;

@@ -13,7 +13,7 @@
 namespace clumpkit::dem {
 namespace {
 
-constexpr char magic[8] = {'C', 'K', 'D', 'E', 'M', 'C', 'P', '2'};
+constexpr char magic[8] = {'C', 'K', 'D', 'E', 'M', 'C', 'P', '3'};
 
 struct Out {
   std::string bytes;
@@ -70,7 +70,10 @@ void write_checkpoint(const std::filesystem::path& path, const World& w, const R
   o.put(c.next_output);
   o.put(static_cast<std::uint64_t>(c.frame_times.size()));
   for (double t : c.frame_times) o.put(t);
-  o.put(static_cast<std::uint64_t>(w.spheres.size()));  // a check against the scenario's spheres
+  o.put(static_cast<std::uint64_t>(c.batches_done.size()));
+  for (int b : c.batches_done) o.put(b);
+  o.put(static_cast<std::uint64_t>(w.spheres.size()));
+  for (const auto& s : w.spheres) o.put(s.body), o.vec(s.offset), o.put(s.radius), o.put(s.material);
   write_file_atomically(path, o.bytes);
 }
 
@@ -89,9 +92,7 @@ void read_checkpoint(const std::filesystem::path& path, World& w, RunCursor& c) 
   w.forces_ready = in.get<int>() != 0;
   w.gravity = in.vec();
   const std::size_t nb = in.count(100000000);
-  if (nb != w.bodies.size())
-    throw Error(fmt::format("checkpoint '{}' holds {} bodies but the scenario makes {}; resume with the scenario that "
-                            "wrote it", path.string(), nb, w.bodies.size()));
+  w.bodies.assign(nb, Body{});
   for (auto& b : w.bodies) {
     b.x = in.vec(), b.v = in.vec();
     const double qw = in.get<double>(), qx = in.get<double>(), qy = in.get<double>(), qz = in.get<double>();
@@ -110,8 +111,16 @@ void read_checkpoint(const std::filesystem::path& path, World& w, RunCursor& c) 
   c.next_output = in.get<double>();
   c.frame_times.resize(in.count(100000000));
   for (double& t : c.frame_times) t = in.get<double>();
-  if (in.get<std::uint64_t>() != w.spheres.size())
-    throw Error(fmt::format("checkpoint '{}' does not match the scenario's spheres", path.string()));
+  c.batches_done.resize(in.count(100000000));
+  for (int& b : c.batches_done) b = in.get<int>();
+  w.spheres.resize(in.count(1000000000));
+  for (auto& s : w.spheres) {
+    s.body = in.get<int>(), s.offset = in.vec(), s.radius = in.get<double>(), s.material = in.get<int>();
+    if (s.body < 0 || s.body >= static_cast<int>(nb) || s.material < 0 ||
+        s.material >= static_cast<int>(w.materials.size()))
+      throw Error(fmt::format("checkpoint '{}' does not fit the scenario (materials or bodies differ); resume with the "
+                              "scenario that wrote it", path.string()));
+  }
   for (auto& m : w.meshes) move_wall(m, w.time);
 }
 

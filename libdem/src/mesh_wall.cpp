@@ -19,19 +19,62 @@ MeshWall make_mesh_wall(const std::vector<Eigen::Vector3d>& vertices, const std:
   return w;
 }
 
+Eigen::Vector3d WallMotion::translation_velocity(double t) const {
+  Eigen::Vector3d v = moving(t) ? velocity : Eigen::Vector3d::Zero();
+  const auto& p = velocity_profile;
+  for (std::size_t k = 0; k + 1 < p.size(); ++k)
+    if (t >= p[k].first && t < p[k + 1].first) {
+      const double f = (t - p[k].first) / (p[k + 1].first - p[k].first);
+      v += (1 - f) * p[k].second + f * p[k + 1].second;
+    }
+  return v;
+}
+
+Eigen::Vector3d WallMotion::displacement(double t) const {
+  Eigen::Vector3d d = velocity * active_time(t);
+  const auto& p = velocity_profile;  // trapezoids of the piecewise-linear velocity
+  for (std::size_t k = 0; k + 1 < p.size() && t > p[k].first; ++k) {
+    const double t1 = std::min(t, p[k + 1].first), h = t1 - p[k].first;
+    const double f = h / (p[k + 1].first - p[k].first);
+    const Eigen::Vector3d v1 = (1 - f) * p[k].second + f * p[k + 1].second;
+    d += 0.5 * h * (p[k].second + v1);
+  }
+  return d;
+}
+
+double WallMotion::angle(double t) const {
+  double a = angular_velocity * active_time(t);
+  const auto& p = angle_profile;
+  if (p.empty()) return a;
+  if (t <= p.front().first) return a + p.front().second;
+  if (t >= p.back().first) return a + p.back().second;
+  for (std::size_t k = 0; k + 1 < p.size(); ++k)
+    if (t < p[k + 1].first) {
+      const double f = (t - p[k].first) / (p[k + 1].first - p[k].first);
+      return a + (1 - f) * p[k].second + f * p[k + 1].second;
+    }
+  return a;
+}
+
+double WallMotion::angular_rate(double t) const {
+  double w = moving(t) ? angular_velocity : 0;
+  const auto& p = angle_profile;
+  for (std::size_t k = 0; k + 1 < p.size(); ++k)
+    if (t >= p[k].first && t < p[k + 1].first) w += (p[k + 1].second - p[k].second) / (p[k + 1].first - p[k].first);
+  return w;
+}
+
 void move_wall(MeshWall& w, double t) {
-  const double tau = w.motion.active_time(t);
-  const Eigen::AngleAxisd R(w.motion.angular_velocity * tau, w.motion.axis.normalized());
-  const Eigen::Vector3d d = w.motion.velocity * tau;
+  const Eigen::AngleAxisd R(w.motion.angle(t), w.motion.axis.normalized());
+  const Eigen::Vector3d d = w.motion.displacement(t);
   w.vertices.resize(w.rest.size());
   for (std::size_t i = 0; i < w.rest.size(); ++i)
     w.vertices[i] = R * (w.rest[i] - w.motion.axis_point) + w.motion.axis_point + d;
 }
 
 Eigen::Vector3d wall_velocity(const MeshWall& w, const Eigen::Vector3d& q, double t) {
-  if (!w.motion.moving(t)) return Eigen::Vector3d::Zero();
-  const Eigen::Vector3d p = w.motion.axis_point + w.motion.velocity * w.motion.active_time(t);
-  return w.motion.velocity + w.motion.angular_velocity * w.motion.axis.normalized().cross(q - p);
+  const Eigen::Vector3d p = w.motion.axis_point + w.motion.displacement(t);
+  return w.motion.translation_velocity(t) + w.motion.angular_rate(t) * w.motion.axis.normalized().cross(q - p);
 }
 
 namespace {

@@ -207,7 +207,8 @@ Scenario load_scenario(const std::filesystem::path& path) {
         WallMotion motion;
         if (const auto* m = t["motion"].as_table()) {
           const std::string mt = at + "motion.";
-          r.only(*m, mt, {"velocity", "axis_point", "axis", "angular_velocity", "start", "end"});
+          r.only(*m, mt, {"velocity", "axis_point", "axis", "angular_velocity", "start", "end", "velocity_profile",
+                          "angle_profile"});
           motion.velocity = r.vec3(*m, mt, "velocity", Eigen::Vector3d::Zero());
           motion.axis_point = r.vec3(*m, mt, "axis_point", Eigen::Vector3d::Zero());
           motion.axis = r.vec3(*m, mt, "axis", Eigen::Vector3d::UnitZ());
@@ -215,6 +216,29 @@ Scenario load_scenario(const std::filesystem::path& path) {
           motion.angular_velocity = r.number(*m, mt, "angular_velocity", 0.0, -1e4, 1e4);
           motion.start = r.number(*m, mt, "start", 0.0, 0.0, 1e6);
           motion.end = r.number(*m, mt, "end", 1e300, motion.start, 1e300);
+          // Profiles: lists of [t, vx, vy, vz] and [t, theta_rad], t strictly ascending.
+          const auto rows = [&](const char* key, std::size_t width) {
+            std::vector<std::vector<double>> out;
+            const auto* node = m->get(key);
+            if (!node) return out;
+            const auto* a = node->as_array();
+            if (!a || a->size() < 2) r.fail(mt + key, "must be a list of at least two rows");
+            for (const auto& row : *a) {
+              const auto* ra = row.as_array();
+              if (!ra || ra->size() != width) r.fail(mt + key, fmt::format("every row must hold {} numbers", width));
+              std::vector<double> v;
+              for (const auto& x : *ra) {
+                const auto d = x.value<double>();
+                if (!d || !std::isfinite(*d)) r.fail(mt + key, "rows must hold finite numbers");
+                v.push_back(*d);
+              }
+              if (!out.empty() && !(v[0] > out.back()[0])) r.fail(mt + key, "times must be strictly ascending");
+              out.push_back(v);
+            }
+            return out;
+          };
+          for (const auto& v : rows("velocity_profile", 4)) motion.velocity_profile.push_back({v[0], {v[1], v[2], v[3]}});
+          for (const auto& v : rows("angle_profile", 2)) motion.angle_profile.push_back({v[0], v[1]});
         }
         w.meshes.push_back(make_mesh_wall(mesh.vertices, mesh.faces,
                                           material_of(at + "material", r.text(t, at, "material", std::nullopt)),
@@ -231,7 +255,7 @@ Scenario load_scenario(const std::filesystem::path& path) {
     const auto& t = *(*groups)[i].as_table();
     const std::string at = fmt::format("bodies[{}].", i);
     r.only(t, at, {"clump", "sphere_radius", "density", "count", "lo", "hi", "material", "size_sd", "seed", "velocity",
-                   "random_orientation"});
+                   "random_orientation", "batches", "every"});
     const int m = material_of(at + "material", r.text(t, at, "material", std::nullopt));
     BodyTemplate tpl;
     if (t.contains("clump") == t.contains("sphere_radius")) r.fail(at + "clump", "give exactly one of clump, sphere_radius");
@@ -259,9 +283,13 @@ Scenario load_scenario(const std::filesystem::path& path) {
     const auto* ro = t.get("random_orientation");
     ins.random_orientation = !ro || ro->value<bool>().value_or(true);
     ins.material = m;
+    InsertionGroup g{tpl, ins, static_cast<int>(r.number(t, at, "batches", 1.0, 1.0, 1e6)), 0.0};
+    g.every = r.number(t, at, "every", 0.0, 0.0, 1e6);
+    if (g.batches > 1 && !(g.every > 0)) r.fail(at + "every", "more than one batch needs every > 0 (s between batches)");
     const InsertionResult res = insert_bodies(w, tpl, ins);
     if (res.inserted < ins.count)
       s.notes.push_back(fmt::format("bodies[{}]: only {} of {} bodies fit in the region", i, res.inserted, ins.count));
+    s.groups.push_back(g);
   }
 
   // Time step: explicit, or a fraction of the Rayleigh step; checked either way.
@@ -291,6 +319,7 @@ RunSummary run_scenario(Scenario& s, const std::filesystem::path& dir,
   const auto t0 = std::chrono::steady_clock::now();
   const auto checkpoint = dir / "checkpoint.bin";
   RunCursor cursor;
+  cursor.batches_done.assign(s.groups.size(), 1);  // the first batch of every group is placed by load_scenario
   std::string series;
   if (control.resume) {
     read_checkpoint(checkpoint, w, cursor);
@@ -305,6 +334,18 @@ RunSummary run_scenario(Scenario& s, const std::filesystem::path& dir,
   RunSummary sum;
   const double end = control.until >= 0 ? std::min(control.until, s.duration) : s.duration;
   if (!w.forces_ready) compute_forces(w);
+  // Mechanical energy KE + m g h can only fall without driven walls or new bodies (contacts
+  // dissipate or store it); a rise beyond 50 % of the reference is a blow-up.
+  const auto mechanical = [&] {
+    double e = kinetic_energy(w);
+    for (const auto& b : w.bodies) e -= b.mass * w.gravity.dot(b.x);
+    return e;
+  };
+  bool driven = false;
+  for (const auto& m : w.meshes)
+    driven = driven || m.motion.velocity.norm() > 0 || m.motion.angular_velocity != 0 ||
+             !m.motion.velocity_profile.empty() || !m.motion.angle_profile.empty();
+  double e_ref = mechanical(), e_scale = std::abs(e_ref) + kinetic_energy(w) + 1e-30;
   const auto save = [&] {
     cursor.frame_times = frames.times();
     write_checkpoint(checkpoint, w, cursor);
@@ -321,19 +362,33 @@ RunSummary run_scenario(Scenario& s, const std::filesystem::path& dir,
                   std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()});
     }
     if (w.time >= end - 0.5 * w.dt) break;
+    for (std::size_t g = 0; g < s.groups.size(); ++g) {  // rain: the next batch when its time comes
+      InsertionGroup& grp = s.groups[g];
+      int& done = cursor.batches_done[g];
+      if (done < grp.batches && w.time >= done * grp.every - 0.5 * w.dt) {
+        Insertion how = grp.how;
+        how.seed += static_cast<std::uint64_t>(done);
+        insert_bodies(w, grp.body, how);
+        ++done;
+        e_ref = mechanical(), e_scale = std::abs(e_ref) + kinetic_energy(w) + 1e-30;
+      }
+    }
     step(w);
     ++sum.steps;
     bool finite = true;
     for (const auto& b : w.bodies) finite = finite && b.x.allFinite() && b.v.allFinite() && b.L.allFinite();
-    if (!finite || w.max_overlap_ratio > s.max_overlap) {
+    const double e_now = finite && !driven ? mechanical() : e_ref;
+    const bool grew = e_now > e_ref + 0.5 * e_scale;
+    if (!finite || w.max_overlap_ratio > s.max_overlap || grew) {
       write_file_atomically(dir / "series.csv", series);
       throw Error(fmt::format("blow-up at t = {:.6g} s (step {}): {}; the series so far is in {} and the last good "
                               "state in {}; reduce the time step (simulation.time_step_fraction) or stiffen the "
                               "materials",
                               w.time, sum.steps,
-                              finite ? fmt::format("overlap {:.1f} % of a radius exceeds simulation.max_overlap "
-                                                   "{:.1f} %", 100 * w.max_overlap_ratio, 100 * s.max_overlap)
-                                     : std::string("a body's state is not finite"),
+                              !finite ? std::string("a body's state is not finite")
+                              : grew  ? fmt::format("the mechanical energy grew from {:.4g} J to {:.4g} J", e_ref, e_now)
+                                      : fmt::format("overlap {:.1f} % of a radius exceeds simulation.max_overlap {:.1f} %",
+                                                    100 * w.max_overlap_ratio, 100 * s.max_overlap),
                               (dir / "series.csv").string(), checkpoint.string()));
     }
   }

@@ -16,10 +16,10 @@ int add_body(World& w, const std::vector<std::pair<Eigen::Vector3d, double>>& sp
   b.q = orientation.normalized();
   b.mass = mass;
   b.inertia = inertia;
+  b.force = mass * w.gravity;  // no contact yet: valid forces when added during a run
   w.bodies.push_back(b);
   const int id = static_cast<int>(w.bodies.size()) - 1;
   for (const auto& [offset, r] : spheres) w.spheres.push_back({id, offset, r, material});
-  w.forces_ready = false;
   return id;
 }
 

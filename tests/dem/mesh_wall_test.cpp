@@ -111,3 +111,29 @@ TEST(MeshWall, MovingPlateLiftsARestingSphere) {
   EXPECT_NEAR(w.bodies[b].v.z(), 0.05, 2e-3);                                   // carried along
   EXPECT_NEAR(w.bodies[b].x.z() - r, 0.05 * (0.08 - 0.02), 5e-5);              // by the plate's travel
 }
+
+TEST(MeshWall, VelocityAndAngleProfiles) {
+  WallMotion m;
+  m.velocity_profile = {{0.0, {0, 0, 0}}, {0.1, {0, 0, 0.1}}, {0.2, {0, 0, 0.1}}};  // ramp, then hold
+  m.angle_profile = {{0.0, 0.0}, {1.0, 1.5707963267948966}};
+  EXPECT_NEAR(m.displacement(0.1).z(), 0.5 * 0.1 * 0.1, 1e-15);           // area under the ramp
+  EXPECT_NEAR(m.displacement(0.15).z(), 0.005 + 0.05 * 0.1, 1e-15);
+  EXPECT_NEAR(m.displacement(0.3).z(), 0.005 + 0.01, 1e-15);               // zero velocity after the profile
+  EXPECT_NEAR(m.translation_velocity(0.05).z(), 0.05, 1e-15);
+  EXPECT_EQ(m.translation_velocity(0.25).z(), 0.0);
+  EXPECT_NEAR(m.angle(0.5), 0.7853981633974483, 1e-15);
+  EXPECT_NEAR(m.angular_rate(0.5), 1.5707963267948966, 1e-15);
+  EXPECT_NEAR(m.angle(2.0), 1.5707963267948966, 1e-15);                    // held at the end value
+  EXPECT_EQ(m.angular_rate(2.0), 0.0);
+  // The wall's velocity is the derivative of its placement.
+  MeshWall w = fan(m);
+  const double t = 0.15, h = 1e-7;  // while translating and rotating
+  move_wall(w, t - h);
+  const Eigen::Vector3d a = w.vertices[2];
+  move_wall(w, t + h);
+  const Eigen::Vector3d b = w.vertices[2];
+  move_wall(w, t);
+  const Eigen::Vector3d v = wall_velocity(w, w.vertices[2], t);
+  EXPECT_GT(v.norm(), 1e-3);
+  EXPECT_LT(((b - a) / (2 * h) - v).norm(), 1e-6 * v.norm());
+}

@@ -1,3 +1,4 @@
+#include "clumpkit/dem/checkpoint.hpp"
 #include "clumpkit/dem/insertion.hpp"
 #include "clumpkit/dem/scenario.hpp"
 #include "clumpkit/dem/step.hpp"
@@ -131,6 +132,12 @@ material = "seed"
   const auto dir = test::scratch_dir() / "out";
   test::expect_error([&] { run_scenario(s, dir); }, "blow-up at t");
   EXPECT_TRUE(std::filesystem::exists(dir / "series.csv"));
+
+  // With the overlap limit at its loosest, the energy check still catches the same instability.
+  text.replace(text.find("force_time_step = true"), 22, "force_time_step = true\nmax_overlap = 0.5");
+  Scenario loose = load_scenario(write(text));
+  for (auto& b : loose.world.bodies) b.v = {3, -2, 1};
+  test::expect_error([&] { run_scenario(loose, test::scratch_dir() / "out2"); }, "blow-up at t");
 }
 
 TEST(CliRun, ImpactExampleWritesFramesAndSeries) {
@@ -163,7 +170,7 @@ TEST(CliRun, EveryExampleRuns) {
   }
 }
 
-TEST(CliRun, ResumedRunContinuesBitForBit) {
+TEST(CliRun, ResumedRunWithRainContinuesBitForBit) {
   const std::string text = R"(
 [simulation]
 duration = 0.05
@@ -185,9 +192,11 @@ open_top = true
 material = "seed"
 [[bodies]]
 sphere_radius = 0.0008
-count = 40
+count = 20
+batches = 3
+every = 0.015
 size_sd = 0.1
-lo = [0, 0, 0]
+lo = [0, 0, 0.005]
 hi = [0.008, 0.008, 0.02]
 material = "seed"
 [output]
@@ -205,6 +214,12 @@ every = 0.01
     std::ifstream in(p, std::ios::binary);
     return std::string((std::istreambuf_iterator<char>(in)), {});
   };
+  // Rain: three batches of 20 (at 0, 0.015, 0.03 s), the last one after the split.
+  World w;
+  w.materials = {{{2.6e7, 0.3}, 1000}};
+  RunCursor cursor;
+  read_checkpoint(dir / "once" / "checkpoint.bin", w, cursor);
+  EXPECT_EQ(w.bodies.size(), 60u);
   EXPECT_TRUE(slurp(dir / "once" / "checkpoint.bin") == slurp(dir / "split" / "checkpoint.bin"))
       << "the resumed run's final state differs from the uninterrupted one";
   EXPECT_EQ(slurp(dir / "once" / "series.csv"), slurp(dir / "split" / "series.csv"));

@@ -11,15 +11,25 @@
 
 namespace clumpkit::dem {
 
-// Constant translation velocity and/or rotation rate about an axis, active for t in [start, end).
+// Prescribed motion: a constant translation velocity and rotation rate about an axis active for
+// t in [start, end), plus (added to them) a piecewise-linear translation velocity profile
+// (zero outside its times) and a piecewise-linear angle profile about the same axis (held at
+// its end values outside its times).
 struct WallMotion {
   Eigen::Vector3d velocity = Eigen::Vector3d::Zero();      // m/s
   Eigen::Vector3d axis_point = Eigen::Vector3d::Zero();
   Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();          // unit
   double angular_velocity = 0;                               // rad/s about axis
   double start = 0, end = 1e300;                             // s
+  std::vector<std::pair<double, Eigen::Vector3d>> velocity_profile;  // (t, v), t ascending
+  std::vector<std::pair<double, double>> angle_profile;              // (t, theta), t ascending
+
   double active_time(double t) const { return std::clamp(t, start, end) - start; }
   bool moving(double t) const { return t >= start && t < end; }
+  Eigen::Vector3d displacement(double t) const;   // of the axis point since t = 0
+  Eigen::Vector3d translation_velocity(double t) const;
+  double angle(double t) const;                   // about the axis since t = 0
+  double angular_rate(double t) const;
 };
 
 struct MeshWall {

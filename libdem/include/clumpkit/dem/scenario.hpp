@@ -2,6 +2,7 @@
 // Scenarios described in TOML (docs/scenarios.md): materials, interactions, walls, bodies
 // (clump files or spheres) inserted in regions, duration, time step and output. SI units.
 // Unknown keys and out-of-range values are errors that name the key.
+#include "clumpkit/dem/insertion.hpp"
 #include "clumpkit/dem/world.hpp"
 
 #include <filesystem>
@@ -15,8 +16,18 @@ struct OutputSettings {
   bool frames = true;    // VTP frames + .pvd
 };
 
+// A group of bodies inserted in `batches` batches, `every` seconds apart (rain insertion); the
+// first batch is in place at t = 0. Batch k uses the seed seed + k.
+struct InsertionGroup {
+  BodyTemplate body;
+  Insertion how;
+  int batches = 1;
+  double every = 0;
+};
+
 struct Scenario {
   World world;
+  std::vector<InsertionGroup> groups;
   double duration = 0;           // s
   double max_overlap = 0.15;     // blow-up limit: overlap / radius
   OutputSettings output;
