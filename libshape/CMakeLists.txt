@@ -15,6 +15,7 @@ add_library(clumpkit_shape
   src/mesh_oracle.cpp
   src/clump.cpp
   src/clump_metrics.cpp
+  src/surface_samples.cpp
   src/fit/fit_objective.cpp
   src/fit/fit_clump.cpp
   src/clump_file.cpp

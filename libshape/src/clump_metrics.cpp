@@ -3,6 +3,7 @@
 #include "clumpkit/shape/mesh_properties.hpp"
 #include "mesh_oracle.hpp"
 #include "random.hpp"
+#include "surface_samples.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -53,23 +54,9 @@ ClumpMetrics clump_metrics(const Clump& clump, const Mesh& mesh, const MetricOpt
   m.com_offset = (com_mesh - T.centroid).norm() / r_eq;
 
   // Surface deviation d(p) = min_i(|p - c_i| - r_i) at area-weighted random points on T.
-  std::vector<double> cumulative;
-  cumulative.reserve(mesh.faces.size());
-  double acc = 0;
-  for (std::size_t f = 0; f < mesh.faces.size(); ++f) {
-    acc += 0.5 * (mesh.corner(f, 1) - mesh.corner(f, 0)).cross(mesh.corner(f, 2) - mesh.corner(f, 0)).norm();
-    cumulative.push_back(acc);
-  }
   Random rng(options.seed);
   double sum2 = 0, dmax = 0;
-  for (int k = 0; k < options.surface_samples; ++k) {
-    const auto f = static_cast<std::size_t>(std::lower_bound(cumulative.begin(), cumulative.end(), rng.uniform() * acc) -
-                                            cumulative.begin());
-    const std::size_t face = std::min(f, mesh.faces.size() - 1);
-    double a = rng.uniform(), b = rng.uniform();
-    if (a + b > 1) a = 1 - a, b = 1 - b;
-    const Eigen::Vector3d p = mesh.corner(face, 0) + a * (mesh.corner(face, 1) - mesh.corner(face, 0)) +
-                              b * (mesh.corner(face, 2) - mesh.corner(face, 0));
+  for (const Eigen::Vector3d& p : surface_samples(mesh, options.surface_samples, rng)) {
     double d = 1e300;
     for (const auto& s : spheres) d = std::min(d, (p - s.centre).norm() - s.radius);
     sum2 += d * d;

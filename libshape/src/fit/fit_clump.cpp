@@ -2,6 +2,7 @@
 
 #include "../mesh_oracle.hpp"
 #include "../random.hpp"
+#include "../surface_samples.hpp"
 #include "clumpkit/error.hpp"
 #include "clumpkit/shape/mesh_health.hpp"
 #include "clumpkit/shape/mesh_properties.hpp"
@@ -54,24 +55,6 @@ void make_volume_samples(const MeshOracle& oracle, int count, Random& rng, fit::
     }
   d.target_volume = 0;
   for (double l : d.label) d.target_volume += l * d.cell_volume;
-}
-
-void make_surface_samples(const Mesh& mesh, int count, Random& rng, std::vector<Eigen::Vector3d>& out) {
-  std::vector<double> cumulative;
-  double acc = 0;
-  for (std::size_t f = 0; f < mesh.faces.size(); ++f) {
-    acc += (mesh.corner(f, 1) - mesh.corner(f, 0)).cross(mesh.corner(f, 2) - mesh.corner(f, 0)).norm();
-    cumulative.push_back(acc);
-  }
-  for (int s = 0; s < count; ++s) {
-    const std::size_t f = std::min<std::size_t>(
-        std::lower_bound(cumulative.begin(), cumulative.end(), rng.uniform() * acc) - cumulative.begin(),
-        mesh.faces.size() - 1);
-    double a = rng.uniform(), b = rng.uniform();
-    if (a + b > 1) a = 1 - a, b = 1 - b;
-    out.push_back(mesh.corner(f, 0) + a * (mesh.corner(f, 1) - mesh.corner(f, 0)) +
-                  b * (mesh.corner(f, 2) - mesh.corner(f, 0)));
-  }
 }
 
 // Containment as an exterior penalty: no surface sample q may lie deeper than tol inside a
@@ -169,7 +152,7 @@ ClumpFitter::ClumpFitter(const Mesh& mesh, const FitOptions& options) : impl_(st
   Random rng(options.seed);
   fit::ObjectiveData& d = I.data;
   make_volume_samples(*I.oracle, I.options.volume_samples, rng, d);
-  make_surface_samples(I.mesh, I.options.surface_samples, rng, d.surface);
+  d.surface = surface_samples(I.mesh, I.options.surface_samples, rng);
   d.r_eq = r_eq;
   d.ref_centre = I.props.centroid;
   d.waviness_weight = I.options.waviness_weight;
