@@ -1,6 +1,7 @@
 #include "clumpkit/shape/mesh_health.hpp"
 
 #include "cgal_mesh.hpp"
+#include "disjoint_sets.hpp"
 #include "clumpkit/error.hpp"
 #include "clumpkit/shape/mesh_properties.hpp"
 
@@ -16,10 +17,6 @@ namespace {
 
 namespace PMP = CGAL::Polygon_mesh_processing;
 
-std::size_t find_root(std::vector<std::size_t>& parent, std::size_t i) {
-  while (parent[i] != i) i = parent[i] = parent[parent[i]];
-  return i;
-}
 
 }  // namespace
 
@@ -32,8 +29,7 @@ MeshHealth mesh_health(const Mesh& mesh) {
   // Edge use: for the undirected edge {a, b}, count faces and the net winding (+1 for a->b).
   struct EdgeUse { int faces = 0; int winding = 0; };
   std::map<std::pair<int, int>, EdgeUse> edges;
-  std::vector<std::size_t> parent(mesh.vertices.size());
-  std::iota(parent.begin(), parent.end(), 0);
+  DisjointSets sets(mesh.vertices.size());
   for (std::size_t f = 0; f < mesh.faces.size(); ++f) {
     const auto& t = mesh.faces[f];
     const cgal::Point p0(mesh.corner(f, 0).x(), mesh.corner(f, 0).y(), mesh.corner(f, 0).z());
@@ -46,7 +42,7 @@ MeshHealth mesh_health(const Mesh& mesh) {
       auto& e = edges[{std::min(a, b), std::max(a, b)}];
       ++e.faces;
       e.winding += a < b ? 1 : -1;
-      parent[find_root(parent, a)] = find_root(parent, b);
+      sets.join(a, b);
     }
   }
   for (const auto& [key, e] : edges) {
@@ -56,7 +52,7 @@ MeshHealth mesh_health(const Mesh& mesh) {
   }
   std::vector<char> root_seen(mesh.vertices.size(), 0);
   for (const auto& t : mesh.faces) {
-    const auto r = find_root(parent, t[0]);
+    const auto r = sets.find(t[0]);
     if (!root_seen[r]) {
       root_seen[r] = 1;
       ++h.components;

@@ -1,6 +1,7 @@
 #include "clumpkit/shape/mesh_repair.hpp"
 
 #include "cgal_mesh.hpp"
+#include "disjoint_sets.hpp"
 #include "clumpkit/error.hpp"
 #include "clumpkit/shape/mesh_properties.hpp"
 
@@ -58,22 +59,17 @@ double largest_hole(const Mesh& mesh) {
   std::map<std::pair<int, int>, int> uses;
   for (const auto& f : mesh.faces)
     for (int k = 0; k < 3; ++k) ++uses[{std::min(f[k], f[(k + 1) % 3]), std::max(f[k], f[(k + 1) % 3])}];
-  std::vector<int> parent(mesh.vertices.size());
-  for (std::size_t i = 0; i < parent.size(); ++i) parent[i] = static_cast<int>(i);
-  auto root = [&](int i) {
-    while (parent[i] != i) i = parent[i] = parent[parent[i]];
-    return i;
-  };
+  DisjointSets sets(mesh.vertices.size());
   std::vector<char> on_border(mesh.vertices.size(), 0);
   for (const auto& [e, n] : uses)
     if (n == 1) {
-      parent[root(e.first)] = root(e.second);
+      sets.join(e.first, e.second);
       on_border[e.first] = on_border[e.second] = 1;
     }
   std::map<int, Bounds> loops;
   for (std::size_t i = 0; i < mesh.vertices.size(); ++i) {
     if (!on_border[i]) continue;
-    auto [it, fresh] = loops.try_emplace(root(static_cast<int>(i)), Bounds{mesh.vertices[i], mesh.vertices[i]});
+    auto [it, fresh] = loops.try_emplace(sets.find(static_cast<int>(i)), Bounds{mesh.vertices[i], mesh.vertices[i]});
     if (!fresh) {
       it->second.lo = it->second.lo.cwiseMin(mesh.vertices[i]);
       it->second.hi = it->second.hi.cwiseMax(mesh.vertices[i]);

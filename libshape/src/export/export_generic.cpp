@@ -1,5 +1,6 @@
 // Generic files: CSV (x,y,z,r), VTK XML PolyData for ParaView, and an STL of the union surface.
 #include "../cgal_mesh.hpp"
+#include "../disjoint_sets.hpp"
 #include "clumpkit/shape/mesh_io.hpp"
 #include "export_common.hpp"
 
@@ -67,13 +68,9 @@ namespace {
 // The outward shell of largest volume: wrapping a point sample of a closed surface also makes
 // an inner, inward-facing shell, which this drops.
 Mesh outer_shell(const Mesh& m) {
-  std::vector<int> parent(m.vertices.size());
-  for (std::size_t i = 0; i < parent.size(); ++i) parent[i] = static_cast<int>(i);
-  const auto root = [&](int i) {
-    while (parent[i] != i) i = parent[i] = parent[parent[i]];
-    return i;
-  };
-  for (const auto& f : m.faces) parent[root(f[0])] = root(f[1]), parent[root(f[1])] = root(f[2]);
+  DisjointSets sets(m.vertices.size());
+  for (const auto& f : m.faces) sets.join(f[0], f[1]), sets.join(f[1], f[2]);
+  const auto root = [&](int v) { return sets.find(v); };
   std::map<int, double> volume;
   for (std::size_t f = 0; f < m.faces.size(); ++f)
     volume[root(m.faces[f][0])] += m.corner(f, 0).dot(m.corner(f, 1).cross(m.corner(f, 2))) / 6;
