@@ -21,6 +21,7 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(tomlplusplus REQUIRED)
+find_package(OpenMP REQUIRED)
 
 add_subdirectory(libshape)
 add_subdirectory(libdem)

@@ -1,6 +1,7 @@
 #include "clumpkit/dem/checkpoint.hpp"
 
 #include "clumpkit/atomic_file.hpp"
+#include "clumpkit/dem/step.hpp"
 #include "clumpkit/error.hpp"
 
 #include <fmt/format.h>
@@ -13,7 +14,7 @@
 namespace clumpkit::dem {
 namespace {
 
-constexpr char magic[8] = {'C', 'K', 'D', 'E', 'M', 'C', 'P', '3'};
+constexpr char magic[8] = {'C', 'K', 'D', 'E', 'M', 'C', 'P', '4'};
 
 struct Out {
   std::string bytes;
@@ -61,12 +62,10 @@ void write_checkpoint(const std::filesystem::path& path, const World& w, const R
     o.vec(b.x), o.vec(b.v), o.put(b.q.w()), o.put(b.q.x()), o.put(b.q.y()), o.put(b.q.z()), o.vec(b.L);
     o.put(b.mass), o.vec(b.inertia), o.put(static_cast<int>(b.fixed)), o.vec(b.force), o.vec(b.torque);
   }
-  // Shear history in key order, so the file itself is deterministic.
-  for (const auto* history : {&w.shear, &w.rolling_spring}) {
-    const std::map<std::uint64_t, Eigen::Vector3d> sorted(history->begin(), history->end());
-    o.put(static_cast<std::uint64_t>(sorted.size()));
-    for (const auto& [k, s] : sorted) o.put(k), o.vec(s);
-  }
+  // Contact histories in key order, so the file itself is deterministic.
+  const std::vector<HistoryRecord> histories = contact_histories(w);
+  o.put(static_cast<std::uint64_t>(histories.size()));
+  for (const auto& h : histories) o.put(h.a), o.put(h.b), o.vec(h.shear), o.vec(h.roll);
   o.put(c.next_output);
   o.put(static_cast<std::uint64_t>(c.frame_times.size()));
   for (double t : c.frame_times) o.put(t);
@@ -100,14 +99,8 @@ void read_checkpoint(const std::filesystem::path& path, World& w, RunCursor& c) 
     b.L = in.vec(), b.mass = in.get<double>(), b.inertia = in.vec(), b.fixed = in.get<int>() != 0;
     b.force = in.vec(), b.torque = in.vec();
   }
-  for (auto* history : {&w.shear, &w.rolling_spring}) {
-    history->clear();
-    const std::size_t ns = in.count(1000000000);
-    for (std::size_t i = 0; i < ns; ++i) {
-      const auto k = in.get<std::uint64_t>();
-      (*history)[k] = in.vec();
-    }
-  }
+  std::vector<HistoryRecord> histories(in.count(1000000000));
+  for (auto& h : histories) h.a = in.get<std::uint64_t>(), h.b = in.get<std::uint64_t>(), h.shear = in.vec(), h.roll = in.vec();
   c.next_output = in.get<double>();
   c.frame_times.resize(in.count(100000000));
   for (double& t : c.frame_times) t = in.get<double>();
@@ -122,6 +115,7 @@ void read_checkpoint(const std::filesystem::path& path, World& w, RunCursor& c) 
                               "scenario that wrote it", path.string()));
   }
   for (auto& m : w.meshes) move_wall(m, w.time);
+  restore_contact_histories(w, histories);
 }
 
 }  // namespace clumpkit::dem

@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 
 #include <algorithm>
+#include <numeric>
 #include <set>
 
 namespace clumpkit::dem {
@@ -116,13 +117,20 @@ std::uint64_t edge_key(int a, int b) {
 }  // namespace
 
 std::vector<MeshContact> mesh_contacts(const MeshWall& w, const Eigen::Vector3d& c, double r) {
+  std::vector<int> all(w.triangles.size());
+  std::iota(all.begin(), all.end(), 0);
+  return mesh_contacts(w, c, r, all);
+}
+
+std::vector<MeshContact> mesh_contacts(const MeshWall& w, const Eigen::Vector3d& c, double r,
+                                       std::span<const int> candidates) {
   struct Candidate {
     int tri;
     Closest cl;
     double d;
   };
   std::vector<Candidate> cand;
-  for (std::size_t t = 0; t < w.triangles.size(); ++t) {
+  for (const int t : candidates) {
     const auto& T = w.triangles[t];
     const Eigen::Vector3d &A = w.vertices[T[0]], &B = w.vertices[T[1]], &C = w.vertices[T[2]];
     const Eigen::Vector3d lo = A.cwiseMin(B).cwiseMin(C), hi = A.cwiseMax(B).cwiseMax(C);

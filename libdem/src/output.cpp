@@ -81,7 +81,7 @@ std::string time_series_header(const World& w) {
 }
 
 std::string time_series_row(const World& w) {
-  std::string r = fmt::format("{:.9g},{:.9g},{},{:.6g}", w.time, kinetic_energy(w), w.shear.size(), w.max_overlap_ratio);
+  std::string r = fmt::format("{:.9g},{:.9g},{},{:.6g}", w.time, kinetic_energy(w), contact_count(w), w.max_overlap_ratio);
   for (const auto& f : w.plane_forces) r += fmt::format(",{:.6g},{:.6g},{:.6g}", f.x(), f.y(), f.z());
   for (const auto& f : w.mesh_forces) r += fmt::format(",{:.6g},{:.6g},{:.6g}", f.x(), f.y(), f.z());
   return r + "\n";

@@ -1,15 +1,15 @@
 #include "clumpkit/dem/step.hpp"
 
+#include "clumpkit/error.hpp"
+#include "neighbours.hpp"
+
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
-#include <unordered_set>
 
 namespace clumpkit::dem {
 namespace {
-
-struct SphereState {
-  Eigen::Vector3d p;  // centre, space frame
-};
 
 // Contact geometry, computed once and handed to the laws.
 struct ContactGeometry {
@@ -21,9 +21,18 @@ struct ContactGeometry {
   Eigen::Vector3d v_rel;     // velocity of i's material point relative to j's, at the contact
 };
 
-Eigen::Vector3d point_velocity(const Body& b, const Eigen::Vector3d& c) { return b.v + b.omega().cross(c - b.x); }
+// What one contact does: the force on i, the torques about the centres of mass of i and j.
+struct ContactResponse {
+  Eigen::Vector3d f, torque_i, torque_j;
+};
 
-// splitmix64 finaliser: spreads contact-history keys.
+// The two bodies of a contact as the laws see them (j absent for a wall).
+struct BodySide {
+  const Body* body = nullptr;
+  Eigen::Vector3d omega = Eigen::Vector3d::Zero();
+};
+
+// splitmix64 finaliser: spreads wall-feature keys.
 std::uint64_t mix(std::uint64_t x) {
   x += 0x9e3779b97f4a7c15ULL;
   x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
@@ -31,55 +40,54 @@ std::uint64_t mix(std::uint64_t x) {
   return x ^ (x >> 31);
 }
 
+std::uint64_t mesh_feature_key(std::size_t k, const MeshContact& mc) {
+  const std::uint64_t h = mix((k << 2) | static_cast<std::uint64_t>(mc.feature)) * 3 ^
+                          mix(mc.feature_id + 0x9e3779b97f4a7c15ULL * (k + 1));
+  return (h >> 2) | (std::uint64_t(1) << 62);  // planes use their small index
+}
+
 PairParameters parameters(const World& w, int ma, int mb) {
   const Interaction& it = w.interaction(ma, mb);
   return {effective_youngs(w.materials[ma].elastic, w.materials[mb].elastic),
           effective_shear(w.materials[ma].elastic, w.materials[mb].elastic), damping_ratio(it.restitution),
-          it.friction, it.rolling_friction};
+          it.friction, it.rolling_friction, it.rolling_damping};
 }
 
-// Applies the contact force (and rolling torque) to body i and, when j >= 0, the reaction to j.
-void apply_contact(World& w, const ContactGeometry& g, const PairParameters& p, std::uint64_t key, int bi, int bj,
-                   std::unordered_set<std::uint64_t>& alive) {
+// Hertz-Mindlin with the world's rolling model; updates the contact's shear and rolling spring.
+ContactResponse respond(const World& w, const ContactGeometry& g, const PairParameters& p, Eigen::Vector3d& shear,
+                        Eigen::Vector3d& spring, const BodySide& i, const BodySide& j) {
   const double vn = g.v_rel.dot(g.n);
   const Eigen::Vector3d vt = g.v_rel - vn * g.n;
   const NormalForce fn = hertz_normal(p, g.r_eff, g.m_eff, g.delta, vn);
-  Eigen::Vector3d& shear = w.shear.try_emplace(key, Eigen::Vector3d::Zero()).first->second;  // new contact: no history
-  alive.insert(key);
   const Eigen::Vector3d ft = tangential_history(shear, vt, g.n, w.dt, fn, p.friction);
-  const Eigen::Vector3d f = fn.total * g.n + ft;
-  Body& a = w.bodies[bi];
-  a.force += f;
-  a.torque += (g.point - a.x).cross(f);
-  Eigen::Vector3d tau_roll = Eigen::Vector3d::Zero();
-  if (p.rolling_friction > 0) {
-    if (w.rolling == RollingModel::standard) {
-      a.torque += rolling_standard(p.rolling_friction, fn.total, (g.point - a.x).norm(), a.omega());
-    } else if (w.rolling == RollingModel::cdt) {
-      const Eigen::Vector3d wj = bj >= 0 ? w.bodies[bj].omega() : Eigen::Vector3d::Zero();
-      tau_roll = rolling_cdt(p.rolling_friction, fn.elastic, g.r_eff, a.omega() - wj, g.n);
-      a.torque += tau_roll;
-    } else if (w.rolling == RollingModel::epsd) {
-      const Eigen::Vector3d wj = bj >= 0 ? w.bodies[bj].omega() : Eigen::Vector3d::Zero();
-      // I_r = 1.4 (m_i R_i^2)(m_j R_j^2)/(m_i R_i^2 + m_j R_j^2); a wall: 1.4 m_i R_i^2.
-      const double ri = g.r_i, rj = g.r_j;
-      const double ai = a.mass * ri * ri;
-      const double inertia_r = bj >= 0 ? 1.4 * ai * (w.bodies[bj].mass * rj * rj) / (ai + w.bodies[bj].mass * rj * rj)
-                                       : 1.4 * ai;
-      Eigen::Vector3d& spring = w.rolling_spring.try_emplace(key, Eigen::Vector3d::Zero()).first->second;
-      tau_roll = rolling_epsd(spring, p.rolling_friction, p.rolling_damping, fn.kn, fn.total, g.r_eff, inertia_r,
-                              a.omega() - wj, g.n, w.dt);
-      a.torque += tau_roll;
-    }
+  ContactResponse r;
+  r.f = fn.total * g.n + ft;
+  r.torque_i = (g.point - i.body->x).cross(r.f);
+  r.torque_j = j.body ? Eigen::Vector3d(-(g.point - j.body->x).cross(r.f)) : Eigen::Vector3d::Zero();
+  if (p.rolling_friction <= 0 || w.rolling == RollingModel::none) return r;
+  if (w.rolling == RollingModel::standard) {
+    r.torque_i += rolling_standard(p.rolling_friction, fn.total, (g.point - i.body->x).norm(), i.omega);
+    if (j.body) r.torque_j += rolling_standard(p.rolling_friction, fn.total, (g.point - j.body->x).norm(), j.omega);
+    return r;
   }
-  if (bj >= 0) {
-    Body& b = w.bodies[bj];
-    b.force -= f;
-    b.torque -= (g.point - b.x).cross(f);
-    if (w.rolling == RollingModel::standard && p.rolling_friction > 0)
-      b.torque += rolling_standard(p.rolling_friction, fn.total, (g.point - b.x).norm(), b.omega());
-    if (w.rolling == RollingModel::cdt || w.rolling == RollingModel::epsd) b.torque -= tau_roll;
+  Eigen::Vector3d tau;
+  if (w.rolling == RollingModel::cdt) {
+    tau = rolling_cdt(p.rolling_friction, fn.elastic, g.r_eff, i.omega - j.omega, g.n);
+  } else {
+    // I_r = 1.4 (m_i R_i^2)(m_j R_j^2)/(m_i R_i^2 + m_j R_j^2); a wall: 1.4 m_i R_i^2.
+    const double ai = i.body->mass * g.r_i * g.r_i;
+    const double aj = j.body ? j.body->mass * g.r_j * g.r_j : 0;
+    const double inertia_r = j.body ? 1.4 * ai * aj / (ai + aj) : 1.4 * ai;
+    tau = rolling_epsd(spring, p.rolling_friction, p.rolling_damping, fn.kn, fn.total, g.r_eff, inertia_r,
+                       i.omega - j.omega, g.n, w.dt);
   }
+  r.torque_i += tau;
+  r.torque_j -= tau;
+  return r;
+}
+
+Eigen::Vector3d point_velocity(const Body& b, const Eigen::Vector3d& omega, const Eigen::Vector3d& c) {
+  return b.v + omega.cross(c - b.x);
 }
 
 // Free rotation about body axis k for time h: L_body turns by -theta, Q by +theta (theta = h L_k / I_k).
@@ -90,125 +98,187 @@ void rotate_about(Body& b, Eigen::Vector3d& Lb, int k, double h) {
   b.q = (b.q * Eigen::Quaterniond(r)).normalized();
 }
 
+
+// Sphere i against every plane and its candidate mesh triangles; carries the slot history.
+void wall_contacts(World& w, const std::vector<PairParameters>& table, std::size_t i, double& max_overlap) {
+  ContactState& cs = w.contacts;
+  const Sphere& si = w.spheres[i];
+  const Body& b = w.bodies[si.body];
+  const Eigen::Vector3d& p = cs.sphere_pos[i];
+  const BodySide side{&b, cs.body_omega[si.body]};
+  WallContact* slots = &cs.wall[i * ContactState::wall_slots];
+  const int old_count = cs.wall_count[i];
+  std::array<WallContact, ContactState::wall_slots> now;
+  int count = 0;
+  const std::size_t nm = w.materials.size();
+  const auto add = [&](std::uint64_t key, int wall, const ContactGeometry& g, int material, const Eigen::Vector3d& drift) {
+    if (count == ContactState::wall_slots)
+      throw Error(fmt::format("sphere {} touches more than {} wall features at t = {:.6g} s; coarsen the wall mesh "
+                              "or check for a crushed particle", i, ContactState::wall_slots, w.time));
+    WallContact c;
+    c.key = key, c.wall = wall;
+    for (int s = 0; s < old_count; ++s)
+      if (slots[s].key == key) c.shear = slots[s].shear, c.roll = slots[s].roll;
+    ContactGeometry gg = g;
+    gg.v_rel -= drift;
+    const ContactResponse r = respond(w, gg, table[si.material * nm + material], c.shear, c.roll, side, BodySide{});
+    c.force = r.f;
+    cs.sphere_force[i] += r.f;
+    cs.sphere_torque[i] += r.torque_i;
+    max_overlap = std::max(max_overlap, g.delta / si.radius);
+    now[count++] = c;
+  };
+  for (std::size_t k = 0; k < w.planes.size(); ++k) {
+    const Plane& pl = w.planes[k];
+    const double h = (p - pl.point).dot(pl.normal), delta = si.radius - h;
+    if (delta <= 0) continue;
+    ContactGeometry g;
+    g.delta = delta;
+    g.n = pl.normal;
+    g.point = p - g.n * (si.radius - 0.5 * delta);
+    g.r_eff = g.r_i = si.radius;
+    g.m_eff = b.mass;
+    g.v_rel = point_velocity(b, side.omega, g.point);
+    add(k, static_cast<int>(k), g, pl.material, Eigen::Vector3d::Zero());
+  }
+  // Mesh walls: candidates come grouped by mesh.
+  for (int c = cs.mesh_first[i]; c < cs.mesh_first[i + 1];) {
+    const int k = cs.mesh_candidates[c].first;
+    int e = c;
+    while (e < cs.mesh_first[i + 1] && cs.mesh_candidates[e].first == k) ++e;
+    thread_local std::vector<int> tris;
+    tris.clear();
+    for (int t = c; t < e; ++t) tris.push_back(cs.mesh_candidates[t].second);
+    const MeshWall& mw = w.meshes[k];
+    for (const MeshContact& mc : mesh_contacts(mw, p, si.radius, tris)) {
+      const double dist = mc.distance;
+      if (dist <= 0) continue;
+      ContactGeometry g;
+      g.delta = si.radius - dist;
+      g.n = (p - mc.point) / dist;
+      g.point = mc.point - 0.5 * g.delta * g.n;  // midway between the wall and the sphere surface
+      g.r_eff = g.r_i = si.radius;
+      g.m_eff = b.mass;
+      g.v_rel = point_velocity(b, side.omega, g.point);
+      add(mesh_feature_key(k, mc), static_cast<int>(w.planes.size()) + k, g, mw.material,
+          wall_velocity(mw, mc.point, w.time));
+    }
+    c = e;
+  }
+  std::copy(now.begin(), now.begin() + count, slots);
+  cs.wall_count[i] = count;
+}
+
 }  // namespace
 
 void compute_forces(World& w) {
-  for (auto& b : w.bodies) {
-    b.force = b.mass * w.gravity;
-    b.torque.setZero();
-  }
-  const std::size_t n = w.spheres.size();
-  std::vector<SphereState> s(n);
-  double r_max = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    const Body& b = w.bodies[w.spheres[i].body];
-    s[i].p = b.x + b.q * w.spheres[i].offset;
-    r_max = std::max(r_max, w.spheres[i].radius);
-  }
-  std::unordered_set<std::uint64_t> alive;
-  w.max_overlap_ratio = 0;
-  w.plane_forces.assign(w.planes.size(), Eigen::Vector3d::Zero());
+  ContactState& cs = w.contacts;
+  const std::size_t n = w.spheres.size(), nb = w.bodies.size();
+  const int nt = thread_count(w);
+  cs.body_rotation.resize(nb);
+  cs.body_omega.resize(nb);
+  parallel_for(nb, nt, [&](std::size_t b) {
+    const Body& body = w.bodies[b];
+    const Eigen::Matrix3d R = body.q.toRotationMatrix();
+    cs.body_rotation[b] = R;
+    cs.body_omega[b] = R * (R.transpose() * body.L).cwiseQuotient(body.inertia);  // w = R I^-1 R^T L
+  });
+  cs.sphere_pos.resize(n);
+  parallel_for(n, nt, [&](std::size_t i) {
+    const Sphere& s = w.spheres[i];
+    cs.sphere_pos[i] = w.bodies[s.body].x + cs.body_rotation[s.body] * s.offset;
+  });
+  if (needs_rebuild(w)) build_neighbours(w);
 
-  // Sphere-sphere: linked cells of size 2 r_max, pairs of spheres of different bodies.
-  if (n > 1) {
-    const double cell = 2 * r_max;
-    std::unordered_map<std::uint64_t, std::vector<int>> cells;
-    const auto key_of = [&](const Eigen::Vector3d& p, int dx, int dy, int dz) {
-      const auto c = [&](double x, int d) { return static_cast<std::uint64_t>(static_cast<std::int64_t>(std::floor(x / cell)) + d + (1 << 20)) & 0x1fffff; };
-      return (c(p.x(), dx) << 42) | (c(p.y(), dy) << 21) | c(p.z(), dz);
-    };
-    for (std::size_t i = 0; i < n; ++i) cells[key_of(s[i].p, 0, 0, 0)].push_back(static_cast<int>(i));
-    for (std::size_t i = 0; i < n; ++i)
-      for (int dx = -1; dx <= 1; ++dx)
-        for (int dy = -1; dy <= 1; ++dy)
-          for (int dz = -1; dz <= 1; ++dz) {
-            auto it = cells.find(key_of(s[i].p, dx, dy, dz));
-            if (it == cells.end()) continue;
-            for (int j : it->second) {
-              if (j <= static_cast<int>(i)) continue;
-              const Sphere& si = w.spheres[i];
-              const Sphere& sj = w.spheres[j];
-              if (si.body == sj.body) continue;
-              const Eigen::Vector3d d = s[i].p - s[j].p;
-              const double dist = d.norm(), delta = si.radius + sj.radius - dist;
-              if (delta <= 0 || dist == 0) continue;
-              w.max_overlap_ratio = std::max(w.max_overlap_ratio, delta / std::min(si.radius, sj.radius));
-              ContactGeometry g;
-              g.delta = delta;
-              g.n = d / dist;
-              g.point = s[j].p + g.n * (sj.radius - 0.5 * delta);
-              g.r_eff = harmonic(si.radius, sj.radius);
-              g.r_i = si.radius, g.r_j = sj.radius;
-              const Body& bi = w.bodies[si.body];
-              const Body& bj = w.bodies[sj.body];
-              g.m_eff = harmonic(bi.fixed ? INFINITY : bi.mass, bj.fixed ? INFINITY : bj.mass);
-              g.v_rel = point_velocity(bi, g.point) - point_velocity(bj, g.point);
-              apply_contact(w, g, parameters(w, si.material, sj.material), i * n + j, si.body, sj.body, alive);
-            }
-          }
-  }
-  // Sphere-plane.
-  for (std::size_t k = 0; k < w.planes.size(); ++k) {
-    const Plane& pl = w.planes[k];
-    for (std::size_t i = 0; i < n; ++i) {
-      const Sphere& si = w.spheres[i];
-      const double h = (s[i].p - pl.point).dot(pl.normal), delta = si.radius - h;
-      if (delta <= 0) continue;
-      w.max_overlap_ratio = std::max(w.max_overlap_ratio, delta / si.radius);
-      const Body& b = w.bodies[si.body];
-      ContactGeometry g;
-      g.delta = delta;
-      g.n = pl.normal;
-      g.point = s[i].p - g.n * (si.radius - 0.5 * delta);
-      g.r_eff = si.radius;
-      g.r_i = si.radius;
-      g.m_eff = b.mass;
-      g.v_rel = point_velocity(b, g.point);
-      const Eigen::Vector3d before = w.bodies[si.body].force;
-      apply_contact(w, g, parameters(w, si.material, pl.material), (n * n) + k * n + i, si.body, -1, alive);
-      w.plane_forces[k] -= w.bodies[si.body].force - before;
-    }
-  }
-  // Sphere-mesh walls: one contact per touched face, edge or vertex.
-  w.mesh_forces.assign(w.meshes.size(), Eigen::Vector3d::Zero());
-  for (std::size_t k = 0; k < w.meshes.size(); ++k) {
-    const MeshWall& mw = w.meshes[k];
-    for (std::size_t i = 0; i < n; ++i) {
-      const Sphere& si = w.spheres[i];
-      for (const MeshContact& mc : mesh_contacts(mw, s[i].p, si.radius)) {
-        const double dist = mc.distance, delta = si.radius - dist;
-        if (dist <= 0) continue;
-        w.max_overlap_ratio = std::max(w.max_overlap_ratio, delta / si.radius);
-        const Body& b = w.bodies[si.body];
-        ContactGeometry g;
-        g.delta = delta;
-        g.n = (s[i].p - mc.point) / dist;
-        g.point = mc.point - 0.5 * delta * g.n;  // midway between the wall and the sphere surface
-        g.r_eff = si.radius;
-        g.r_i = si.radius;
-        g.m_eff = b.mass;
-        g.v_rel = point_velocity(b, g.point) - wall_velocity(mw, mc.point, w.time);
-        // History key: top bit set (disjoint from sphere pairs), then sphere, wall, feature.
-        const std::uint64_t key = (std::uint64_t(1) << 63) ^ mix(i) ^ mix((k << 2) | static_cast<std::uint64_t>(mc.feature)) * 3 ^
-                                  mix(mc.feature_id + 0x9e3779b97f4a7c15ULL * (k + 1));
-        const Eigen::Vector3d before = w.bodies[si.body].force;
-        apply_contact(w, g, parameters(w, si.material, mw.material), key, si.body, -1, alive);
-        w.mesh_forces[k] -= w.bodies[si.body].force - before;
+  const std::size_t nm = w.materials.size();
+  std::vector<PairParameters>& table = cs.parameters;
+  table.resize(nm * nm);
+  for (std::size_t a = 0; a < nm; ++a)
+    for (std::size_t b = 0; b < nm; ++b) table[a * nm + b] = parameters(w, static_cast<int>(a), static_cast<int>(b));
+
+  // Pairs: each entry evaluated on its own, histories on the entries (no shared writes).
+  double max_overlap = parallel_for_max(n, nt, [&](std::size_t i) {
+    double worst = 0;
+    const Sphere& si = w.spheres[i];
+    const Eigen::Vector3d& pi = cs.sphere_pos[i];
+    for (int e = cs.first[i]; e < cs.first[i + 1]; ++e) {
+      const int j = cs.other[e];
+      const Sphere& sj = w.spheres[j];
+      const Eigen::Vector3d d = pi - cs.sphere_pos[j];
+      const double dist2 = d.squaredNorm(), reach = si.radius + sj.radius;
+      if (dist2 >= reach * reach || dist2 == 0) {
+        if (cs.touching[e]) cs.shear[e].setZero(), cs.roll[e].setZero(), cs.touching[e] = 0;  // history ends with the contact
+        continue;
       }
+      const double dist = std::sqrt(dist2);
+      ContactGeometry g;
+      g.delta = reach - dist;
+      g.n = d / dist;
+      g.point = cs.sphere_pos[j] + g.n * (sj.radius - 0.5 * g.delta);
+      g.r_eff = harmonic(si.radius, sj.radius);
+      g.r_i = si.radius, g.r_j = sj.radius;
+      const Body& bi = w.bodies[si.body];
+      const Body& bj = w.bodies[sj.body];
+      const BodySide side_i{&bi, cs.body_omega[si.body]}, side_j{&bj, cs.body_omega[sj.body]};
+      g.m_eff = harmonic(bi.fixed ? INFINITY : bi.mass, bj.fixed ? INFINITY : bj.mass);
+      g.v_rel = point_velocity(bi, side_i.omega, g.point) - point_velocity(bj, side_j.omega, g.point);
+      const ContactResponse r = respond(w, g, table[si.material * nm + sj.material], cs.shear[e], cs.roll[e], side_i, side_j);
+      cs.force[e] = r.f, cs.torque_i[e] = r.torque_i, cs.torque_j[e] = r.torque_j;
+      cs.touching[e] = 1;
+      worst = std::max(worst, g.delta / std::min(si.radius, sj.radius));
     }
-  }
-  // Contact history lasts as long as the contact.
-  for (auto* history : {&w.shear, &w.rolling_spring})
-    for (auto it = history->begin(); it != history->end();)
-      it = alive.count(it->first) ? std::next(it) : history->erase(it);
+    return worst;
+  });
+  // Per sphere, in a fixed order: its own entries, then those where it is the partner, then walls.
+  cs.sphere_force.resize(n);
+  cs.sphere_torque.resize(n);
+  std::string failure;  // an exception may not leave an OpenMP region
+  max_overlap = std::max(max_overlap, parallel_for_max(n, nt, [&](std::size_t i) {
+    Eigen::Vector3d f = Eigen::Vector3d::Zero(), t = Eigen::Vector3d::Zero();
+    for (int e = cs.first[i]; e < cs.first[i + 1]; ++e)
+      if (cs.touching[e]) f += cs.force[e], t += cs.torque_i[e];
+    for (int k = cs.rev_first[i]; k < cs.rev_first[i + 1]; ++k) {
+      const int e = cs.rev_entry[k];
+      if (cs.touching[e]) f -= cs.force[e], t += cs.torque_j[e];
+    }
+    cs.sphere_force[i] = f, cs.sphere_torque[i] = t;
+    double worst = 0;
+    try {
+      wall_contacts(w, table, i, worst);
+    } catch (const Error& e) {
+#pragma omp critical(clumpkit_wall_failure)
+      if (failure.empty()) failure = e.what();
+    }
+    return worst;
+  }));
+  if (!failure.empty()) throw Error(failure);
+  w.max_overlap_ratio = max_overlap;
+  parallel_for(nb, nt, [&](std::size_t b) {
+    Body& body = w.bodies[b];
+    body.force = body.mass * w.gravity;
+    body.torque.setZero();
+    for (int s = cs.body_first[b]; s < cs.body_first[b + 1]; ++s)
+      body.force += cs.sphere_force[s], body.torque += cs.sphere_torque[s];
+  });
+  // Wall reactions, summed in sphere order.
+  w.plane_forces.assign(w.planes.size(), Eigen::Vector3d::Zero());
+  w.mesh_forces.assign(w.meshes.size(), Eigen::Vector3d::Zero());
+  const std::size_t np = w.planes.size();
+  for (std::size_t i = 0; i < n; ++i)
+    for (int s = 0; s < cs.wall_count[i]; ++s) {
+      const WallContact& c = cs.wall[i * ContactState::wall_slots + s];
+      (static_cast<std::size_t>(c.wall) < np ? w.plane_forces[c.wall] : w.mesh_forces[c.wall - np]) -= c.force;
+    }
   w.forces_ready = true;
 }
 
 void step(World& w) {
   if (!w.forces_ready) compute_forces(w);
   const double h = w.dt;
-  for (auto& b : w.bodies) {
-    if (b.fixed) continue;
+  const int nt = thread_count(w);
+  parallel_for(w.bodies.size(), nt, [&](std::size_t k) {
+    Body& b = w.bodies[k];
+    if (b.fixed) return;
     b.v += 0.5 * h * b.force / b.mass;  // half kick
     b.L += 0.5 * h * b.torque;
     b.x += h * b.v;                     // drift
@@ -219,15 +289,16 @@ void step(World& w) {
     rotate_about(b, Lb, 1, 0.5 * h);
     rotate_about(b, Lb, 0, 0.5 * h);
     b.L = b.q * Lb;
-  }
+  });
   w.time += h;  // forces below belong to the end of the step (walls moved there)
   for (auto& m : w.meshes) move_wall(m, w.time);
   compute_forces(w);
-  for (auto& b : w.bodies) {
-    if (b.fixed) continue;
+  parallel_for(w.bodies.size(), nt, [&](std::size_t k) {
+    Body& b = w.bodies[k];
+    if (b.fixed) return;
     b.v += 0.5 * h * b.force / b.mass;  // second half kick
     b.L += 0.5 * h * b.torque;
-  }
+  });
 }
 
 double kinetic_energy(const World& w) {

@@ -178,12 +178,12 @@ TEST(ElasticGas, EnergyIsConservedWithoutDampingOrFriction) {
   int contacts = 0;
   for (int s = 0; s < 20000; ++s) {
     step(w);
-    contacts += static_cast<int>(w.shear.size());
+    contacts += static_cast<int>(contact_count(w));
   }
   EXPECT_GT(contacts, 100);  // the spheres did collide
   // Compare at an instant with no contact open, when no energy is stored in an overlap.
-  for (int s = 0; s < 100000 && !w.shear.empty(); ++s) step(w);
-  ASSERT_TRUE(w.shear.empty());
+  for (int s = 0; s < 100000 && contact_count(w) > 0; ++s) step(w);
+  ASSERT_EQ(contact_count(w), 0u);
   EXPECT_NEAR(kinetic_energy(w) / E0, 1, 2e-3);
 }
 

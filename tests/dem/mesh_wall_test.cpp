@@ -74,7 +74,7 @@ TEST(MeshWall, RestingSphereCarriesItsWeightOnASharedVertex) {
   w.dt = 0.02 * hertz_contact_time(w.bodies[b].mass, r, E, 0.1);
   while (w.time < 0.05) step(w);
   EXPECT_NEAR(w.mesh_forces[0].z() / (-w.bodies[b].mass * 9.81), 1, 1e-3);  // one contact, not eight
-  EXPECT_EQ(w.shear.size(), 1u);
+  EXPECT_EQ(contact_count(w), 1u);
 }
 
 TEST(MeshWall, ImpactMatchesTheAnalyticPlane) {

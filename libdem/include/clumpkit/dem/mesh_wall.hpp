@@ -7,6 +7,7 @@
 
 #include <array>
 #include <cstdint>
+#include <span>
 #include <vector>
 
 namespace clumpkit::dem {
@@ -60,5 +61,9 @@ struct MeshContact {
 
 // Contacts of a sphere (centre c, radius r) with the wall after the feature rules above.
 std::vector<MeshContact> mesh_contacts(const MeshWall& wall, const Eigen::Vector3d& c, double r);
+// The same over the candidate triangles only (a neighbour list's cull); every triangle the
+// sphere touches must be among them.
+std::vector<MeshContact> mesh_contacts(const MeshWall& wall, const Eigen::Vector3d& c, double r,
+                                       std::span<const int> candidates);
 
 }  // namespace clumpkit::dem

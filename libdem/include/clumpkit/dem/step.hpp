@@ -6,9 +6,16 @@
 
 namespace clumpkit::dem {
 
-void compute_forces(World& w);  // contacts (linked cells), gravity, rolling friction
+void compute_forces(World& w);  // contacts (Verlet list), gravity, rolling friction
 void step(World& w);            // one time step of w.dt
 double kinetic_energy(const World& w);
 Eigen::Vector3d total_angular_momentum(const World& w);  // about the origin
+
+std::size_t contact_count(const World& w);  // touching pairs and wall contacts, last evaluation
+// Every contact's history, sorted, independent of the neighbour-list layout (checkpoints).
+std::vector<HistoryRecord> contact_histories(const World& w);
+// Drops the neighbour list; the next force evaluation rebuilds it with these histories.
+void restore_contact_histories(World& w, const std::vector<HistoryRecord>& records);
+std::size_t memory_bytes(const World& w);  // bodies, spheres, neighbour list and work arrays
 
 }  // namespace clumpkit::dem

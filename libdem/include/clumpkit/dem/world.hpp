@@ -2,13 +2,13 @@
 // The DEM state: rigid bodies (single spheres or clumps), their spheres, plane walls,
 // materials and pair interactions. Plain data; stepping is free functions (step.hpp).
 #include "clumpkit/dem/contact_laws.hpp"
+#include "clumpkit/dem/contacts.hpp"
 #include "clumpkit/dem/mesh_wall.hpp"
 
 #include <Eigen/Dense>
 #include <Eigen/Geometry>
 
 #include <cstdint>
-#include <unordered_map>
 #include <vector>
 
 namespace clumpkit::dem {
@@ -65,8 +65,8 @@ struct World {
   double dt = 1e-6;
   double time = 0;
   RollingModel rolling = RollingModel::none;
-  std::unordered_map<std::uint64_t, Eigen::Vector3d> shear;  // tangential history per contact
-  std::unordered_map<std::uint64_t, Eigen::Vector3d> rolling_spring;  // EPSD spring torque per contact
+  ContactState contacts;  // neighbour list, contact histories, work arrays
+  int threads = 0;        // OpenMP threads for the force loop and the integrator; 0: OpenMP's default
   bool forces_ready = false;
   // Diagnostics of the last force evaluation.
   double max_overlap_ratio = 0;             // largest overlap / sphere radius

@@ -1,0 +1,68 @@
+#pragma once
+// The contact bookkeeping of a World: a Verlet neighbour list with a skin over linked cells
+// (rebuilt only when some sphere or wall has moved far enough to close the skin), the tangential
+// and rolling-spring history carried on its entries across rebuilds, and a few wall-contact
+// slots per sphere. Plain data owned by World; step.cpp fills it.
+#include "clumpkit/dem/contact_laws.hpp"
+
+#include <Eigen/Dense>
+
+#include <cstdint>
+#include <map>
+#include <vector>
+
+namespace clumpkit::dem {
+
+// Contact history in a form independent of the list layout (checkpoints, restores).
+// Sphere pair i < j: a = i, b = j. Sphere i on a wall feature: a = i | wall_bit, b = the feature key.
+struct HistoryRecord {
+  static constexpr std::uint64_t wall_bit = std::uint64_t(1) << 63;
+  std::uint64_t a = 0, b = 0;
+  Eigen::Vector3d shear = Eigen::Vector3d::Zero(), roll = Eigen::Vector3d::Zero();
+};
+
+// One touching (sphere, wall feature) contact.
+struct WallContact {
+  std::uint64_t key = 0;  // plane k: k; mesh k, feature: a hash of (k, feature kind, feature id) with bit 62 set
+  int wall = 0;           // plane index, or planes.size() + mesh index
+  Eigen::Vector3d shear = Eigen::Vector3d::Zero(), roll = Eigen::Vector3d::Zero();
+  Eigen::Vector3d force = Eigen::Vector3d::Zero();  // on the sphere, last evaluation
+};
+
+struct ContactState {
+  static constexpr int wall_slots = 8;  // wall contacts a sphere may have at once
+
+  double skin = 0;                       // m; 0: chosen from the radii at the first build
+  long builds = 0;                       // neighbour-list builds so far (diagnostic)
+  std::size_t built_for = 0;             // sphere count of the current list
+  std::vector<Eigen::Vector3d> reference;        // sphere centres at the last build
+  std::vector<std::vector<Eigen::Vector3d>> mesh_reference;  // mesh vertices at the last build
+
+  // Pair entries of sphere i: [first[i], first[i+1]), partners j > i ascending.
+  std::vector<int> first, other;
+  std::vector<Eigen::Vector3d> shear, roll;      // history per entry
+  std::vector<std::uint8_t> touching;            // entry in contact at the last evaluation
+  std::vector<Eigen::Vector3d> force, torque_i, torque_j;  // last evaluation per entry (on i; torques about COMs)
+  // Entries in which sphere j is the partner, ascending i: [rev_first[j], rev_first[j+1]).
+  std::vector<int> rev_first, rev_entry;
+
+  // Mesh-wall candidates of sphere i: [mesh_first[i], mesh_first[i+1]) of (mesh, triangle).
+  std::vector<int> mesh_first;
+  std::vector<std::pair<int, int>> mesh_candidates;
+
+  // wall_slots per sphere; wall_count[i] of them in use.
+  std::vector<WallContact> wall;
+  std::vector<int> wall_count;
+
+  // Per sphere and per body, the force and torque of the last evaluation (work arrays).
+  std::vector<Eigen::Vector3d> sphere_pos, sphere_force, sphere_torque;
+  std::vector<Eigen::Matrix3d> body_rotation;
+  std::vector<Eigen::Vector3d> body_omega;
+  std::vector<int> body_first;                   // spheres of body b: [body_first[b], body_first[b+1])
+  std::vector<PairParameters> parameters;        // per material pair, row-major
+
+  // Histories read from a checkpoint, picked up by the next build.
+  std::map<std::pair<std::uint64_t, std::uint64_t>, HistoryRecord> pending;
+};
+
+}  // namespace clumpkit::dem

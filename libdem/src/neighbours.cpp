@@ -1,0 +1,253 @@
+#include "neighbours.hpp"
+
+#include "clumpkit/dem/step.hpp"
+#include "clumpkit/error.hpp"
+
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+namespace clumpkit::dem {
+namespace {
+
+constexpr double default_skin_over_radius = 0.5;  // skin = 0.5 r_max unless set
+
+
+// A dense grid of cells at least `reach` wide over the spheres' bounding box.
+struct CellGrid {
+  Eigen::Vector3d lo;
+  double cell = 1;
+  Eigen::Vector3i dims;
+  std::vector<int> start, order;  // spheres of cell c: order[start[c] .. start[c+1])
+
+  Eigen::Vector3i coord(const Eigen::Vector3d& p) const {
+    return ((p - lo) / cell).array().floor().cast<int>().cwiseMax(0).min(dims.array() - 1);
+  }
+  int index(const Eigen::Vector3i& c) const { return (c.z() * dims.y() + c.y()) * dims.x() + c.x(); }
+};
+
+CellGrid make_grid(const std::vector<Eigen::Vector3d>& p, double reach) {
+  CellGrid g;
+  Eigen::Vector3d lo = p[0], hi = p[0];
+  for (const auto& x : p) lo = lo.cwiseMin(x), hi = hi.cwiseMax(x);
+  g.lo = lo;
+  g.cell = reach;
+  const double limit = std::max<double>(8.0 * static_cast<double>(p.size()), 64.0);  // cells per sphere bounded
+  for (;;) {
+    const Eigen::Vector3d d = ((hi - lo) / g.cell).array().floor() + 1;
+    if (d.prod() <= limit) {
+      g.dims = d.cast<int>();
+      break;
+    }
+    g.cell *= 1.5;
+  }
+  const int nc = g.dims.prod();
+  std::vector<int> cell_of(p.size());
+  g.start.assign(nc + 1, 0);
+  for (std::size_t i = 0; i < p.size(); ++i) ++g.start[(cell_of[i] = g.index(g.coord(p[i]))) + 1];
+  std::partial_sum(g.start.begin(), g.start.end(), g.start.begin());
+  g.order.resize(p.size());
+  std::vector<int> fill(g.start.begin(), g.start.end() - 1);
+  for (std::size_t i = 0; i < p.size(); ++i) g.order[fill[cell_of[i]]++] = static_cast<int>(i);
+  return g;
+}
+
+// Partners j > i of sphere i (other bodies) within r_i + r_j + skin, ascending.
+void partners(const World& w, const CellGrid& g, std::size_t i, double skin, std::vector<int>& out) {
+  out.clear();
+  const auto& p = w.contacts.sphere_pos;
+  const Sphere& si = w.spheres[i];
+  const Eigen::Vector3i c = g.coord(p[i]);
+  for (int dz = -1; dz <= 1; ++dz)
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx) {
+        const Eigen::Vector3i q = c + Eigen::Vector3i(dx, dy, dz);
+        if ((q.array() < 0).any() || (q.array() >= g.dims.array()).any()) continue;
+        const int cell = g.index(q);
+        for (int k = g.start[cell]; k < g.start[cell + 1]; ++k) {
+          const int j = g.order[k];
+          if (j <= static_cast<int>(i) || w.spheres[j].body == si.body) continue;
+          const double reach = si.radius + w.spheres[j].radius + skin;
+          if ((p[i] - p[j]).squaredNorm() < reach * reach) out.push_back(j);
+        }
+      }
+  std::sort(out.begin(), out.end());
+}
+
+// Triangle t of mesh k within `reach` of point c (by the triangle's box).
+bool near_triangle(const MeshWall& m, int t, const Eigen::Vector3d& c, double reach) {
+  const auto& T = m.triangles[t];
+  const Eigen::Vector3d &A = m.vertices[T[0]], &B = m.vertices[T[1]], &C = m.vertices[T[2]];
+  const Eigen::Vector3d lo = A.cwiseMin(B).cwiseMin(C), hi = A.cwiseMax(B).cwiseMax(C);
+  return !((c.array() < lo.array() - reach).any() || (c.array() > hi.array() + reach).any());
+}
+
+}  // namespace
+
+bool needs_rebuild(const World& w) {
+  const ContactState& cs = w.contacts;
+  const std::size_t n = w.spheres.size();
+  if (cs.built_for != n || cs.first.size() != n + 1 || cs.body_first.size() != w.bodies.size() + 1 ||
+      cs.mesh_reference.size() != w.meshes.size() || !cs.pending.empty())
+    return true;
+  const double ds2 =
+      parallel_for_max(n, thread_count(w), [&](std::size_t i) { return (cs.sphere_pos[i] - cs.reference[i]).squaredNorm(); });
+  double dw2 = 0;
+  for (std::size_t k = 0; k < w.meshes.size(); ++k)
+    for (std::size_t v = 0; v < w.meshes[k].vertices.size(); ++v)
+      dw2 = std::max(dw2, (w.meshes[k].vertices[v] - cs.mesh_reference[k][v]).squaredNorm());
+  const double ds = std::sqrt(ds2), dw = std::sqrt(dw2);
+  return 2 * ds >= cs.skin || ds + dw >= cs.skin;  // a gap can have closed by at most this much
+}
+
+void build_neighbours(World& w) {
+  ContactState& cs = w.contacts;
+  const std::size_t n = w.spheres.size(), nb = w.bodies.size();
+  const int nt = thread_count(w);
+  // Bodies own contiguous runs of spheres (add_body appends them so).
+  cs.body_first.assign(nb + 1, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    const int b = w.spheres[i].body;
+    if (b < 0 || static_cast<std::size_t>(b) >= nb || (i > 0 && b < w.spheres[i - 1].body))
+      throw Error("the spheres of each body must be stored together, bodies in order (add bodies with add_body)");
+    ++cs.body_first[b + 1];
+  }
+  std::partial_sum(cs.body_first.begin(), cs.body_first.end(), cs.body_first.begin());
+  double r_max = 0;
+  for (const auto& s : w.spheres) r_max = std::max(r_max, s.radius);
+  if (cs.skin <= 0) cs.skin = default_skin_over_radius * r_max;
+
+  // Pair entries, two passes (count, fill) over a grid of cells 2 r_max + skin wide.
+  std::vector<int> first(n + 1, 0), other;
+  std::vector<Eigen::Vector3d> shear, roll;
+  std::vector<std::uint8_t> touching;
+  if (n > 1) {
+    const CellGrid grid = make_grid(cs.sphere_pos, 2 * r_max + cs.skin);
+    thread_local std::vector<int> buf;
+    parallel_for(n, nt, [&](std::size_t i) {
+      partners(w, grid, i, cs.skin, buf);
+      first[i + 1] = static_cast<int>(buf.size());
+    });
+    std::partial_sum(first.begin(), first.end(), first.begin());
+    other.resize(first[n]);
+    shear.assign(first[n], Eigen::Vector3d::Zero());
+    roll.assign(first[n], Eigen::Vector3d::Zero());
+    touching.assign(first[n], 0);
+    parallel_for(n, nt, [&](std::size_t i) {
+      partners(w, grid, i, cs.skin, buf);
+      std::copy(buf.begin(), buf.end(), other.begin() + first[i]);
+      // Carry the history of entries the old list had (both ascending in j).
+      if (i + 1 < cs.first.size()) {
+        int o = cs.first[i];
+        for (int e = first[i]; e < first[i + 1]; ++e) {
+          while (o < cs.first[i + 1] && cs.other[o] < other[e]) ++o;
+          if (o < cs.first[i + 1] && cs.other[o] == other[e])
+            shear[e] = cs.shear[o], roll[e] = cs.roll[o], touching[e] = cs.touching[o];
+        }
+      }
+    });
+  }
+  if (!cs.pending.empty())
+    for (std::size_t i = 0; i < n; ++i)
+      for (int e = first[i]; e < first[i + 1]; ++e) {
+        const auto it = cs.pending.find({i, static_cast<std::uint64_t>(other[e])});
+        if (it != cs.pending.end()) shear[e] = it->second.shear, roll[e] = it->second.roll, touching[e] = 1;
+      }
+  cs.first.swap(first);
+  cs.other.swap(other);
+  cs.shear.swap(shear);
+  cs.roll.swap(roll);
+  cs.touching.swap(touching);
+  const std::size_t ne = cs.other.size();
+  cs.force.resize(ne), cs.torque_i.resize(ne), cs.torque_j.resize(ne);
+
+  // Partner index: entries where sphere j is the partner, ascending i.
+  cs.rev_first.assign(n + 1, 0);
+  for (int j : cs.other) ++cs.rev_first[j + 1];
+  std::partial_sum(cs.rev_first.begin(), cs.rev_first.end(), cs.rev_first.begin());
+  cs.rev_entry.resize(ne);
+  {
+    std::vector<int> fill(cs.rev_first.begin(), cs.rev_first.end() - 1);
+    for (std::size_t e = 0; e < ne; ++e) cs.rev_entry[fill[cs.other[e]]++] = static_cast<int>(e);
+  }
+
+  // Mesh-wall candidates: triangles within r + skin of the sphere's centre, grouped by mesh.
+  cs.mesh_first.assign(n + 1, 0);
+  cs.mesh_candidates.clear();
+  if (!w.meshes.empty()) {
+    std::vector<std::vector<std::pair<int, int>>> per(n);
+    parallel_for(n, nt, [&](std::size_t i) {
+      for (std::size_t k = 0; k < w.meshes.size(); ++k)
+        for (std::size_t t = 0; t < w.meshes[k].triangles.size(); ++t)
+          if (near_triangle(w.meshes[k], static_cast<int>(t), cs.sphere_pos[i], w.spheres[i].radius + cs.skin))
+            per[i].emplace_back(static_cast<int>(k), static_cast<int>(t));
+    });
+    for (std::size_t i = 0; i < n; ++i) {
+      cs.mesh_candidates.insert(cs.mesh_candidates.end(), per[i].begin(), per[i].end());
+      cs.mesh_first[i + 1] = static_cast<int>(cs.mesh_candidates.size());
+    }
+  }
+
+  // Wall slots keep their place per sphere (spheres are only ever appended).
+  cs.wall.resize(n * ContactState::wall_slots);
+  cs.wall_count.resize(n, 0);
+  for (const auto& [key, r] : cs.pending) {
+    if (!(r.a & HistoryRecord::wall_bit)) continue;
+    const std::size_t i = r.a & ~HistoryRecord::wall_bit;
+    if (i >= n || cs.wall_count[i] == ContactState::wall_slots) continue;
+    WallContact& c = cs.wall[i * ContactState::wall_slots + cs.wall_count[i]++];
+    c = WallContact{};
+    c.key = r.b, c.shear = r.shear, c.roll = r.roll;
+  }
+  cs.pending.clear();
+  cs.reference = cs.sphere_pos;
+  cs.mesh_reference.resize(w.meshes.size());
+  for (std::size_t k = 0; k < w.meshes.size(); ++k) cs.mesh_reference[k] = w.meshes[k].vertices;
+  cs.built_for = n;
+  ++cs.builds;
+}
+
+std::size_t contact_count(const World& w) {
+  const ContactState& cs = w.contacts;
+  std::size_t c = 0;
+  for (auto t : cs.touching) c += t;
+  for (int k : cs.wall_count) c += static_cast<std::size_t>(k);
+  return c;
+}
+
+std::vector<HistoryRecord> contact_histories(const World& w) {
+  const ContactState& cs = w.contacts;
+  std::vector<HistoryRecord> out;
+  for (std::size_t i = 0; i + 1 < cs.first.size(); ++i)
+    for (int e = cs.first[i]; e < cs.first[i + 1]; ++e)
+      if (cs.touching[e]) out.push_back({i, static_cast<std::uint64_t>(cs.other[e]), cs.shear[e], cs.roll[e]});
+  for (std::size_t i = 0; i < cs.wall_count.size(); ++i)
+    for (int s = 0; s < cs.wall_count[i]; ++s) {
+      const WallContact& c = cs.wall[i * ContactState::wall_slots + s];
+      out.push_back({i | HistoryRecord::wall_bit, c.key, c.shear, c.roll});
+    }
+  std::sort(out.begin(), out.end(), [](const auto& x, const auto& y) { return std::tie(x.a, x.b) < std::tie(y.a, y.b); });
+  return out;
+}
+
+void restore_contact_histories(World& w, const std::vector<HistoryRecord>& records) {
+  const double skin = w.contacts.skin;  // a setting, not state
+  w.contacts = ContactState{};
+  w.contacts.skin = skin;
+  for (const auto& r : records) w.contacts.pending[{r.a, r.b}] = r;
+}
+
+std::size_t memory_bytes(const World& w) {
+  const ContactState& cs = w.contacts;
+  const auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
+  std::size_t m = bytes(w.bodies) + bytes(w.spheres);
+  m += bytes(cs.reference) + bytes(cs.first) + bytes(cs.other) + bytes(cs.shear) + bytes(cs.roll) + bytes(cs.touching) +
+       bytes(cs.force) + bytes(cs.torque_i) + bytes(cs.torque_j) + bytes(cs.rev_first) + bytes(cs.rev_entry) +
+       bytes(cs.mesh_first) + bytes(cs.mesh_candidates) + bytes(cs.wall) + bytes(cs.wall_count) +
+       bytes(cs.sphere_pos) + bytes(cs.sphere_force) + bytes(cs.sphere_torque) + bytes(cs.body_rotation) +
+       bytes(cs.body_omega) + bytes(cs.body_first);
+  return m;
+}
+
+}  // namespace clumpkit::dem
