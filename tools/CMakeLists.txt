@@ -6,6 +6,10 @@ add_executable(clumpkit
   cmd_export.cpp
   cmd_import.cpp
   cmd_run.cpp
+  cmd_pile.cpp
+  pile_run.cpp
+  cmd_study.cpp
+  study_report.cpp
   report.cpp
 )
 target_compile_definitions(clumpkit PRIVATE CLUMPKIT_VERSION="${PROJECT_VERSION}")

@@ -29,6 +29,8 @@ int main(int argc, char** argv) {
   clumpkit::cli::add_export_command(app, status);
   clumpkit::cli::add_import_command(app, status);
   clumpkit::cli::add_run_command(app, status);
+  clumpkit::cli::add_pile_command(app, status);
+  clumpkit::cli::add_study_command(app, status);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -16,6 +16,14 @@ double BodyTemplate::bounding_radius() const {
   return r;
 }
 
+BodyTemplate body_template(const shape::Clump& c) {
+  BodyTemplate t;
+  for (const auto& s : c.spheres) t.spheres.push_back({s.centre, s.radius});
+  t.mass = c.mass();
+  t.inertia = c.density * c.principal_moments;
+  return t;
+}
+
 BodyTemplate BodyTemplate::scaled(double s) const {
   BodyTemplate t = *this;
   for (auto& [c, r] : t.spheres) c *= s, r *= s;

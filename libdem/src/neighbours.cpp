@@ -162,16 +162,6 @@ void build_neighbours(World& w) {
   const std::size_t ne = cs.other.size();
   cs.force.resize(ne), cs.torque_i.resize(ne), cs.torque_j.resize(ne);
 
-  // Partner index: entries where sphere j is the partner, ascending i.
-  cs.rev_first.assign(n + 1, 0);
-  for (int j : cs.other) ++cs.rev_first[j + 1];
-  std::partial_sum(cs.rev_first.begin(), cs.rev_first.end(), cs.rev_first.begin());
-  cs.rev_entry.resize(ne);
-  {
-    std::vector<int> fill(cs.rev_first.begin(), cs.rev_first.end() - 1);
-    for (std::size_t e = 0; e < ne; ++e) cs.rev_entry[fill[cs.other[e]]++] = static_cast<int>(e);
-  }
-
   // Mesh-wall candidates: triangles within r + skin of the sphere's centre, grouped by mesh.
   cs.mesh_first.assign(n + 1, 0);
   cs.mesh_candidates.clear();
@@ -189,6 +179,16 @@ void build_neighbours(World& w) {
     }
   }
 
+  // Planes within r + skin (planes do not move).
+  cs.plane_mask.assign(n, 0);
+  parallel_for(n, nt, [&](std::size_t i) {
+    for (std::size_t k = 0; k < w.planes.size(); ++k) {
+      const Plane& pl = w.planes[k];
+      if (k >= 64 || (cs.sphere_pos[i] - pl.point).dot(pl.normal) < w.spheres[i].radius + cs.skin)
+        cs.plane_mask[i] |= std::uint64_t(1) << std::min<std::size_t>(k, 63);
+    }
+  });
+
   // Wall slots keep their place per sphere (spheres are only ever appended).
   cs.wall.resize(n * ContactState::wall_slots);
   cs.wall_count.resize(n, 0);
@@ -197,8 +197,7 @@ void build_neighbours(World& w) {
     const std::size_t i = r.a & ~HistoryRecord::wall_bit;
     if (i >= n || cs.wall_count[i] == ContactState::wall_slots) continue;
     WallContact& c = cs.wall[i * ContactState::wall_slots + cs.wall_count[i]++];
-    c = WallContact{};
-    c.key = r.b, c.shear = r.shear, c.roll = r.roll;
+    c.key = r.b, c.wall = 0, c.shear = r.shear, c.roll = r.roll, c.force.setZero();
   }
   cs.pending.clear();
   cs.reference = cs.sphere_pos;
@@ -243,11 +242,50 @@ std::size_t memory_bytes(const World& w) {
   const auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
   std::size_t m = bytes(w.bodies) + bytes(w.spheres);
   m += bytes(cs.reference) + bytes(cs.first) + bytes(cs.other) + bytes(cs.shear) + bytes(cs.roll) + bytes(cs.touching) +
-       bytes(cs.force) + bytes(cs.torque_i) + bytes(cs.torque_j) + bytes(cs.rev_first) + bytes(cs.rev_entry) +
-       bytes(cs.mesh_first) + bytes(cs.mesh_candidates) + bytes(cs.wall) + bytes(cs.wall_count) +
+       bytes(cs.force) + bytes(cs.torque_i) + bytes(cs.torque_j) + bytes(cs.sphere_xr) +
+       bytes(cs.mesh_first) + bytes(cs.plane_mask) + bytes(cs.mesh_candidates) + bytes(cs.wall) + bytes(cs.wall_count) +
        bytes(cs.sphere_pos) + bytes(cs.sphere_force) + bytes(cs.sphere_torque) + bytes(cs.body_rotation) +
        bytes(cs.body_omega) + bytes(cs.body_first);
   return m;
+}
+
+}  // namespace clumpkit::dem
+
+namespace clumpkit::dem {
+
+void remove_bodies(World& w, const std::vector<char>& drop) {
+  if (drop.size() != w.bodies.size()) throw Error("remove_bodies: one flag per body is needed");
+  std::vector<HistoryRecord> histories = contact_histories(w);
+  std::vector<int> body_map(w.bodies.size(), -1), sphere_map(w.spheres.size(), -1);
+  std::vector<Body> bodies;
+  std::vector<Sphere> spheres;
+  for (std::size_t b = 0; b < w.bodies.size(); ++b)
+    if (!drop[b]) body_map[b] = static_cast<int>(bodies.size()), bodies.push_back(w.bodies[b]);
+  for (std::size_t i = 0; i < w.spheres.size(); ++i) {
+    const int nb = body_map[w.spheres[i].body];
+    if (nb < 0) continue;
+    sphere_map[i] = static_cast<int>(spheres.size());
+    spheres.push_back(w.spheres[i]);
+    spheres.back().body = nb;
+  }
+  // Histories follow their spheres (the map keeps order, so pairs stay i < j).
+  std::vector<HistoryRecord> kept;
+  for (HistoryRecord h : histories) {
+    const bool wall = h.a & HistoryRecord::wall_bit;
+    const int a = sphere_map[h.a & ~HistoryRecord::wall_bit];
+    if (a < 0) continue;
+    if (!wall) {
+      const int b = sphere_map[h.b];
+      if (b < 0) continue;
+      h.b = static_cast<std::uint64_t>(b);
+    }
+    h.a = static_cast<std::uint64_t>(a) | (wall ? HistoryRecord::wall_bit : 0);
+    kept.push_back(h);
+  }
+  w.bodies.swap(bodies);
+  w.spheres.swap(spheres);
+  restore_contact_histories(w, kept);
+  w.forces_ready = false;
 }
 
 }  // namespace clumpkit::dem

@@ -22,7 +22,7 @@ double parallel_for_max(std::size_t n, int nt, F&& f) {
     for (std::size_t i = 0; i < n; ++i) m = std::max(m, f(i));
     return m;
   }
-#pragma omp parallel for num_threads(nt) schedule(dynamic, 256) reduction(max : m)
+#pragma omp parallel for num_threads(nt) schedule(static) reduction(max : m)
   for (std::size_t i = 0; i < n; ++i) m = std::max(m, f(i));
   return m;
 }

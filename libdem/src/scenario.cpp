@@ -9,6 +9,7 @@
 #include "clumpkit/error.hpp"
 #include "clumpkit/shape/clump_file.hpp"
 #include "clumpkit/shape/mesh_io.hpp"
+#include "toml_reader.hpp"
 
 #include <fmt/format.h>
 #include <toml++/toml.h>
@@ -22,88 +23,10 @@
 #include <set>
 
 namespace clumpkit::dem {
-namespace {
-
-struct Reader {
-  std::string file;
-
-  [[noreturn]] void fail(const std::string& key, const std::string& what) const {
-    throw Error(fmt::format("{}: {}: {}", file, key, what));
-  }
-
-  void only(const toml::table& t, const std::string& where, const std::set<std::string>& allowed) const {
-    for (const auto& [k, v] : t)
-      if (!allowed.count(std::string(k.str()))) {
-        std::string list;
-        for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-        fail(where + std::string(k.str()), "unknown key; allowed here: " + list);
-      }
-  }
-
-  double number(const toml::table& t, const std::string& where, const std::string& key, std::optional<double> fallback,
-                double lo = -INFINITY, double hi = INFINITY) const {
-    const auto* node = t.get(key);
-    if (!node) {
-      if (fallback) return *fallback;
-      fail(where + key, "missing (a number is required)");
-    }
-    const auto v = node->value<double>();
-    if (!v) fail(where + key, "must be a number");
-    if (!std::isfinite(*v) || *v < lo || *v > hi)
-      fail(where + key, fmt::format("{} is out of range [{:g}, {:g}]", *v, lo, hi));
-    return *v;
-  }
-
-  Eigen::Vector3d vec3(const toml::table& t, const std::string& where, const std::string& key,
-                       std::optional<Eigen::Vector3d> fallback) const {
-    const auto* node = t.get(key);
-    if (!node) {
-      if (fallback) return *fallback;
-      fail(where + key, "missing (a list of 3 numbers is required)");
-    }
-    const auto* a = node->as_array();
-    if (!a || a->size() != 3) fail(where + key, "must be a list of 3 numbers");
-    Eigen::Vector3d v;
-    for (int i = 0; i < 3; ++i) {
-      const auto x = (*a)[i].value<double>();
-      if (!x || !std::isfinite(*x)) fail(where + key, "must be a list of 3 finite numbers");
-      v[i] = *x;
-    }
-    return v;
-  }
-
-  std::string text(const toml::table& t, const std::string& where, const std::string& key,
-                   std::optional<std::string> fallback) const {
-    const auto* node = t.get(key);
-    if (!node) {
-      if (fallback) return *fallback;
-      fail(where + key, "missing (a string is required)");
-    }
-    const auto v = node->value<std::string>();
-    if (!v) fail(where + key, "must be a string");
-    return *v;
-  }
-
-  const toml::array* tables(const toml::table& root, const std::string& key) const {
-    const auto* node = root.get(key);
-    if (!node) return nullptr;
-    const auto* a = node->as_array();
-    if (!a || !a->is_array_of_tables()) fail(key, "must be an array of tables ([[" + key + "]])");
-    return a;
-  }
-};
-
-}  // namespace
 
 Scenario load_scenario(const std::filesystem::path& path) {
   Reader r{path.string()};
-  toml::table root;
-  try {
-    root = toml::parse_file(path.string());
-  } catch (const toml::parse_error& e) {
-    throw Error(fmt::format("{}: not valid TOML at line {}: {}", path.string(), e.source().begin.line,
-                            std::string(e.description())));
-  }
+  const toml::table root = parse_toml(path.string());
   r.only(root, "", {"simulation", "material", "interaction", "wall", "bodies", "output"});
   Scenario s;
   World& w = s.world;
@@ -263,9 +186,7 @@ Scenario load_scenario(const std::filesystem::path& path) {
       auto file = std::filesystem::path(r.text(t, at, "clump", std::nullopt));
       if (file.is_relative()) file = path.parent_path() / file;
       const shape::ClumpDocument doc = shape::read_clump_file(file);
-      for (const auto& sp : doc.clump.spheres) tpl.spheres.push_back({sp.centre, sp.radius});
-      tpl.mass = doc.clump.mass();
-      tpl.inertia = doc.clump.density * doc.clump.principal_moments;
+      tpl = body_template(doc.clump);
     } else {
       const double rad = r.number(t, at, "sphere_radius", std::nullopt, 1e-7, 10.0);
       const double rho = r.number(t, at, "density", w.materials[m].density, 1.0, 1e5);

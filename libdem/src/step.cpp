@@ -90,25 +90,40 @@ Eigen::Vector3d point_velocity(const Body& b, const Eigen::Vector3d& omega, cons
   return b.v + omega.cross(c - b.x);
 }
 
-// Free rotation about body axis k for time h: L_body turns by -theta, Q by +theta (theta = h L_k / I_k).
+// Free rotation about body axis k for time h: L_body turns by -theta, Q by +theta
+// (theta = h L_k / I_k); Q's factor is (cos theta/2, sin theta/2 e_k), normalised by the caller.
 void rotate_about(Body& b, Eigen::Vector3d& Lb, int k, double h) {
-  const double theta = h * Lb[k] / b.inertia[k];
-  const Eigen::AngleAxisd r(theta, Eigen::Vector3d::Unit(k));
-  Lb = r.inverse() * Lb;
-  b.q = (b.q * Eigen::Quaterniond(r)).normalized();
+  const double half = 0.5 * h * Lb[k] / b.inertia[k];
+  double s, c;
+  if (std::abs(half) < 1e-2) {  // Taylor to x^7 / x^8: the next terms are below 1e-19 of the value
+    const double x2 = half * half;
+    s = half * (1 - x2 / 6 * (1 - x2 / 20 * (1 - x2 / 42)));
+    c = 1 - x2 / 2 * (1 - x2 / 12 * (1 - x2 / 30 * (1 - x2 / 56)));
+  } else {
+    s = std::sin(half), c = std::cos(half);
+  }
+  const double cos_t = c * c - s * s, sin_t = 2 * s * c;  // double angle
+  const int a = (k + 1) % 3, bb = (k + 2) % 3;
+  const double la = Lb[a], lb = Lb[bb];
+  Lb[a] = cos_t * la + sin_t * lb;  // R(-theta) about e_k
+  Lb[bb] = -sin_t * la + cos_t * lb;
+  Eigen::Quaterniond r(c, 0, 0, 0);
+  r.vec()[k] = s;
+  b.q = b.q * r;
 }
-
 
 // Sphere i against every plane and its candidate mesh triangles; carries the slot history.
 void wall_contacts(World& w, const std::vector<PairParameters>& table, std::size_t i, double& max_overlap) {
   ContactState& cs = w.contacts;
+  const std::uint64_t planes_near = cs.plane_mask[i];
+  if (planes_near == 0 && cs.mesh_first[i] == cs.mesh_first[i + 1] && cs.wall_count[i] == 0) return;  // far from walls
   const Sphere& si = w.spheres[i];
   const Body& b = w.bodies[si.body];
   const Eigen::Vector3d& p = cs.sphere_pos[i];
   const BodySide side{&b, cs.body_omega[si.body]};
   WallContact* slots = &cs.wall[i * ContactState::wall_slots];
   const int old_count = cs.wall_count[i];
-  std::array<WallContact, ContactState::wall_slots> now;
+  WallContact now[ContactState::wall_slots];  // uninitialised scratch
   int count = 0;
   const std::size_t nm = w.materials.size();
   const auto add = [&](std::uint64_t key, int wall, const ContactGeometry& g, int material, const Eigen::Vector3d& drift) {
@@ -116,7 +131,7 @@ void wall_contacts(World& w, const std::vector<PairParameters>& table, std::size
       throw Error(fmt::format("sphere {} touches more than {} wall features at t = {:.6g} s; coarsen the wall mesh "
                               "or check for a crushed particle", i, ContactState::wall_slots, w.time));
     WallContact c;
-    c.key = key, c.wall = wall;
+    c.key = key, c.wall = wall, c.shear.setZero(), c.roll.setZero();
     for (int s = 0; s < old_count; ++s)
       if (slots[s].key == key) c.shear = slots[s].shear, c.roll = slots[s].roll;
     ContactGeometry gg = g;
@@ -129,6 +144,7 @@ void wall_contacts(World& w, const std::vector<PairParameters>& table, std::size
     now[count++] = c;
   };
   for (std::size_t k = 0; k < w.planes.size(); ++k) {
+    if (!(planes_near >> std::min<std::size_t>(k, 63) & 1)) continue;
     const Plane& pl = w.planes[k];
     const double h = (p - pl.point).dot(pl.normal), delta = si.radius - h;
     if (delta <= 0) continue;
@@ -165,7 +181,7 @@ void wall_contacts(World& w, const std::vector<PairParameters>& table, std::size
     }
     c = e;
   }
-  std::copy(now.begin(), now.begin() + count, slots);
+  std::copy(now, now + count, slots);
   cs.wall_count[i] = count;
 }
 
@@ -184,9 +200,11 @@ void compute_forces(World& w) {
     cs.body_omega[b] = R * (R.transpose() * body.L).cwiseQuotient(body.inertia);  // w = R I^-1 R^T L
   });
   cs.sphere_pos.resize(n);
+  cs.sphere_xr.resize(n);
   parallel_for(n, nt, [&](std::size_t i) {
     const Sphere& s = w.spheres[i];
     cs.sphere_pos[i] = w.bodies[s.body].x + cs.body_rotation[s.body] * s.offset;
+    cs.sphere_xr[i] << cs.sphere_pos[i], s.radius;
   });
   if (needs_rebuild(w)) build_neighbours(w);
 
@@ -199,17 +217,19 @@ void compute_forces(World& w) {
   // Pairs: each entry evaluated on its own, histories on the entries (no shared writes).
   double max_overlap = parallel_for_max(n, nt, [&](std::size_t i) {
     double worst = 0;
-    const Sphere& si = w.spheres[i];
-    const Eigen::Vector3d& pi = cs.sphere_pos[i];
+    const Eigen::Vector4d xi = cs.sphere_xr[i];
     for (int e = cs.first[i]; e < cs.first[i + 1]; ++e) {
       const int j = cs.other[e];
-      const Sphere& sj = w.spheres[j];
-      const Eigen::Vector3d d = pi - cs.sphere_pos[j];
-      const double dist2 = d.squaredNorm(), reach = si.radius + sj.radius;
+      const Eigen::Vector4d d4 = xi - cs.sphere_xr[j];
+      const double reach = xi[3] + cs.sphere_xr[j][3];
+      const double dist2 = d4.head<3>().squaredNorm();
       if (dist2 >= reach * reach || dist2 == 0) {
         if (cs.touching[e]) cs.shear[e].setZero(), cs.roll[e].setZero(), cs.touching[e] = 0;  // history ends with the contact
         continue;
       }
+      const Sphere& si = w.spheres[i];
+      const Sphere& sj = w.spheres[j];
+      const Eigen::Vector3d d = d4.head<3>();
       const double dist = std::sqrt(dist2);
       ContactGeometry g;
       g.delta = reach - dist;
@@ -229,19 +249,19 @@ void compute_forces(World& w) {
     }
     return worst;
   });
-  // Per sphere, in a fixed order: its own entries, then those where it is the partner, then walls.
-  cs.sphere_force.resize(n);
-  cs.sphere_torque.resize(n);
+  // Per sphere: the touching pairs in entry order (serial, so the sums never depend on the
+  // thread count), then the walls (each sphere on its own).
+  cs.sphere_force.assign(n, Eigen::Vector3d::Zero());
+  cs.sphere_torque.assign(n, Eigen::Vector3d::Zero());
+  for (std::size_t i = 0; i < n; ++i)
+    for (int e = cs.first[i]; e < cs.first[i + 1]; ++e) {
+      if (!cs.touching[e]) continue;
+      const int j = cs.other[e];
+      cs.sphere_force[i] += cs.force[e], cs.sphere_torque[i] += cs.torque_i[e];
+      cs.sphere_force[j] -= cs.force[e], cs.sphere_torque[j] += cs.torque_j[e];
+    }
   std::string failure;  // an exception may not leave an OpenMP region
   max_overlap = std::max(max_overlap, parallel_for_max(n, nt, [&](std::size_t i) {
-    Eigen::Vector3d f = Eigen::Vector3d::Zero(), t = Eigen::Vector3d::Zero();
-    for (int e = cs.first[i]; e < cs.first[i + 1]; ++e)
-      if (cs.touching[e]) f += cs.force[e], t += cs.torque_i[e];
-    for (int k = cs.rev_first[i]; k < cs.rev_first[i + 1]; ++k) {
-      const int e = cs.rev_entry[k];
-      if (cs.touching[e]) f -= cs.force[e], t += cs.torque_j[e];
-    }
-    cs.sphere_force[i] = f, cs.sphere_torque[i] = t;
     double worst = 0;
     try {
       wall_contacts(w, table, i, worst);
@@ -288,6 +308,7 @@ void step(World& w) {
     rotate_about(b, Lb, 2, h);
     rotate_about(b, Lb, 1, 0.5 * h);
     rotate_about(b, Lb, 0, 0.5 * h);
+    b.q.normalize();
     b.L = b.q * Lb;
   });
   w.time += h;  // forces below belong to the end of the step (walls moved there)

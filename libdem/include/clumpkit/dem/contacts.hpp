@@ -22,11 +22,12 @@ struct HistoryRecord {
 };
 
 // One touching (sphere, wall feature) contact.
+// (No member initialisers: slots are scratch space, written whole when a contact is made.)
 struct WallContact {
-  std::uint64_t key = 0;  // plane k: k; mesh k, feature: a hash of (k, feature kind, feature id) with bit 62 set
-  int wall = 0;           // plane index, or planes.size() + mesh index
-  Eigen::Vector3d shear = Eigen::Vector3d::Zero(), roll = Eigen::Vector3d::Zero();
-  Eigen::Vector3d force = Eigen::Vector3d::Zero();  // on the sphere, last evaluation
+  std::uint64_t key;      // plane k: k; mesh k, feature: a hash of (k, feature kind, feature id) with bit 62 set
+  int wall;               // plane index, or planes.size() + mesh index
+  Eigen::Vector3d shear, roll;
+  Eigen::Vector3d force;  // on the sphere, last evaluation
 };
 
 struct ContactState {
@@ -43,9 +44,9 @@ struct ContactState {
   std::vector<Eigen::Vector3d> shear, roll;      // history per entry
   std::vector<std::uint8_t> touching;            // entry in contact at the last evaluation
   std::vector<Eigen::Vector3d> force, torque_i, torque_j;  // last evaluation per entry (on i; torques about COMs)
-  // Entries in which sphere j is the partner, ascending i: [rev_first[j], rev_first[j+1]).
-  std::vector<int> rev_first, rev_entry;
 
+  // Planes within reach of sphere i at the last build, bit k for plane k (all bits beyond 64 planes).
+  std::vector<std::uint64_t> plane_mask;
   // Mesh-wall candidates of sphere i: [mesh_first[i], mesh_first[i+1]) of (mesh, triangle).
   std::vector<int> mesh_first;
   std::vector<std::pair<int, int>> mesh_candidates;
@@ -56,6 +57,7 @@ struct ContactState {
 
   // Per sphere and per body, the force and torque of the last evaluation (work arrays).
   std::vector<Eigen::Vector3d> sphere_pos, sphere_force, sphere_torque;
+  std::vector<Eigen::Vector4d> sphere_xr;        // centre and radius together, for the pair loop
   std::vector<Eigen::Matrix3d> body_rotation;
   std::vector<Eigen::Vector3d> body_omega;
   std::vector<int> body_first;                   // spheres of body b: [body_first[b], body_first[b+1])

@@ -2,6 +2,7 @@
 // Placing bodies in a box region with no initial overlap and random orientation, from a
 // template (a clump or a sphere) scaled per body from a normal size distribution.
 #include "clumpkit/dem/world.hpp"
+#include "clumpkit/shape/clump.hpp"
 
 #include <cstdint>
 #include <vector>
@@ -16,6 +17,9 @@ struct BodyTemplate {
   double bounding_radius() const;  // largest |offset| + r
   BodyTemplate scaled(double s) const;  // lengths x s, mass x s^3, inertia x s^5
 };
+
+// The template of a clump (libshape, canonical frame): its spheres, exact union mass and moments.
+BodyTemplate body_template(const shape::Clump& c);
 
 struct Insertion {
   Eigen::Vector3d lo, hi;       // box region the whole body must fit in

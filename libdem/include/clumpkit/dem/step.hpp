@@ -16,6 +16,9 @@ std::size_t contact_count(const World& w);  // touching pairs and wall contacts,
 std::vector<HistoryRecord> contact_histories(const World& w);
 // Drops the neighbour list; the next force evaluation rebuilds it with these histories.
 void restore_contact_histories(World& w, const std::vector<HistoryRecord>& records);
-std::size_t memory_bytes(const World& w);  // bodies, spheres, neighbour list and work arrays
+std::size_t memory_bytes(const World& w);
+// Removes the flagged bodies (one flag per body) and their spheres; the others keep their
+// order and their contact histories.
+void remove_bodies(World& w, const std::vector<char>& drop);  // bodies, spheres, neighbour list and work arrays
 
 }  // namespace clumpkit::dem

@@ -1,0 +1,29 @@
+#pragma once
+// The piling test as a LIGGGHTS 3.8 deck (the path for runs that outgrow one machine): the
+// clump as multisphere templates with our exact mass and inertia (five size classes for the
+// normal size distribution), the glass walls as primitives, the plates and panels as STL
+// meshes, the same insertion region and count, the fill settled until the rms speed falls
+// below rest_speed, struck off with delete_atoms (a body goes when any sphere is above the
+// level, as in our engine), the panels pulled with move/mesh, the drain run until rest; then
+// the dumps are read back and measured with the same code as our runs.
+#include "clumpkit/dem/piling.hpp"
+
+#include <filesystem>
+#include <string>
+
+namespace clumpkit::dem {
+
+struct LiggghtsOptions {
+  std::filesystem::path dir;   // deck, templates, meshes, dumps and log: kept for a cluster
+  int processes = 1;           // mpirun -np
+  std::string executable = "liggghts";
+};
+
+// Writes the deck and its files into o.dir without running it.
+void write_piling_deck(const PilingConfig& c, const shape::Clump& clump, const LiggghtsOptions& o);
+
+// Writes, runs `mpirun -np K liggghts -in in.piling` and measures. Throws clumpkit::Error when
+// LIGGGHTS or mpirun is missing (before writing anything) or the run fails (naming its log).
+ReposeResult run_piling_liggghts(const PilingConfig& c, const shape::Clump& clump, const LiggghtsOptions& o);
+
+}  // namespace clumpkit::dem

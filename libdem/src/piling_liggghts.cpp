@@ -1,0 +1,199 @@
+#include "clumpkit/dem/piling_liggghts.hpp"
+
+#include "clumpkit/atomic_file.hpp"
+#include "clumpkit/error.hpp"
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <numbers>
+#include <sstream>
+
+namespace clumpkit::dem {
+namespace {
+
+// Five equal-weight size classes at the quintile midpoints of the normal scale distribution.
+constexpr double class_z[] = {-1.2816, -0.5244, 0.0, 0.5244, 1.2816};
+// Primes above 10000, as LIGGGHTS requires of its seeds.
+constexpr long primes[] = {15485863, 15485867, 32452843, 32452867, 49979687, 49979693, 67867967, 67867979, 86028121, 86028157};
+
+bool on_path(const std::string& program) {
+  return std::system(fmt::format("command -v '{}' >/dev/null 2>&1", program).c_str()) == 0;
+}
+
+std::string rectangle_stl(const std::string& name, double x0, double x1, double W, double z) {
+  std::string s = "solid " + name + "\n";
+  const auto facet = [&](Eigen::Vector3d a, Eigen::Vector3d b, Eigen::Vector3d c) {
+    s += fmt::format(" facet normal 0 0 1\n  outer loop\n   vertex {:.17g} {:.17g} {:.17g}\n   vertex {:.17g} {:.17g} {:.17g}\n"
+                     "   vertex {:.17g} {:.17g} {:.17g}\n  endloop\n endfacet\n",
+                     a.x(), a.y(), a.z(), b.x(), b.y(), b.z(), c.x(), c.y(), c.z());
+  };
+  facet({x0, 0, z}, {x1, 0, z}, {x1, W, z});
+  facet({x0, 0, z}, {x1, W, z}, {x0, W, z});
+  return s + "endsolid " + name + "\n";
+}
+
+// A 3 x 3 per-type-pair matrix (1 seed, 2 glass, 3 steel); wall-wall pairs never touch.
+std::string pair_matrix(double ss, double sg, double st) {
+  return fmt::format("{0} {1} {2} {1} {0} {0} {2} {0} {0}", ss, sg, st);
+}
+
+std::vector<Eigen::Vector4d> read_dump(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  if (!in) throw Error(fmt::format("LIGGGHTS wrote no {}; see log.liggghts beside it", p.string()));
+  std::vector<Eigen::Vector4d> rows;
+  bool atoms = false;
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind("ITEM:", 0) == 0) {
+      if (line.rfind("ITEM: TIMESTEP", 0) == 0) rows.clear();  // keep the last snapshot
+      atoms = line.rfind("ITEM: ATOMS", 0) == 0;
+      continue;
+    }
+    if (!atoms) continue;
+    std::stringstream ss(line);
+    long id;
+    double x, y, z, r;
+    if (ss >> id >> x >> y >> z >> r) rows.emplace_back(x, y, z, r);
+  }
+  return rows;
+}
+
+}  // namespace
+
+void write_piling_deck(const PilingConfig& c, const shape::Clump& clump, const LiggghtsOptions& o) {
+  const PilingPlan plan = plan_piling(c, clump);
+  std::filesystem::create_directories(o.dir);
+  const double L = c.L(), W = c.W(), z = c.divider(), a = c.plate();
+  write_file_atomically(o.dir / "plateL.stl", rectangle_stl("plateL", 0, a, W, z));
+  write_file_atomically(o.dir / "plateR.stl", rectangle_stl("plateR", L - a, L, W, z));
+  write_file_atomically(o.dir / "panelL.stl", rectangle_stl("panelL", a, 0.5 * L, W, z - c.panel_gap));
+  write_file_atomically(o.dir / "panelR.stl", rectangle_stl("panelR", 0.5 * L, L - a, W, z - c.panel_gap));
+  std::string spheres;
+  for (const auto& s : clump.spheres)
+    spheres += fmt::format("{:.17g} {:.17g} {:.17g} {:.17g}\n", s.centre.x(), s.centre.y(), s.centre.z(), s.radius);
+  write_file_atomically(o.dir / "clump.multisphere", spheres);
+
+  const auto E = [](double G, double nu) { return 2 * G * (1 + nu); };
+  const Eigen::Matrix3d I = clump.inertia();
+  const int classes = c.size_sd > 0 ? 5 : 1;
+  std::string d = "# clumpkit piling test (docs/piling.md): the paper's two-compartment box, SI units\n"
+                  "atom_style sphere\natom_modify map array\nboundary f f f\nnewton off\ncommunicate single vel yes\nunits si\n";
+  d += fmt::format("region domain block -0.001 {} -0.001 {} -0.001 {} units box\ncreate_box 3 domain\n", L + 0.001, W + 0.001,
+                   std::max(c.H(), plan.insert_top) + 0.002);
+  d += fmt::format("neighbor {:.6g} bin\nneigh_modify delay 0\nhard_particles yes  # the glass and steel walls are stiffer than 1 GPa\n", 0.5 * clump.max_radius());
+  d += fmt::format("fix m1 all property/global youngsModulus peratomtype {:.9g} {:.9g} {:.9g}\n",
+                   E(c.seed_shear_modulus, c.seed_poisson), E(c.glass_shear_modulus, c.glass_poisson),
+                   E(c.steel_shear_modulus, c.steel_poisson));
+  d += fmt::format("fix m2 all property/global poissonsRatio peratomtype {} {} {}\n", c.seed_poisson, c.glass_poisson, c.steel_poisson);
+  d += "fix m3 all property/global coefficientRestitution peratomtypepair 3 " +
+       pair_matrix(c.seed_seed.restitution, c.seed_glass.restitution, c.seed_steel.restitution) + "\n";
+  d += "fix m4 all property/global coefficientFriction peratomtypepair 3 " +
+       pair_matrix(c.seed_seed.friction, c.seed_glass.friction, c.seed_steel.friction) + "\n";
+  const char* rolling = c.rolling == RollingModel::none ? "" : c.rolling == RollingModel::epsd ? " rolling_friction epsd" : " rolling_friction cdt";
+  if (c.rolling == RollingModel::standard)
+    throw Error("LIGGGHTS has no EDEM 'standard' rolling model; use simulation.rolling_model = \"cdt\" or \"epsd\" with --engine liggghts");
+  if (*rolling) {
+    d += "fix m5 all property/global coefficientRollingFriction peratomtypepair 3 " +
+         pair_matrix(c.seed_seed.rolling_friction, c.seed_glass.rolling_friction, c.seed_steel.rolling_friction) + "\n";
+    if (c.rolling == RollingModel::epsd)
+      d += "fix m6 all property/global coefficientRollingViscousDamping peratomtypepair 3 " +
+           pair_matrix(c.seed_seed.rolling_damping, c.seed_glass.rolling_damping, c.seed_steel.rolling_damping) + "\n";
+  }
+  const std::string model = std::string("model hertz tangential history") + rolling;
+  d += "pair_style gran " + model + "\npair_coeff * *\nfix gravi all gravity 9.81 vector 0.0 0.0 -1.0\n";
+  d += fmt::format("fix w1 all wall/gran {0} primitive type 2 zplane 0.0\nfix w2 all wall/gran {0} primitive type 2 xplane 0.0\n"
+                   "fix w3 all wall/gran {0} primitive type 2 xplane {1:.17g}\nfix w4 all wall/gran {0} primitive type 2 yplane 0.0\n"
+                   "fix w5 all wall/gran {0} primitive type 2 yplane {2:.17g}\n",
+                   model, L, W);
+  for (const char* m : {"plateL", "plateR", "panelL", "panelR"}) d += fmt::format("fix {0} all mesh/surface file {0}.stl type 3\n", m);
+  d += "fix meshes all wall/gran " + model + " mesh n_meshes 4 meshes plateL plateR panelL panelR\n";
+  std::string dist;
+  for (int k = 0; k < classes; ++k) {
+    const double s = classes == 1 ? 1.0 : std::clamp(1 + c.size_sd * class_z[k], 0.5, 1.5);
+    const double s5 = std::pow(s, 5);
+    d += fmt::format("fix pts{0} all particletemplate/multisphere {1} atom_type 1 density constant {2:.17g} volume_limit 1e-18 "
+                     "nspheres {3} ntry 1000000 spheres file clump.multisphere scale {4:.17g} type {0} mass {5:.17g} "
+                     "inertia_tensor {6:.17g} 0 0 {7:.17g} 0 {8:.17g} use_density\n",
+                     k + 1, primes[k], clump.density, clump.spheres.size(), s, clump.mass() * s * s * s, I(0, 0) * s5,
+                     I(1, 1) * s5, I(2, 2) * s5);
+    dist += fmt::format(" pts{} {:g}", k + 1, 1.0 / classes);
+  }
+  d += fmt::format("fix pdd1 all particledistribution/discrete {} {}{}\n", primes[8], classes, dist);
+  d += fmt::format("region ins block 0 {:.17g} 0 {:.17g} {:.17g} {:.17g} units box\n", L, W, z + 1e-4, plan.insert_top);
+  d += fmt::format("fix ins all insert/pack seed {} distributiontemplate pdd1 insert_every once overlapcheck yes orientation random "
+                   "all_in yes particles_in_region {} region ins ntry_mc 100000\n",
+                   primes[9], plan.bodies);
+  d += "fix integr all multisphere allow_group_and_set yes\n";  // for mass(all) in the rest check
+  const long check = std::max(1L, std::lround(0.01 / plan.time_step));  // rest checks every 10 ms
+  const double fall = std::sqrt(2 * (plan.insert_top - z) / 9.81);
+  const long max_steps = std::lround(c.max_time / plan.time_step);
+  d += fmt::format("timestep {:.9g}\nvariable vrms equal sqrt(2*ke/(mass(all)+1e-30))\nvariable st equal step\n"
+                   "thermo_style custom step atoms ke v_vrms\nthermo {}\n",
+                   plan.time_step, check);
+  d += fmt::format("run {}\nlabel fill\nrun {}\nif \"${{vrms}} > {} && ${{st}} < {}\" then \"jump SELF fill\"\n",
+                   std::lround((fall + 0.05) / plan.time_step), check, c.rest_speed, max_steps / 2);
+  d += fmt::format("region above block INF INF INF INF {:.17g} INF units box\ndelete_atoms region above\n", z + c.fill());
+  d += "dump fill all custom 1 fill.dump id x y z radius\nrun 1\nundump fill\n";
+  const double open = (0.5 * L - a) / c.panel_speed;
+  d += fmt::format("fix movL all move/mesh mesh panelL linear {0:.9g} 0 0\nfix movR all move/mesh mesh panelR linear {1:.9g} 0 0\n"
+                   "run {2}\nunfix movL\nunfix movR\nrun {3}\n",
+                   -c.panel_speed, c.panel_speed, std::lround(open / plan.time_step), std::lround(0.15 / plan.time_step));
+  d += fmt::format("label drain\nrun {}\nif \"${{vrms}} > {} && ${{st}} < {}\" then \"jump SELF drain\"\n", check, c.rest_speed,
+                   max_steps);
+  d += "dump final all custom 1 final.dump id x y z radius\nrun 1\n";
+  write_file_atomically(o.dir / "in.piling", d);
+}
+
+ReposeResult run_piling_liggghts(const PilingConfig& c, const shape::Clump& clump, const LiggghtsOptions& o) {
+  if (!on_path(o.executable))
+    throw Error(fmt::format("'{}' is not installed; run scripts/install-deps (Debian package liggghts) or use --engine native",
+                            o.executable));
+  if (!on_path("mpirun")) throw Error("mpirun is not installed; run scripts/install-deps (Debian package openmpi-bin)");
+  if (o.processes < 1) throw Error("--np must be at least 1");
+  const PilingPlan plan = plan_piling(c, clump);
+  for (const char* f : {"fill.dump", "final.dump"}) std::filesystem::remove(o.dir / f);
+  write_piling_deck(c, clump, o);
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::string cmd = fmt::format("cd '{}' && OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 mpirun --oversubscribe -np {} "
+                                      "'{}' -in in.piling -log log.liggghts > run.out 2>&1",
+                                      o.dir.string(), o.processes, o.executable);
+  if (std::system(cmd.c_str()) != 0)
+    throw Error(fmt::format("LIGGGHTS failed; see {} and {}", (o.dir / "log.liggghts").string(), (o.dir / "run.out").string()));
+  ReposeResult r;
+  r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  // The struck fill: whole bodies (delete_atoms takes a body with any of its spheres), and a
+  // body's mass is m0 s^3 with s^3 = sum r^3 over its spheres / sum r^3 of the template.
+  const auto fill = read_dump(o.dir / "fill.dump");
+  double r3_template = 0, r3 = 0;
+  for (const auto& s : clump.spheres) r3_template += std::pow(s.radius, 3);
+  for (const auto& s : fill) r3 += std::pow(s[3], 3);
+  r.particles = static_cast<int>(fill.size() / clump.spheres.size());
+  r.bulk_density = clump.mass() * r3 / r3_template / (c.L() * c.W() * c.fill());
+  r.solid_fraction = r.bulk_density / clump.density;
+  const auto final_rows = read_dump(o.dir / "final.dump");
+  r.spheres = static_cast<int>(final_rows.size());
+  if (final_rows.size() != fill.size())
+    r.notes.push_back(fmt::format("LIGGGHTS lost {} spheres between the strike and the end", fill.size() - final_rows.size()));
+  r.time_step = plan.time_step;
+  measure_repose(c, final_rows, 0.5 * std::cbrt(6 * clump.union_unit.volume / std::numbers::pi), r);
+  // Simulated time and rest from the log's last thermo line.
+  std::ifstream log(o.dir / "log.liggghts");
+  long last_step = 0;
+  double last_v = NAN;
+  for (std::string line; std::getline(log, line);) {
+    std::stringstream ss(line);
+    long step, atoms;
+    double ke, v;
+    if (ss >> step >> atoms >> ke >> v) last_step = step, last_v = v;
+  }
+  r.simulated_seconds = last_step * plan.time_step;
+  r.came_to_rest = last_v <= c.rest_speed;
+  if (!r.came_to_rest)
+    r.notes.push_back(fmt::format("LIGGGHTS stopped at max_time {:g} s before the seeds came to rest", c.max_time));
+  return r;
+}
+
+}  // namespace clumpkit::dem

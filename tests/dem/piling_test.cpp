@@ -1,0 +1,103 @@
+// The piling test end to end on a small box: a run that comes to rest with both angles, every
+// seed accounted for, a resumed run identical to an uninterrupted one; and the bad input that
+// must fail before any long work.
+#include "clumpkit/dem/piling.hpp"
+#include "clumpkit/shape/clump_file.hpp"
+#include "support/run_command.hpp"
+#include "support/test_meshes.hpp"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+using namespace clumpkit;
+using namespace clumpkit::dem;
+
+namespace {
+
+shape::Clump sesame9() { return shape::read_clump_file(test::source_path("examples/sesame9.json")).clump; }
+
+PilingConfig small_box() {
+  PilingConfig c = load_piling_config(test::source_path("examples/study-quick.toml"));
+  c.scale = 0.15;
+  return c;
+}
+
+struct Interrupted {};
+
+}  // namespace
+
+TEST(Piling, SmallBoxComesToRestWithBothAnglesAndResumesIdentically) {
+  const PilingConfig c = small_box();
+  const shape::Clump clump = sesame9();
+  const auto root = test::scratch_dir();
+  PilingControl whole;
+  whole.dir = root / "whole";
+  whole.frames = false;
+  const ReposeResult r = run_piling(c, clump, whole);
+  EXPECT_TRUE(r.came_to_rest);
+  for (double a : {r.internal.left.angle_deg, r.internal.right.angle_deg, r.external.left.angle_deg, r.external.right.angle_deg})
+    EXPECT_TRUE(a > 5 && a < 75) << a << "\n" << repose_json(r, c);  // a granular slope, not a wall or a puddle
+  EXPECT_GT(r.particles, 40);
+  EXPECT_EQ(r.spheres, 9 * r.particles);  // every struck-fill seed is still in the box (no loss through walls)
+  EXPECT_GT(r.solid_fraction, 0.3);
+  EXPECT_LT(r.solid_fraction, 0.7);
+  EXPECT_NEAR(r.bulk_density, r.solid_fraction * clump.density, 1e-9 * r.bulk_density);
+  EXPECT_GT(r.simulated_seconds, r.open_time);
+
+  // Interrupt after the panels opened, then resume from the last checkpoint: the same result.
+  PilingControl part;
+  part.dir = root / "resumed";
+  part.frames = false;
+  part.progress = [&](const PilingProgress& p) {
+    if (p.phase == "drain" && p.time > r.open_time + 0.06) throw Interrupted{};
+  };
+  EXPECT_THROW(run_piling(c, clump, part), Interrupted);
+  part.progress = {};
+  part.resume = true;
+  const ReposeResult again = run_piling(c, clump, part);
+  EXPECT_EQ(again.internal.mean_deg(), r.internal.mean_deg());
+  EXPECT_EQ(again.external.mean_deg(), r.external.mean_deg());
+  EXPECT_EQ(again.simulated_seconds, r.simulated_seconds);
+  EXPECT_EQ(again.particles, r.particles);
+  const std::string json = repose_json(r, c);
+  for (const char* key : {"internal_angle_deg", "external_angle_deg", "bulk_density", "particles", "spheres", "wall_seconds"})
+    EXPECT_NE(json.find(std::string("\"") + key + "\""), std::string::npos) << key;
+  EXPECT_NE(repose_svg(r, c).find("<svg"), std::string::npos);
+}
+
+TEST(Piling, BadBoxesAndConfigsFailBeforeAnyWork) {
+  const shape::Clump clump = sesame9();
+  PilingConfig c;
+  c.scale = 0.05;
+  test::expect_error([&] { plan_piling(c, clump); }, "too small for seeds");
+  c.scale = 0.12;
+  c.fill_height = 0.02;
+  c.width = 0.05;
+  test::expect_error([&] { plan_piling(c, clump); }, "raise --scale");
+  const auto dir = test::scratch_dir();
+  test::write_text(dir / "unknown.toml", "[box]\nscale = 0.2\nlenght = 0.1\n");
+  test::expect_error([&] { load_piling_config(dir / "unknown.toml"); }, "box.lenght: unknown key");
+  test::write_text(dir / "model.toml", "[simulation]\nrolling_model = \"sticky\"\n");
+  test::expect_error([&] { load_piling_config(dir / "model.toml"); }, "simulation.rolling_model");
+  test::write_text(dir / "range.toml", "[seed_seed]\nfriction = -1\n");
+  test::expect_error([&] { load_piling_config(dir / "range.toml"); }, "seed_seed.friction");
+  test::write_text(dir / "plates.toml", "[box]\nplate_width = 0.1\n");
+  test::expect_error([&] { load_piling_config(dir / "plates.toml"); }, "box.plate_width");
+}
+
+TEST(CliPile, RefusesBadInputWithClearErrors) {
+  const auto dir = test::scratch_dir();
+  test::write_text(dir / "not_a_clump.json", "{\"hello\": 1}\n");
+  auto r = test::run_clumpkit("pile " + test::shell_quote(dir / "not_a_clump.json") + " -o " + test::shell_quote(dir / "out"));
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("not_a_clump.json"), std::string::npos) << r.err;
+  r = test::run_clumpkit("pile " + test::source_path("examples/sesame9.json") + " --scale 0.05 -o " + test::shell_quote(dir / "o2"));
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("raise --scale"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "o2" / "result.json"));
+  r = test::run_clumpkit("study " + test::source_path("meshes/sesame.stl") + " --counts 9,x --measured-internal 41.1 "
+                         "--measured-external 46.8 -o " + test::shell_quote(dir / "s"));
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("--counts"), std::string::npos) << r.err;
+}
