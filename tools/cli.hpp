@@ -23,6 +23,9 @@ void add_study_command(CLI::App& app, Status& status);
 // Adds `--units mm|cm|m|in` (default mm) bound to `units`.
 CLI::Option* add_units_option(CLI::App& cmd, std::string& units);
 
+// A mass: "2.7mg", "0.0027g", "2.7e-6kg" or a bare number of kg. Throws clumpkit::Error naming the fix.
+double parse_mass(const std::string& text);
+
 // Warnings go to stderr as "warning: ...".
 void warn(const std::string& message);
 

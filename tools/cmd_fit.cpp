@@ -32,22 +32,6 @@ struct FitArgs {
   bool no_preview = false, quiet = false;
 };
 
-// "2.7mg", "0.0027g", "2.7e-6kg" or a bare number of kg.
-double parse_mass(const std::string& text) {
-  std::size_t used = 0;
-  double v = 0;
-  try {
-    v = std::stod(text, &used);
-  } catch (const std::exception&) {
-    throw Error(fmt::format("--mass '{}' is not a number; write e.g. 2.7mg, 0.0027g or 2.7e-6kg", text));
-  }
-  const std::string unit = text.substr(used);
-  const double k = unit == "" || unit == "kg" ? 1.0 : unit == "g" ? 1e-3 : unit == "mg" ? 1e-6 : -1.0;
-  if (k < 0) throw Error(fmt::format("--mass unit '{}' is unknown; use kg, g or mg", unit));
-  if (!(v > 0 && std::isfinite(v))) throw Error(fmt::format("--mass must be positive (got '{}')", text));
-  return v * k;
-}
-
 // Sphere counts tried by -n auto before bisecting: about 1.4x apart.
 const int auto_counts[] = {1, 2, 3, 4, 6, 8, 11, 15, 20, 28, 38, 50, 70, 100, 140, 200};
 
@@ -165,6 +149,21 @@ void run_fit(const FitArgs& a) {
 }
 
 }  // namespace
+
+double parse_mass(const std::string& text) {
+  std::size_t used = 0;
+  double v = 0;
+  try {
+    v = std::stod(text, &used);
+  } catch (const std::exception&) {
+    throw Error(fmt::format("--mass '{}' is not a number; write e.g. 2.7mg, 0.0027g or 2.7e-6kg", text));
+  }
+  const std::string unit = text.substr(used);
+  const double k = unit == "" || unit == "kg" ? 1.0 : unit == "g" ? 1e-3 : unit == "mg" ? 1e-6 : -1.0;
+  if (k < 0) throw Error(fmt::format("--mass unit '{}' is unknown; use kg, g or mg", unit));
+  if (!(v > 0 && std::isfinite(v))) throw Error(fmt::format("--mass must be positive (got '{}')", text));
+  return v * k;
+}
 
 void add_fit_command(CLI::App& app, Status&) {
   auto a = std::make_shared<FitArgs>();

@@ -50,20 +50,6 @@ std::vector<int> parse_counts(const std::string& text) {
   return out;
 }
 
-double parse_mass_kg(const std::string& text) {
-  std::size_t used = 0;
-  double v = 0;
-  try {
-    v = std::stod(text, &used);
-  } catch (const std::exception&) {
-    throw Error(fmt::format("--mass '{}' is not a number; write e.g. 2.7mg", text));
-  }
-  const std::string unit = text.substr(used);
-  const double k = unit == "" || unit == "kg" ? 1.0 : unit == "g" ? 1e-3 : unit == "mg" ? 1e-6 : -1.0;
-  if (k < 0 || !(v > 0)) throw Error(fmt::format("--mass '{}': give a positive mass in kg, g or mg", text));
-  return v * k;
-}
-
 void study(const StudyArgs& a) {
   if (!std::isfinite(a.measured_internal) || !std::isfinite(a.measured_external))
     throw Error("--measured-internal and --measured-external (degrees) are required: the angles to match");
@@ -85,7 +71,7 @@ void study(const StudyArgs& a) {
   // Fits first (fast), so a box too small for the seeds is said before any pile runs.
   const shape::ClumpFitter fitter(mesh, shape::FitOptions{});
   shape::MassSpec spec;
-  spec.mass = parse_mass_kg(a.mass);
+  spec.mass = parse_mass(a.mass);
   std::vector<StudyRow> rows;
   for (int n : counts) {
     StudyRow row;

@@ -76,8 +76,8 @@ std::string plot_svg(const std::string& title, const std::string& ylabel, const 
                          Y(p.mean - p.sd), Y(p.mean + p.sd), colours[k % 3]);
     }
     s += fmt::format("\n<polyline points=\"{}\" fill=\"none\" stroke=\"{}\" stroke-width=\"2\"/>\n", pts, colours[k % 3]);
-    s += fmt::format("<text x=\"{}\" y=\"{}\" fill=\"{}\">{}</text>\n", W - r - 150, t + 14 + 16 * k, colours[k % 3],
-                     series[k].first);
+    s += fmt::format("<text x=\"{}\" y=\"{}\" fill=\"{}\">{}</text>\n", W - r - 150, H - b - 10 - 16 * (series.size() - 1 - k),
+                     colours[k % 3], series[k].first);
   }
   return s + "</svg>\n";
 }

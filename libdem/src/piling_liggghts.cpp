@@ -136,7 +136,8 @@ void write_piling_deck(const PilingConfig& c, const shape::Clump& clump, const L
   d += fmt::format("run {}\nlabel fill\nrun {}\nif \"${{vrms}} > {} && ${{st}} < {}\" then \"jump SELF fill\"\n",
                    std::lround((fall + 0.05) / plan.time_step), check, c.rest_speed, max_steps / 2);
   d += fmt::format("region above block INF INF INF INF {:.17g} INF units box\ndelete_atoms region above\n", z + c.fill());
-  d += "dump fill all custom 1 fill.dump id x y z radius\nrun 1\nundump fill\n";
+  // The rest of a struck body's spheres go on the following steps: dump the fill after them.
+  d += "run 10\ndump fill all custom 1 fill.dump id x y z radius\nrun 1\nundump fill\n";
   const double open = (0.5 * L - a) / c.panel_speed;
   d += fmt::format("fix movL all move/mesh mesh panelL linear {0:.9g} 0 0\nfix movR all move/mesh mesh panelR linear {1:.9g} 0 0\n"
                    "run {2}\nunfix movL\nunfix movR\nrun {3}\n",
