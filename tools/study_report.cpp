@@ -16,6 +16,7 @@ Spread spread(const std::vector<double>& v) {
   for (double a : v)
     if (std::isfinite(a)) x.push_back(a);
   Spread s;
+  s.count = static_cast<int>(x.size()), s.of = static_cast<int>(v.size());
   if (x.empty()) return s;
   s.mean = 0;
   for (double a : x) s.mean += a / x.size();
@@ -25,7 +26,11 @@ Spread spread(const std::vector<double>& v) {
   return s;
 }
 
-std::string pm(const Spread& s) { return std::isfinite(s.mean) ? fmt::format("{:.1f} ± {:.1f}", s.mean, s.sd) : "—"; }
+// "mean ± sd", with "(k of n)" when some piles gave no value.
+std::string pm(const Spread& s) {
+  if (!std::isfinite(s.mean)) return "—";
+  return fmt::format("{:.1f} ± {:.1f}{}", s.mean, s.sd, s.count < s.of ? fmt::format(" ({} of {})", s.count, s.of) : "");
+}
 
 // A line plot of y(N) per series, with horizontal reference lines.
 std::string plot_svg(const std::string& title, const std::string& ylabel, const std::vector<int>& n,

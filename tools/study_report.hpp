@@ -25,6 +25,7 @@ struct StudyInput {
 
 struct Spread {
   double mean = NAN, sd = NAN;  // sd over the repeats (0 for one)
+  int count = 0, of = 0;        // piles that gave a value, piles run
 };
 
 struct StudySummary {

@@ -162,6 +162,16 @@ void build_neighbours(World& w) {
   const std::size_t ne = cs.other.size();
   cs.force.resize(ne), cs.torque_i.resize(ne), cs.torque_j.resize(ne);
 
+  // Partner index, for the parallel gather.
+  cs.rev_first.assign(n + 1, 0);
+  for (int j : cs.other) ++cs.rev_first[j + 1];
+  std::partial_sum(cs.rev_first.begin(), cs.rev_first.end(), cs.rev_first.begin());
+  cs.rev_entry.resize(ne);
+  {
+    std::vector<int> fill(cs.rev_first.begin(), cs.rev_first.end() - 1);
+    for (std::size_t e = 0; e < ne; ++e) cs.rev_entry[fill[cs.other[e]]++] = static_cast<int>(e);
+  }
+
   // Mesh-wall candidates: triangles within r + skin of the sphere's centre, grouped by mesh.
   cs.mesh_first.assign(n + 1, 0);
   cs.mesh_candidates.clear();
@@ -243,7 +253,7 @@ std::size_t memory_bytes(const World& w) {
   std::size_t m = bytes(w.bodies) + bytes(w.spheres);
   m += bytes(cs.reference) + bytes(cs.first) + bytes(cs.other) + bytes(cs.shear) + bytes(cs.roll) + bytes(cs.touching) +
        bytes(cs.force) + bytes(cs.torque_i) + bytes(cs.torque_j) + bytes(cs.sphere_xr) +
-       bytes(cs.mesh_first) + bytes(cs.plane_mask) + bytes(cs.mesh_candidates) + bytes(cs.wall) + bytes(cs.wall_count) +
+       bytes(cs.mesh_first) + bytes(cs.plane_mask) + bytes(cs.rev_first) + bytes(cs.rev_entry) + bytes(cs.mesh_candidates) + bytes(cs.wall) + bytes(cs.wall_count) +
        bytes(cs.sphere_pos) + bytes(cs.sphere_force) + bytes(cs.sphere_torque) + bytes(cs.body_rotation) +
        bytes(cs.body_omega) + bytes(cs.body_first);
   return m;

@@ -85,8 +85,6 @@ std::vector<Eigen::Vector4d> sphere_rows(const World& w) {
   return rows;
 }
 
-// The profile's bin width: half the clump's equivalent-volume diameter.
-double profile_bin(const shape::Clump& clump) { return 0.5 * std::cbrt(6 * clump.union_unit.volume / std::numbers::pi); }
 
 struct RunState {
   int phase = 0;  // 0 fill and settle, 1 drain
@@ -119,6 +117,8 @@ RunState load_state(const std::filesystem::path& dir) {
 }
 
 }  // namespace
+
+double profile_bin(const shape::Clump& clump) { return 0.5 * std::cbrt(6 * clump.union_unit.volume / std::numbers::pi); }
 
 double ReposeSide::mean_deg() const {
   double s = 0;
@@ -161,15 +161,34 @@ void measure_repose(const PilingConfig& c, const std::vector<Eigen::Vector4d>& s
     for (const auto& q : p) base = std::min(base, q.z);
     return fit_slope(p, std::isfinite(base) ? base : z0);
   };
-  // Upper compartment: the slopes left on the fixed plates (wall to plate edge).
-  r.internal.left = fit(0, a, z, INFINITY);
-  r.internal.right = fit(L - a, L, z, INFINITY);
+  // Upper compartment: the slopes left on the fixed plates (wall to plate edge). A surface that
+  // drops less than a third of the fill height over the plate did not drain: no slope there.
+  const auto drained = [&](double x0, double x1, const char* side) {
+    const auto p = surface_profile(spheres, x0, x1, bin, z, INFINITY);
+    double lo = INFINITY, hi = -INFINITY;
+    for (const auto& q : p) lo = std::min(lo, q.z), hi = std::max(hi, q.z);
+    if (!p.empty() && hi - lo >= c.fill() / 3) return fit(x0, x1, z, INFINITY);
+    r.notes.push_back(fmt::format("the fill on the {} plate did not drain (its surface drops {:.1f} mm of the {:.1f} mm fill): it "
+                                  "stood as a cliff at the plate edge, seeds jammed between the walls; no internal angle there",
+                                  side, p.empty() ? 0.0 : (hi - lo) * 1e3, c.fill() * 1e3));
+    SlopeFit none;
+    none.points = -1;  // said above, not by the generic check
+    return none;
+  };
+  r.internal.left = drained(0, a, "left");
+  r.internal.right = drained(L - a, L, "right");
   // Lower compartment: both flanks of the pile on the floor.
   r.external.left = fit(0, 0.5 * L, 0, below);
   r.external.right = fit(0.5 * L, L, 0, below);
   r.upper_profile = surface_profile(spheres, 0, L, bin, z, INFINITY);
   r.lower_profile = surface_profile(spheres, 0, L, bin, 0, below);
-  const auto check = [&](const SlopeFit& f, const char* name) {
+  const auto check = [&](SlopeFit& f, const char* name) {
+    if (f.points < 0) return;
+    if (std::isfinite(f.r2) && f.r2 < 0.3) {  // scatter about a flat line: no slope to report
+      r.notes.push_back(fmt::format("the {} surface is not a slope (R^2 = {:.2f} over {} bins); no angle there", name, f.r2, f.points));
+      f.angle_deg = NAN;
+      return;
+    }
     if (!std::isfinite(f.angle_deg))
       r.notes.push_back(fmt::format("the {} surface has {} bins between toe and crest, too few to fit: no slope formed "
                                     "(a cliff of seeds jammed between the walls, or a box too small); raise --scale", name, f.points));
@@ -260,8 +279,10 @@ ReposeResult run_piling(const PilingConfig& c, const shape::Clump& clump, const 
       std::vector<char> drop(w.bodies.size(), 0);
       const double level = c.divider() + c.fill();
       const auto rows = sphere_rows(w);
-      const auto top = surface_profile(rows, 0, c.L(), 2 * profile_bin(clump), c.divider(), INFINITY);
-      double low = top.size() * 2 * profile_bin(clump) >= 0.95 * c.L() ? INFINITY : c.divider();
+      const double bin = 2 * profile_bin(clump);
+      const auto top = surface_profile(rows, 0, c.L(), bin, c.divider(), INFINITY);
+      const bool gaps = top.size() < static_cast<std::size_t>(std::max(1.0, std::floor(c.L() / bin)));  // an empty bin
+      double low = gaps ? c.divider() : INFINITY;
       for (const auto& p : top) low = std::min(low, p.z);
       if (low < level)
         state.notes.push_back(fmt::format("the fill reached only {:.1f} mm of the {:.1f} mm strike level somewhere: the struck "

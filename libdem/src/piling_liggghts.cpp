@@ -179,7 +179,7 @@ ReposeResult run_piling_liggghts(const PilingConfig& c, const shape::Clump& clum
   if (final_rows.size() != fill.size())
     r.notes.push_back(fmt::format("LIGGGHTS lost {} spheres between the strike and the end", fill.size() - final_rows.size()));
   r.time_step = plan.time_step;
-  measure_repose(c, final_rows, 0.5 * std::cbrt(6 * clump.union_unit.volume / std::numbers::pi), r);
+  measure_repose(c, final_rows, profile_bin(clump), r);
   // Simulated time and rest from the log's last thermo line.
   std::ifstream log(o.dir / "log.liggghts");
   long last_step = 0;

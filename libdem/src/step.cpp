@@ -249,17 +249,33 @@ void compute_forces(World& w) {
     }
     return worst;
   });
-  // Per sphere: the touching pairs in entry order (serial, so the sums never depend on the
-  // thread count), then the walls (each sphere on its own).
-  cs.sphere_force.assign(n, Eigen::Vector3d::Zero());
-  cs.sphere_torque.assign(n, Eigen::Vector3d::Zero());
-  for (std::size_t i = 0; i < n; ++i)
-    for (int e = cs.first[i]; e < cs.first[i + 1]; ++e) {
-      if (!cs.touching[e]) continue;
-      const int j = cs.other[e];
-      cs.sphere_force[i] += cs.force[e], cs.sphere_torque[i] += cs.torque_i[e];
-      cs.sphere_force[j] -= cs.force[e], cs.sphere_torque[j] += cs.torque_j[e];
-    }
+  // Per sphere, in one fixed order: the entries where it is the partner (ascending i), then its
+  // own (ascending j). One thread scatters in that order; more threads gather per sphere over
+  // the partner index, the same sums in the same order, so the result never depends on it.
+  cs.sphere_force.resize(n);
+  cs.sphere_torque.resize(n);
+  if (nt <= 1 || n < parallel_min) {
+    std::fill(cs.sphere_force.begin(), cs.sphere_force.end(), Eigen::Vector3d::Zero());
+    std::fill(cs.sphere_torque.begin(), cs.sphere_torque.end(), Eigen::Vector3d::Zero());
+    for (std::size_t i = 0; i < n; ++i)
+      for (int e = cs.first[i]; e < cs.first[i + 1]; ++e) {
+        if (!cs.touching[e]) continue;
+        const int j = cs.other[e];
+        cs.sphere_force[i] += cs.force[e], cs.sphere_torque[i] += cs.torque_i[e];
+        cs.sphere_force[j] -= cs.force[e], cs.sphere_torque[j] += cs.torque_j[e];
+      }
+  } else {
+    parallel_for(n, nt, [&](std::size_t i) {
+      Eigen::Vector3d f = Eigen::Vector3d::Zero(), t = Eigen::Vector3d::Zero();
+      for (int k = cs.rev_first[i]; k < cs.rev_first[i + 1]; ++k) {
+        const int e = cs.rev_entry[k];
+        if (cs.touching[e]) f -= cs.force[e], t += cs.torque_j[e];
+      }
+      for (int e = cs.first[i]; e < cs.first[i + 1]; ++e)
+        if (cs.touching[e]) f += cs.force[e], t += cs.torque_i[e];
+      cs.sphere_force[i] = f, cs.sphere_torque[i] = t;
+    });
+  }
   std::string failure;  // an exception may not leave an OpenMP region
   max_overlap = std::max(max_overlap, parallel_for_max(n, nt, [&](std::size_t i) {
     double worst = 0;

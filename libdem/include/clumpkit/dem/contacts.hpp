@@ -44,6 +44,8 @@ struct ContactState {
   std::vector<Eigen::Vector3d> shear, roll;      // history per entry
   std::vector<std::uint8_t> touching;            // entry in contact at the last evaluation
   std::vector<Eigen::Vector3d> force, torque_i, torque_j;  // last evaluation per entry (on i; torques about COMs)
+  // Entries in which sphere j is the partner, ascending i: [rev_first[j], rev_first[j+1]) of rev_entry.
+  std::vector<int> rev_first, rev_entry;
 
   // Planes within reach of sphere i at the last build, bit k for plane k (all bits beyond 64 planes).
   std::vector<std::uint64_t> plane_mask;

@@ -101,6 +101,9 @@ struct PilingPlan {
 };
 PilingPlan plan_piling(const PilingConfig& c, const shape::Clump& clump);
 
+// The surface profile's bin width: half the clump's equivalent-volume diameter (6 V / pi)^(1/3).
+double profile_bin(const shape::Clump& clump);
+
 // Measures both angles from sphere (x, y, z, r) rows; used for our runs and LIGGGHTS' dumps.
 void measure_repose(const PilingConfig& c, const std::vector<Eigen::Vector4d>& spheres, double bin, ReposeResult& r);
 
