@@ -13,9 +13,7 @@ namespace clumpkit::cli {
 void check_engine(const Engine& e) {
   if (e.name != "native" && e.name != "liggghts")
     throw Error(fmt::format("--engine '{}' is unknown; use native or liggghts", e.name));
-  if (e.name == "liggghts" && std::system("command -v liggghts >/dev/null 2>&1 && command -v mpirun >/dev/null 2>&1") != 0)
-    throw Error("--engine liggghts needs liggghts and mpirun on the PATH; run scripts/install-deps (Debian packages liggghts, "
-                "openmpi-bin)");
+  if (e.name == "liggghts") dem::require_liggghts();
   if (e.processes < 1) throw Error("--np must be at least 1");
 }
 

@@ -27,13 +27,13 @@ struct CellGrid {
   int index(const Eigen::Vector3i& c) const { return (c.z() * dims.y() + c.y()) * dims.x() + c.x(); }
 };
 
-CellGrid make_grid(const std::vector<Eigen::Vector3d>& p, double reach) {
+CellGrid make_grid(const std::vector<Eigen::Vector4d>& xr, double reach) {
   CellGrid g;
-  Eigen::Vector3d lo = p[0], hi = p[0];
-  for (const auto& x : p) lo = lo.cwiseMin(x), hi = hi.cwiseMax(x);
+  Eigen::Vector3d lo = xr[0].head<3>(), hi = lo;
+  for (const auto& x : xr) lo = lo.cwiseMin(x.head<3>()), hi = hi.cwiseMax(x.head<3>());
   g.lo = lo;
   g.cell = reach;
-  const double limit = std::max<double>(8.0 * static_cast<double>(p.size()), 64.0);  // cells per sphere bounded
+  const double limit = std::max<double>(8.0 * static_cast<double>(xr.size()), 64.0);  // cells per sphere bounded
   for (;;) {
     const Eigen::Vector3d d = ((hi - lo) / g.cell).array().floor() + 1;
     if (d.prod() <= limit) {
@@ -43,22 +43,23 @@ CellGrid make_grid(const std::vector<Eigen::Vector3d>& p, double reach) {
     g.cell *= 1.5;
   }
   const int nc = g.dims.prod();
-  std::vector<int> cell_of(p.size());
+  std::vector<int> cell_of(xr.size());
   g.start.assign(nc + 1, 0);
-  for (std::size_t i = 0; i < p.size(); ++i) ++g.start[(cell_of[i] = g.index(g.coord(p[i]))) + 1];
+  for (std::size_t i = 0; i < xr.size(); ++i) ++g.start[(cell_of[i] = g.index(g.coord(xr[i].head<3>()))) + 1];
   std::partial_sum(g.start.begin(), g.start.end(), g.start.begin());
-  g.order.resize(p.size());
+  g.order.resize(xr.size());
   std::vector<int> fill(g.start.begin(), g.start.end() - 1);
-  for (std::size_t i = 0; i < p.size(); ++i) g.order[fill[cell_of[i]]++] = static_cast<int>(i);
+  for (std::size_t i = 0; i < xr.size(); ++i) g.order[fill[cell_of[i]]++] = static_cast<int>(i);
   return g;
 }
 
 // Partners j > i of sphere i (other bodies) within r_i + r_j + skin, ascending.
 void partners(const World& w, const CellGrid& g, std::size_t i, double skin, std::vector<int>& out) {
   out.clear();
-  const auto& p = w.contacts.sphere_pos;
+  const ContactState& cs = w.contacts;
   const Sphere& si = w.spheres[i];
-  const Eigen::Vector3i c = g.coord(p[i]);
+  const Eigen::Vector3d pi = cs.centre(i);
+  const Eigen::Vector3i c = g.coord(pi);
   for (int dz = -1; dz <= 1; ++dz)
     for (int dy = -1; dy <= 1; ++dy)
       for (int dx = -1; dx <= 1; ++dx) {
@@ -69,7 +70,7 @@ void partners(const World& w, const CellGrid& g, std::size_t i, double skin, std
           const int j = g.order[k];
           if (j <= static_cast<int>(i) || w.spheres[j].body == si.body) continue;
           const double reach = si.radius + w.spheres[j].radius + skin;
-          if ((p[i] - p[j]).squaredNorm() < reach * reach) out.push_back(j);
+          if ((pi - cs.centre(j)).squaredNorm() < reach * reach) out.push_back(j);
         }
       }
   std::sort(out.begin(), out.end());
@@ -92,7 +93,7 @@ bool needs_rebuild(const World& w) {
       cs.mesh_reference.size() != w.meshes.size() || !cs.pending.empty())
     return true;
   const double ds2 =
-      parallel_for_max(n, thread_count(w), [&](std::size_t i) { return (cs.sphere_pos[i] - cs.reference[i]).squaredNorm(); });
+      parallel_for_max(n, thread_count(w), [&](std::size_t i) { return (cs.centre(i) - cs.reference[i]).squaredNorm(); });
   double dw2 = 0;
   for (std::size_t k = 0; k < w.meshes.size(); ++k)
     for (std::size_t v = 0; v < w.meshes[k].vertices.size(); ++v)
@@ -123,7 +124,7 @@ void build_neighbours(World& w) {
   std::vector<Eigen::Vector3d> shear, roll;
   std::vector<std::uint8_t> touching;
   if (n > 1) {
-    const CellGrid grid = make_grid(cs.sphere_pos, 2 * r_max + cs.skin);
+    const CellGrid grid = make_grid(cs.sphere_xr, 2 * r_max + cs.skin);
     thread_local std::vector<int> buf;
     parallel_for(n, nt, [&](std::size_t i) {
       partners(w, grid, i, cs.skin, buf);
@@ -174,18 +175,19 @@ void build_neighbours(World& w) {
 
   // Mesh-wall candidates: triangles within r + skin of the sphere's centre, grouped by mesh.
   cs.mesh_first.assign(n + 1, 0);
-  cs.mesh_candidates.clear();
+  cs.mesh_id.clear();
+  cs.mesh_triangle.clear();
   if (!w.meshes.empty()) {
     std::vector<std::vector<std::pair<int, int>>> per(n);
     parallel_for(n, nt, [&](std::size_t i) {
       for (std::size_t k = 0; k < w.meshes.size(); ++k)
         for (std::size_t t = 0; t < w.meshes[k].triangles.size(); ++t)
-          if (near_triangle(w.meshes[k], static_cast<int>(t), cs.sphere_pos[i], w.spheres[i].radius + cs.skin))
+          if (near_triangle(w.meshes[k], static_cast<int>(t), cs.centre(i), w.spheres[i].radius + cs.skin))
             per[i].emplace_back(static_cast<int>(k), static_cast<int>(t));
     });
     for (std::size_t i = 0; i < n; ++i) {
-      cs.mesh_candidates.insert(cs.mesh_candidates.end(), per[i].begin(), per[i].end());
-      cs.mesh_first[i + 1] = static_cast<int>(cs.mesh_candidates.size());
+      for (const auto& [k, t] : per[i]) cs.mesh_id.push_back(k), cs.mesh_triangle.push_back(t);
+      cs.mesh_first[i + 1] = static_cast<int>(cs.mesh_id.size());
     }
   }
 
@@ -194,7 +196,7 @@ void build_neighbours(World& w) {
   parallel_for(n, nt, [&](std::size_t i) {
     for (std::size_t k = 0; k < w.planes.size(); ++k) {
       const Plane& pl = w.planes[k];
-      if (k >= 64 || (cs.sphere_pos[i] - pl.point).dot(pl.normal) < w.spheres[i].radius + cs.skin)
+      if (k >= 64 || (cs.centre(i) - pl.point).dot(pl.normal) < w.spheres[i].radius + cs.skin)
         cs.plane_mask[i] |= std::uint64_t(1) << std::min<std::size_t>(k, 63);
     }
   });
@@ -210,7 +212,8 @@ void build_neighbours(World& w) {
     c.key = r.b, c.wall = 0, c.shear = r.shear, c.roll = r.roll, c.force.setZero();
   }
   cs.pending.clear();
-  cs.reference = cs.sphere_pos;
+  cs.reference.resize(n);
+  for (std::size_t i = 0; i < n; ++i) cs.reference[i] = cs.centre(i);
   cs.mesh_reference.resize(w.meshes.size());
   for (std::size_t k = 0; k < w.meshes.size(); ++k) cs.mesh_reference[k] = w.meshes[k].vertices;
   cs.built_for = n;
@@ -253,8 +256,8 @@ std::size_t memory_bytes(const World& w) {
   std::size_t m = bytes(w.bodies) + bytes(w.spheres);
   m += bytes(cs.reference) + bytes(cs.first) + bytes(cs.other) + bytes(cs.shear) + bytes(cs.roll) + bytes(cs.touching) +
        bytes(cs.force) + bytes(cs.torque_i) + bytes(cs.torque_j) + bytes(cs.sphere_xr) +
-       bytes(cs.mesh_first) + bytes(cs.plane_mask) + bytes(cs.rev_first) + bytes(cs.rev_entry) + bytes(cs.mesh_candidates) + bytes(cs.wall) + bytes(cs.wall_count) +
-       bytes(cs.sphere_pos) + bytes(cs.sphere_force) + bytes(cs.sphere_torque) + bytes(cs.body_rotation) +
+       bytes(cs.mesh_first) + bytes(cs.plane_mask) + bytes(cs.rev_first) + bytes(cs.rev_entry) + bytes(cs.mesh_id) + bytes(cs.mesh_triangle) + bytes(cs.wall) + bytes(cs.wall_count) +
+       bytes(cs.sphere_force) + bytes(cs.sphere_torque) + bytes(cs.body_rotation) +
        bytes(cs.body_omega) + bytes(cs.body_first);
   return m;
 }

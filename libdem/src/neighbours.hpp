@@ -37,7 +37,7 @@ void parallel_for(std::size_t n, int nt, F&& f) {
 }
 
 // True when a sphere or a mesh wall may have closed the skin since the last build (or the
-// spheres changed). Needs w.contacts.sphere_pos up to date.
+// spheres changed). Needs w.contacts.sphere_xr up to date.
 bool needs_rebuild(const World& w);
 // Rebuilds the pair list, the partner index, the mesh candidates and the wall slots, carrying
 // every contact history over.

@@ -5,7 +5,6 @@
 #include "clumpkit/dem/insertion.hpp"
 #include "clumpkit/dem/output.hpp"
 #include "clumpkit/dem/step.hpp"
-#include "clumpkit/dem/time_step.hpp"
 #include "clumpkit/error.hpp"
 #include "clumpkit/shape/clump_metrics.hpp"
 

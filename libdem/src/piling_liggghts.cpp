@@ -148,11 +148,15 @@ void write_piling_deck(const PilingConfig& c, const shape::Clump& clump, const L
   write_file_atomically(o.dir / "in.piling", d);
 }
 
-ReposeResult run_piling_liggghts(const PilingConfig& c, const shape::Clump& clump, const LiggghtsOptions& o) {
-  if (!on_path(o.executable))
+void require_liggghts(const std::string& executable) {
+  if (!on_path(executable))
     throw Error(fmt::format("'{}' is not installed; run scripts/install-deps (Debian package liggghts) or use --engine native",
-                            o.executable));
+                            executable));
   if (!on_path("mpirun")) throw Error("mpirun is not installed; run scripts/install-deps (Debian package openmpi-bin)");
+}
+
+ReposeResult run_piling_liggghts(const PilingConfig& c, const shape::Clump& clump, const LiggghtsOptions& o) {
+  require_liggghts(o.executable);
   if (o.processes < 1) throw Error("--np must be at least 1");
   const PilingPlan plan = plan_piling(c, clump);
   for (const char* f : {"fill.dump", "final.dump"}) std::filesystem::remove(o.dir / f);

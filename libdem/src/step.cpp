@@ -119,7 +119,7 @@ void wall_contacts(World& w, const std::vector<PairParameters>& table, std::size
   if (planes_near == 0 && cs.mesh_first[i] == cs.mesh_first[i + 1] && cs.wall_count[i] == 0) return;  // far from walls
   const Sphere& si = w.spheres[i];
   const Body& b = w.bodies[si.body];
-  const Eigen::Vector3d& p = cs.sphere_pos[i];
+  const Eigen::Vector3d p = cs.centre(i);
   const BodySide side{&b, cs.body_omega[si.body]};
   WallContact* slots = &cs.wall[i * ContactState::wall_slots];
   const int old_count = cs.wall_count[i];
@@ -157,16 +157,13 @@ void wall_contacts(World& w, const std::vector<PairParameters>& table, std::size
     g.v_rel = point_velocity(b, side.omega, g.point);
     add(k, static_cast<int>(k), g, pl.material, Eigen::Vector3d::Zero());
   }
-  // Mesh walls: candidates come grouped by mesh.
+  // Mesh walls: candidates come grouped by mesh, each mesh's triangles one span.
   for (int c = cs.mesh_first[i]; c < cs.mesh_first[i + 1];) {
-    const int k = cs.mesh_candidates[c].first;
+    const int k = cs.mesh_id[c];
     int e = c;
-    while (e < cs.mesh_first[i + 1] && cs.mesh_candidates[e].first == k) ++e;
-    thread_local std::vector<int> tris;
-    tris.clear();
-    for (int t = c; t < e; ++t) tris.push_back(cs.mesh_candidates[t].second);
+    while (e < cs.mesh_first[i + 1] && cs.mesh_id[e] == k) ++e;
     const MeshWall& mw = w.meshes[k];
-    for (const MeshContact& mc : mesh_contacts(mw, p, si.radius, tris)) {
+    for (const MeshContact& mc : mesh_contacts(mw, p, si.radius, std::span<const int>(&cs.mesh_triangle[c], e - c))) {
       const double dist = mc.distance;
       if (dist <= 0) continue;
       ContactGeometry g;
@@ -199,12 +196,10 @@ void compute_forces(World& w) {
     cs.body_rotation[b] = R;
     cs.body_omega[b] = R * (R.transpose() * body.L).cwiseQuotient(body.inertia);  // w = R I^-1 R^T L
   });
-  cs.sphere_pos.resize(n);
   cs.sphere_xr.resize(n);
   parallel_for(n, nt, [&](std::size_t i) {
     const Sphere& s = w.spheres[i];
-    cs.sphere_pos[i] = w.bodies[s.body].x + cs.body_rotation[s.body] * s.offset;
-    cs.sphere_xr[i] << cs.sphere_pos[i], s.radius;
+    cs.sphere_xr[i] << w.bodies[s.body].x + cs.body_rotation[s.body] * s.offset, s.radius;
   });
   if (needs_rebuild(w)) build_neighbours(w);
 
@@ -234,7 +229,7 @@ void compute_forces(World& w) {
       ContactGeometry g;
       g.delta = reach - dist;
       g.n = d / dist;
-      g.point = cs.sphere_pos[j] + g.n * (sj.radius - 0.5 * g.delta);
+      g.point = cs.centre(j) + g.n * (sj.radius - 0.5 * g.delta);
       g.r_eff = harmonic(si.radius, sj.radius);
       g.r_i = si.radius, g.r_j = sj.radius;
       const Body& bi = w.bodies[si.body];

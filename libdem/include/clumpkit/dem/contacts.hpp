@@ -49,21 +49,23 @@ struct ContactState {
 
   // Planes within reach of sphere i at the last build, bit k for plane k (all bits beyond 64 planes).
   std::vector<std::uint64_t> plane_mask;
-  // Mesh-wall candidates of sphere i: [mesh_first[i], mesh_first[i+1]) of (mesh, triangle).
-  std::vector<int> mesh_first;
-  std::vector<std::pair<int, int>> mesh_candidates;
+  // Mesh-wall candidates of sphere i: [mesh_first[i], mesh_first[i+1]) of mesh_id / mesh_triangle,
+  // grouped by mesh (so one mesh's triangles form one span).
+  std::vector<int> mesh_first, mesh_id, mesh_triangle;
 
   // wall_slots per sphere; wall_count[i] of them in use.
   std::vector<WallContact> wall;
   std::vector<int> wall_count;
 
   // Per sphere and per body, the force and torque of the last evaluation (work arrays).
-  std::vector<Eigen::Vector3d> sphere_pos, sphere_force, sphere_torque;
-  std::vector<Eigen::Vector4d> sphere_xr;        // centre and radius together, for the pair loop
+  std::vector<Eigen::Vector4d> sphere_xr;        // centre (space frame) and radius, this evaluation
+  std::vector<Eigen::Vector3d> sphere_force, sphere_torque;
   std::vector<Eigen::Matrix3d> body_rotation;
   std::vector<Eigen::Vector3d> body_omega;
   std::vector<int> body_first;                   // spheres of body b: [body_first[b], body_first[b+1])
   std::vector<PairParameters> parameters;        // per material pair, row-major
+
+  Eigen::Vector3d centre(std::size_t i) const { return sphere_xr[i].head<3>(); }
 
   // Histories read from a checkpoint, picked up by the next build.
   std::map<std::pair<std::uint64_t, std::uint64_t>, HistoryRecord> pending;

@@ -19,6 +19,9 @@ struct LiggghtsOptions {
   std::string executable = "liggghts";
 };
 
+// Throws clumpkit::Error naming the package when `executable` or mpirun is not on the PATH.
+void require_liggghts(const std::string& executable = "liggghts");
+
 // Writes the deck and its files into o.dir without running it.
 void write_piling_deck(const PilingConfig& c, const shape::Clump& clump, const LiggghtsOptions& o);
 
