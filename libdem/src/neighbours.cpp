@@ -53,27 +53,63 @@ CellGrid make_grid(const std::vector<Eigen::Vector4d>& xr, double reach) {
   return g;
 }
 
-// Partners j > i of sphere i (other bodies) within r_i + r_j + skin, ascending.
-void partners(const World& w, const CellGrid& g, std::size_t i, double skin, std::vector<int>& out) {
-  out.clear();
+// The pair list: every pair i < j of spheres of different bodies within r_i + r_j + skin,
+// as rows per i ([first[i], first[i+1]) of other), partners ascending. Each pair is tested
+// once: a cell against itself and its 13 forward neighbours, over cell-ordered copies of the
+// centres (contiguous per cell). The rows are sorted, so the list does not depend on nt.
+void pair_list(const World& w, const CellGrid& g, double skin, int nt, std::vector<int>& first, std::vector<int>& other) {
+  const std::size_t n = w.spheres.size();
   const ContactState& cs = w.contacts;
-  const Sphere& si = w.spheres[i];
-  const Eigen::Vector3d pi = cs.centre(i);
-  const Eigen::Vector3i c = g.coord(pi);
-  for (int dz = -1; dz <= 1; ++dz)
-    for (int dy = -1; dy <= 1; ++dy)
-      for (int dx = -1; dx <= 1; ++dx) {
-        const Eigen::Vector3i q = c + Eigen::Vector3i(dx, dy, dz);
-        if ((q.array() < 0).any() || (q.array() >= g.dims.array()).any()) continue;
-        const int cell = g.index(q);
-        for (int k = g.start[cell]; k < g.start[cell + 1]; ++k) {
-          const int j = g.order[k];
-          if (j <= static_cast<int>(i) || w.spheres[j].body == si.body) continue;
-          const double reach = si.radius + w.spheres[j].radius + skin;
-          if ((pi - cs.centre(j)).squaredNorm() < reach * reach) out.push_back(j);
-        }
-      }
-  std::sort(out.begin(), out.end());
+  std::vector<Eigen::Vector4d> xr(n);  // centre, r + skin / 2, in cell order
+  std::vector<int> body(n);
+  parallel_for(n, nt, [&](std::size_t k) {
+    const int i = g.order[k];
+    xr[k] = cs.sphere_xr[i];
+    xr[k][3] += 0.5 * skin;
+    body[k] = w.spheres[i].body;
+  });
+  static constexpr int forward[13][3] = {{1, 0, 0},  {-1, 1, 0}, {0, 1, 0},  {1, 1, 0},  {-1, -1, 1}, {0, -1, 1}, {1, -1, 1},
+                                         {-1, 0, 1}, {0, 0, 1},  {1, 0, 1},  {-1, 1, 1}, {0, 1, 1},   {1, 1, 1}};
+  const int nc = g.dims.prod();
+  std::vector<std::vector<std::uint64_t>> found(std::max(nt, 1));  // (i << 32 | j) per thread
+  const auto scan = [&](int c, std::vector<std::uint64_t>& out) {
+    const Eigen::Vector3i q0(c % g.dims.x(), (c / g.dims.x()) % g.dims.y(), c / (g.dims.x() * g.dims.y()));
+    const auto test = [&](int ka, int kb) {
+      if (body[ka] == body[kb]) return;
+      const double reach = xr[ka][3] + xr[kb][3];
+      if ((xr[ka] - xr[kb]).head<3>().squaredNorm() >= reach * reach) return;
+      const auto i = static_cast<std::uint64_t>(g.order[ka]), j = static_cast<std::uint64_t>(g.order[kb]);
+      out.push_back(i < j ? i << 32 | j : j << 32 | i);
+    };
+    for (int ka = g.start[c]; ka < g.start[c + 1]; ++ka)
+      for (int kb = ka + 1; kb < g.start[c + 1]; ++kb) test(ka, kb);
+    for (const auto& d : forward) {
+      const Eigen::Vector3i q = q0 + Eigen::Vector3i(d[0], d[1], d[2]);
+      if ((q.array() < 0).any() || (q.array() >= g.dims.array()).any()) continue;
+      const int cb = g.index(q);
+      for (int ka = g.start[c]; ka < g.start[c + 1]; ++ka)
+        for (int kb = g.start[cb]; kb < g.start[cb + 1]; ++kb) test(ka, kb);
+    }
+  };
+  if (nt <= 1 || n < parallel_min) {
+    for (int c = 0; c < nc; ++c) scan(c, found[0]);
+  } else {
+#pragma omp parallel num_threads(nt)
+    {
+      std::vector<std::uint64_t>& mine = found[omp_get_thread_num()];
+#pragma omp for schedule(dynamic, 64)
+      for (int c = 0; c < nc; ++c) scan(c, mine);
+    }
+  }
+  first.assign(n + 1, 0);
+  for (const auto& f : found)
+    for (std::uint64_t p : f) ++first[(p >> 32) + 1];
+  std::partial_sum(first.begin(), first.end(), first.begin());
+  other.resize(first[n]);
+  std::vector<int> fill(first.begin(), first.end() - 1);
+  for (const auto& f : found)
+    for (std::uint64_t p : f) other[fill[p >> 32]++] = static_cast<int>(p & 0xffffffffu);
+  parallel_for(n, nt, [&](std::size_t i) { std::sort(other.begin() + first[i], other.begin() + first[i + 1]); });
 }
 
 // Triangle t of mesh k within `reach` of point c (by the triangle's box).
@@ -120,41 +156,40 @@ void build_neighbours(World& w) {
   if (cs.skin <= 0) cs.skin = default_skin_over_radius * r_max;
 
   // Pair entries, two passes (count, fill) over a grid of cells 2 r_max + skin wide.
-  std::vector<int> first(n + 1, 0), other;
+  std::vector<int> first, other;
   std::vector<Eigen::Vector3d> shear, roll;
   std::vector<std::uint8_t> touching;
   if (n > 1) {
     const CellGrid grid = make_grid(cs.sphere_xr, 2 * r_max + cs.skin);
-    thread_local std::vector<int> buf;
-    parallel_for(n, nt, [&](std::size_t i) {
-      partners(w, grid, i, cs.skin, buf);
-      first[i + 1] = static_cast<int>(buf.size());
-    });
-    std::partial_sum(first.begin(), first.end(), first.begin());
-    other.resize(first[n]);
+    pair_list(w, grid, cs.skin, nt, first, other);
     shear.assign(first[n], Eigen::Vector3d::Zero());
     roll.assign(first[n], Eigen::Vector3d::Zero());
     touching.assign(first[n], 0);
+    // Carry the history of entries the old list had (both rows ascending in j).
     parallel_for(n, nt, [&](std::size_t i) {
-      partners(w, grid, i, cs.skin, buf);
-      std::copy(buf.begin(), buf.end(), other.begin() + first[i]);
-      // Carry the history of entries the old list had (both ascending in j).
-      if (i + 1 < cs.first.size()) {
-        int o = cs.first[i];
-        for (int e = first[i]; e < first[i + 1]; ++e) {
-          while (o < cs.first[i + 1] && cs.other[o] < other[e]) ++o;
-          if (o < cs.first[i + 1] && cs.other[o] == other[e])
-            shear[e] = cs.shear[o], roll[e] = cs.roll[o], touching[e] = cs.touching[o];
-        }
+      if (i + 1 >= cs.first.size()) return;
+      int o = cs.first[i];
+      for (int e = first[i]; e < first[i + 1]; ++e) {
+        while (o < cs.first[i + 1] && cs.other[o] < other[e]) ++o;
+        if (o < cs.first[i + 1] && cs.other[o] == other[e])
+          shear[e] = cs.shear[o], roll[e] = cs.roll[o], touching[e] = cs.touching[o];
       }
     });
+  } else {
+    first.assign(n + 1, 0);
   }
-  if (!cs.pending.empty())
-    for (std::size_t i = 0; i < n; ++i)
-      for (int e = first[i]; e < first[i + 1]; ++e) {
-        const auto it = cs.pending.find({i, static_cast<std::uint64_t>(other[e])});
-        if (it != cs.pending.end()) shear[e] = it->second.shear, roll[e] = it->second.roll, touching[e] = 1;
-      }
+  // Pending pair histories: both they and the rows ascend in (i, j), so one merge finds them
+  // (wall records, a with wall_bit, sort after every pair).
+  const std::vector<HistoryRecord>& pend = cs.pending;
+  for (std::size_t i = 0, k = 0; i < n && k < pend.size(); ++i) {
+    while (k < pend.size() && pend[k].a < i) ++k;  // a pair no longer in reach: history ended
+    for (int e = first[i]; e < first[i + 1] && k < pend.size() && pend[k].a == i; ++e) {
+      const auto j = static_cast<std::uint64_t>(other[e]);
+      while (k < pend.size() && pend[k].a == i && pend[k].b < j) ++k;
+      if (k < pend.size() && pend[k].a == i && pend[k].b == j)
+        shear[e] = pend[k].shear, roll[e] = pend[k].roll, touching[e] = 1, ++k;
+    }
+  }
   cs.first.swap(first);
   cs.other.swap(other);
   cs.shear.swap(shear);
@@ -204,7 +239,7 @@ void build_neighbours(World& w) {
   // Wall slots keep their place per sphere (spheres are only ever appended).
   cs.wall.resize(n * ContactState::wall_slots);
   cs.wall_count.resize(n, 0);
-  for (const auto& [key, r] : cs.pending) {
+  for (const HistoryRecord& r : cs.pending) {
     if (!(r.a & HistoryRecord::wall_bit)) continue;
     const std::size_t i = r.a & ~HistoryRecord::wall_bit;
     if (i >= n || cs.wall_count[i] == ContactState::wall_slots) continue;
@@ -239,15 +274,20 @@ std::vector<HistoryRecord> contact_histories(const World& w) {
       const WallContact& c = cs.wall[i * ContactState::wall_slots + s];
       out.push_back({i | HistoryRecord::wall_bit, c.key, c.shear, c.roll});
     }
+  out.insert(out.end(), cs.pending.begin(), cs.pending.end());  // not yet picked up by a build
   std::sort(out.begin(), out.end(), [](const auto& x, const auto& y) { return std::tie(x.a, x.b) < std::tie(y.a, y.b); });
   return out;
 }
 
 void restore_contact_histories(World& w, const std::vector<HistoryRecord>& records) {
   const double skin = w.contacts.skin;  // a setting, not state
+  const long builds = w.contacts.builds;  // a diagnostic count
   w.contacts = ContactState{};
   w.contacts.skin = skin;
-  for (const auto& r : records) w.contacts.pending[{r.a, r.b}] = r;
+  w.contacts.builds = builds;
+  w.contacts.pending = records;
+  std::sort(w.contacts.pending.begin(), w.contacts.pending.end(),
+            [](const auto& x, const auto& y) { return std::tie(x.a, x.b) < std::tie(y.a, y.b); });
 }
 
 std::size_t memory_bytes(const World& w) {
@@ -266,39 +306,89 @@ std::size_t memory_bytes(const World& w) {
 
 namespace clumpkit::dem {
 
-void remove_bodies(World& w, const std::vector<char>& drop) {
-  if (drop.size() != w.bodies.size()) throw Error("remove_bodies: one flag per body is needed");
+namespace {
+
+// Keeps the bodies order[0], order[1], ... (old indices, each at most once) in that order, with
+// their spheres and contact histories. A pair whose spheres change places is stored the other
+// way round, its springs negated (they are displacements of i relative to j).
+void keep_bodies(World& w, const std::vector<int>& order) {
   std::vector<HistoryRecord> histories = contact_histories(w);
   std::vector<int> body_map(w.bodies.size(), -1), sphere_map(w.spheres.size(), -1);
   std::vector<Body> bodies;
+  bodies.reserve(order.size());
+  for (int b : order) body_map[b] = static_cast<int>(bodies.size()), bodies.push_back(w.bodies[b]);
   std::vector<Sphere> spheres;
-  for (std::size_t b = 0; b < w.bodies.size(); ++b)
-    if (!drop[b]) body_map[b] = static_cast<int>(bodies.size()), bodies.push_back(w.bodies[b]);
-  for (std::size_t i = 0; i < w.spheres.size(); ++i) {
-    const int nb = body_map[w.spheres[i].body];
-    if (nb < 0) continue;
-    sphere_map[i] = static_cast<int>(spheres.size());
-    spheres.push_back(w.spheres[i]);
-    spheres.back().body = nb;
+  spheres.reserve(w.spheres.size());
+  const ContactState& cs = w.contacts;
+  const bool grouped = cs.body_first.size() == w.bodies.size() + 1 && cs.built_for == w.spheres.size();
+  std::vector<int> first(w.bodies.size() + 1, 0);
+  if (grouped) {
+    first = cs.body_first;
+  } else {
+    for (const auto& sp : w.spheres) ++first[sp.body + 1];
+    std::partial_sum(first.begin(), first.end(), first.begin());
   }
-  // Histories follow their spheres (the map keeps order, so pairs stay i < j).
+  for (int b : order)
+    for (int i = first[b]; i < first[b + 1]; ++i) {
+      sphere_map[i] = static_cast<int>(spheres.size());
+      spheres.push_back(w.spheres[i]);
+      spheres.back().body = body_map[b];
+    }
   std::vector<HistoryRecord> kept;
+  kept.reserve(histories.size());
   for (HistoryRecord h : histories) {
     const bool wall = h.a & HistoryRecord::wall_bit;
     const int a = sphere_map[h.a & ~HistoryRecord::wall_bit];
     if (a < 0) continue;
-    if (!wall) {
+    if (wall) {
+      h.a = static_cast<std::uint64_t>(a) | HistoryRecord::wall_bit;
+    } else {
       const int b = sphere_map[h.b];
       if (b < 0) continue;
-      h.b = static_cast<std::uint64_t>(b);
+      h.a = static_cast<std::uint64_t>(std::min(a, b)), h.b = static_cast<std::uint64_t>(std::max(a, b));
+      if (a > b) h.shear = -h.shear, h.roll = -h.roll;
     }
-    h.a = static_cast<std::uint64_t>(a) | (wall ? HistoryRecord::wall_bit : 0);
     kept.push_back(h);
   }
   w.bodies.swap(bodies);
   w.spheres.swap(spheres);
   restore_contact_histories(w, kept);
+}
+
+}  // namespace
+
+void remove_bodies(World& w, const std::vector<char>& drop) {
+  if (drop.size() != w.bodies.size()) throw Error("remove_bodies: one flag per body is needed");
+  std::vector<int> order;
+  for (std::size_t b = 0; b < w.bodies.size(); ++b)
+    if (!drop[b]) order.push_back(static_cast<int>(b));
+  keep_bodies(w, order);
   w.forces_ready = false;
+}
+
+void sort_bodies(World& w) {
+  const std::size_t nb = w.bodies.size();
+  if (nb < 2) return;
+  // Cells about two clump sizes wide (by the spheres' reach from their centres of mass), x slowest:
+  // threads take contiguous runs of bodies, so each works on slabs across x.
+  double reach = 0;
+  for (const auto& sp : w.spheres) reach = std::max(reach, sp.offset.norm() + sp.radius);
+  Eigen::Vector3d lo = w.bodies[0].x, hi = lo;
+  for (const auto& b : w.bodies) lo = lo.cwiseMin(b.x), hi = hi.cwiseMax(b.x);
+  const double cell = std::max(4 * reach, 1e-300);
+  const Eigen::Vector3d span = (hi - lo) / cell;
+  const long ny = static_cast<long>(span.y()) + 1, nz = static_cast<long>(span.z()) + 1;
+  std::vector<std::pair<long, int>> key(nb);
+  for (std::size_t b = 0; b < nb; ++b) {
+    const Eigen::Vector3d c = (w.bodies[b].x - lo) / cell;
+    if (!c.allFinite()) return;  // a broken state is reported by the caller's checks, not reordered
+    key[b] = {(static_cast<long>(c.x()) * ny + static_cast<long>(c.y())) * nz + static_cast<long>(c.z()), static_cast<int>(b)};
+  }
+  std::sort(key.begin(), key.end());
+  std::vector<int> order(nb);
+  bool same = true;
+  for (std::size_t k = 0; k < nb; ++k) order[k] = key[k].second, same = same && order[k] == static_cast<int>(k);
+  if (!same) keep_bodies(w, order);  // forces and torques travel with their bodies: still valid
 }
 
 }  // namespace clumpkit::dem

@@ -12,7 +12,9 @@ namespace clumpkit::dem {
 constexpr std::size_t parallel_min = 512;
 inline int thread_count(const World& w) { return w.threads > 0 ? w.threads : omp_get_max_threads(); }
 
-// f(i) for i in [0, n), on nt threads when n is long enough (OpenMP, dynamic chunks);
+// f(i) for i in [0, n), on nt threads when n is long enough (OpenMP, one contiguous run per
+// thread, the same run in every loop: with the bodies sorted by place (sort_bodies) each
+// thread keeps its region of space, and its data in its own cache);
 // returns the largest value f returned (0 if none): max is exact, so the result does not
 // depend on the thread count.
 template <class F>

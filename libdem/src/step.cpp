@@ -90,26 +90,51 @@ Eigen::Vector3d point_velocity(const Body& b, const Eigen::Vector3d& omega, cons
   return b.v + omega.cross(c - b.x);
 }
 
+// sin x and cos x for |x| < 2e-2 by Taylor to x^7 / x^8 (the next terms are below 1e-19 of
+// the value), in Estrin's form (short dependency chains); std::sin/cos beyond.
+inline void sin_cos(double x, double& s, double& c) {
+  if (std::abs(x) >= 2e-2) {
+    s = std::sin(x), c = std::cos(x);
+    return;
+  }
+  const double x2 = x * x, x4 = x2 * x2;
+  s = x * ((1 - x2 * (1.0 / 6)) + x4 * ((1.0 / 120) - x2 * (1.0 / 5040)));
+  c = (1 - x2 * 0.5) + x4 * (((1.0 / 24) - x2 * (1.0 / 720)) + x4 * (1.0 / 40320));
+}
+
 // Free rotation about body axis k for time h: L_body turns by -theta, Q by +theta
 // (theta = h L_k / I_k); Q's factor is (cos theta/2, sin theta/2 e_k), normalised by the caller.
-void rotate_about(Body& b, Eigen::Vector3d& Lb, int k, double h) {
-  const double half = 0.5 * h * Lb[k] / b.inertia[k];
-  double s, c;
-  if (std::abs(half) < 1e-2) {  // Taylor to x^7 / x^8: the next terms are below 1e-19 of the value
-    const double x2 = half * half;
-    s = half * (1 - x2 / 6 * (1 - x2 / 20 * (1 - x2 / 42)));
-    c = 1 - x2 / 2 * (1 - x2 / 12 * (1 - x2 / 30 * (1 - x2 / 56)));
-  } else {
-    s = std::sin(half), c = std::cos(half);
-  }
-  const double cos_t = c * c - s * s, sin_t = 2 * s * c;  // double angle
-  const int a = (k + 1) % 3, bb = (k + 2) % 3;
+// (k a template argument: fixed components, no stores through a run-time index.)
+template <int k>
+inline void rotate_about(Eigen::Quaterniond& q, Eigen::Vector3d& Lb, const Eigen::Vector3d& inverse_inertia, double h) {
+  constexpr int a = (k + 1) % 3, bb = (k + 2) % 3;
+  const double theta = h * Lb[k] * inverse_inertia[k];
+  double s, c, sin_t, cos_t;
+  sin_cos(0.5 * theta, s, c);
+  sin_cos(theta, sin_t, cos_t);
   const double la = Lb[a], lb = Lb[bb];
   Lb[a] = cos_t * la + sin_t * lb;  // R(-theta) about e_k
   Lb[bb] = -sin_t * la + cos_t * lb;
-  Eigen::Quaterniond r(c, 0, 0, 0);
-  r.vec()[k] = s;
-  b.q = b.q * r;
+  // q (c, s e_k) = (w c - s q_k, c q + s w e_k + s q x e_k)
+  const Eigen::Quaterniond p = q;
+  q.w() = p.w() * c - s * p.vec()[k];
+  q.vec()[k] = c * p.vec()[k] + s * p.w();
+  q.vec()[a] = c * p.vec()[a] + s * p.vec()[bb];
+  q.vec()[bb] = c * p.vec()[bb] - s * p.vec()[a];
+}
+
+// The free rotation of body b over h, split X(h/2) Y(h/2) Z(h) Y(h/2) X(h/2) about its
+// principal axes (each part exact): orientation and space-frame angular momentum updated.
+void free_rotation(Body& b, double h) {
+  Eigen::Vector3d Lb = b.q.conjugate() * b.L;
+  const Eigen::Vector3d inverse_inertia = b.inertia.cwiseInverse();
+  rotate_about<0>(b.q, Lb, inverse_inertia, 0.5 * h);
+  rotate_about<1>(b.q, Lb, inverse_inertia, 0.5 * h);
+  rotate_about<2>(b.q, Lb, inverse_inertia, h);
+  rotate_about<1>(b.q, Lb, inverse_inertia, 0.5 * h);
+  rotate_about<0>(b.q, Lb, inverse_inertia, 0.5 * h);
+  b.q.normalize();
+  b.L = b.q * Lb;
 }
 
 // Sphere i against every plane and its candidate mesh triangles; carries the slot history.
@@ -304,6 +329,9 @@ void compute_forces(World& w) {
 }
 
 void step(World& w) {
+  if (w.sort_every > 0 && w.spheres.size() >= w.sort_min_spheres &&
+      std::llround(w.time / w.dt) % w.sort_every == 0)
+    sort_bodies(w);
   if (!w.forces_ready) compute_forces(w);
   const double h = w.dt;
   const int nt = thread_count(w);
@@ -313,14 +341,7 @@ void step(World& w) {
     b.v += 0.5 * h * b.force / b.mass;  // half kick
     b.L += 0.5 * h * b.torque;
     b.x += h * b.v;                     // drift
-    Eigen::Vector3d Lb = b.q.conjugate() * b.L;  // free rotation X(h/2) Y(h/2) Z(h) Y(h/2) X(h/2)
-    rotate_about(b, Lb, 0, 0.5 * h);
-    rotate_about(b, Lb, 1, 0.5 * h);
-    rotate_about(b, Lb, 2, h);
-    rotate_about(b, Lb, 1, 0.5 * h);
-    rotate_about(b, Lb, 0, 0.5 * h);
-    b.q.normalize();
-    b.L = b.q * Lb;
+    free_rotation(b, h);
   });
   w.time += h;  // forces below belong to the end of the step (walls moved there)
   for (auto& m : w.meshes) move_wall(m, w.time);

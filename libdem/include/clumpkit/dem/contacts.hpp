@@ -8,7 +8,6 @@
 #include <Eigen/Dense>
 
 #include <cstdint>
-#include <map>
 #include <vector>
 
 namespace clumpkit::dem {
@@ -67,8 +66,9 @@ struct ContactState {
 
   Eigen::Vector3d centre(std::size_t i) const { return sphere_xr[i].head<3>(); }
 
-  // Histories read from a checkpoint, picked up by the next build.
-  std::map<std::pair<std::uint64_t, std::uint64_t>, HistoryRecord> pending;
+  // Histories to pick up at the next build (from a checkpoint, or bodies reordered or removed),
+  // sorted by (a, b): sphere pairs by i then j, wall records (a with wall_bit) after them.
+  std::vector<HistoryRecord> pending;
 };
 
 }  // namespace clumpkit::dem

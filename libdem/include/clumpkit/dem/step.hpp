@@ -20,5 +20,9 @@ std::size_t memory_bytes(const World& w);
 // Removes the flagged bodies (one flag per body) and their spheres; the others keep their
 // order and their contact histories.
 void remove_bodies(World& w, const std::vector<char>& drop);  // bodies, spheres, neighbour list and work arrays
+// Reorders the bodies (and their spheres) by place, cells of a few clump sizes, x slowest, with
+// their forces and contact histories: neighbours end up near in memory and on the same thread.
+// step() calls it every w.sort_every steps in worlds of sort_min_spheres spheres or more.
+void sort_bodies(World& w);
 
 }  // namespace clumpkit::dem

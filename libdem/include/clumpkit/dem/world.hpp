@@ -67,6 +67,11 @@ struct World {
   RollingModel rolling = RollingModel::none;
   ContactState contacts;  // neighbour list, contact histories, work arrays
   int threads = 0;        // OpenMP threads for the force loop and the integrator; 0: OpenMP's default
+  // Steps between reorderings of the bodies by place (sort_bodies), at the steps whose index
+  // round(time / dt) is a multiple, in worlds of sort_min_spheres spheres or more; 0: never.
+  // Body indices then change during a run (what a body is, is its data).
+  int sort_every = 250;
+  std::size_t sort_min_spheres = 4096;
   bool forces_ready = false;
   // Diagnostics of the last force evaluation.
   double max_overlap_ratio = 0;             // largest overlap / sphere radius
