@@ -4,7 +4,7 @@
 // region. Sphere-steps per second in the pour phase and the settled phase, for our engine on
 // one and two threads and for LIGGGHTS on one and two MPI processes.
 //
-//   bench_dem_vs_liggghts CLUMP.json [--clumps N] [--pour S] [--settle S] [--ours-only T] [--dir D]
+//   bench_dem_vs_liggghts CLUMP.json [--clumps N] [--pour S] [--settle S] [--ours-only T] [--sort-every K] [--dir D]
 #include "clumpkit/dem/insertion.hpp"
 #include "clumpkit/dem/step.hpp"
 #include "clumpkit/shape/clump_file.hpp"
@@ -32,6 +32,7 @@ struct Setup {
   double side = 26e-3, top = 60e-3;   // box side, insertion region top (m)
   double youngs = 5e6, poisson = 0.3, restitution = 0.4, friction = 0.5, rolling = 0.05;
   double dt = 3e-6, pour = 0.12, settle = 0.03;  // s
+  int sort_every = World{}.sort_every;           // ours: steps between reorderings by place (0: never)
   long pour_steps() const { return std::lround(pour / dt); }
   long settle_steps() const { return std::lround(settle / dt); }
 };
@@ -69,6 +70,7 @@ std::uint64_t fingerprint(const World& w) {  // FNV-1a over the bodies' position
 Outcome run_ours(const Setup& s, int threads) {
   World w;
   w.threads = threads;
+  w.sort_every = s.sort_every;
   w.materials = {{{s.youngs, s.poisson}, s.clump.density}};
   set_interaction(w, 0, 0, {s.restitution, s.friction, s.rolling});
   w.rolling = RollingModel::cdt;
@@ -191,7 +193,7 @@ double overall(const Outcome& o) {  // sphere-steps per second over the whole ru
 
 int main(int argc, char** argv) {
   if (argc < 2) {
-    std::fprintf(stderr, "usage: bench_dem_vs_liggghts CLUMP.json [--clumps N] [--pour S] [--settle S] [--ours-only T] [--dir D]\n");
+    std::fprintf(stderr, "usage: bench_dem_vs_liggghts CLUMP.json [--clumps N] [--pour S] [--settle S] [--ours-only T] [--sort-every K] [--dir D]\n");
     return 2;
   }
   Setup s;
@@ -204,6 +206,7 @@ int main(int argc, char** argv) {
     else if (k == "--pour") s.pour = std::atof(argv[i + 1]);
     else if (k == "--settle") s.settle = std::atof(argv[i + 1]);
     else if (k == "--ours-only") ours_only = std::atoi(argv[i + 1]);
+    else if (k == "--sort-every") s.sort_every = std::atoi(argv[i + 1]);
     else if (k == "--dir") dir = argv[i + 1];
     else return std::fprintf(stderr, "unknown option %s\n", argv[i]), 2;
   }

@@ -70,7 +70,7 @@ struct World {
   // Steps between reorderings of the bodies by place (sort_bodies), at the steps whose index
   // round(time / dt) is a multiple, in worlds of sort_min_spheres spheres or more; 0: never.
   // Body indices then change during a run (what a body is, is its data).
-  int sort_every = 250;
+  int sort_every = 1000;
   std::size_t sort_min_spheres = 4096;
   bool forces_ready = false;
   // Diagnostics of the last force evaluation.
