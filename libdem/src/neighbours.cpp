@@ -247,6 +247,13 @@ void build_neighbours(World& w) {
     c.key = r.b, c.wall = 0, c.shear = r.shear, c.roll = r.roll, c.force.setZero();
   }
   cs.pending.clear();
+  cs.wall_spheres.clear();
+  for (std::size_t i = 0; i < n; ++i) {
+    if (cs.plane_mask[i] != 0 || cs.mesh_first[i] != cs.mesh_first[i + 1])
+      cs.wall_spheres.push_back(static_cast<int>(i));
+    else
+      cs.wall_count[i] = 0;  // out of every wall's reach until the next build
+  }
   cs.reference.resize(n);
   for (std::size_t i = 0; i < n; ++i) cs.reference[i] = cs.centre(i);
   cs.mesh_reference.resize(w.meshes.size());
@@ -296,7 +303,7 @@ std::size_t memory_bytes(const World& w) {
   std::size_t m = bytes(w.bodies) + bytes(w.spheres);
   m += bytes(cs.reference) + bytes(cs.first) + bytes(cs.other) + bytes(cs.shear) + bytes(cs.roll) + bytes(cs.touching) +
        bytes(cs.force) + bytes(cs.torque_i) + bytes(cs.torque_j) + bytes(cs.sphere_xr) +
-       bytes(cs.mesh_first) + bytes(cs.plane_mask) + bytes(cs.rev_first) + bytes(cs.rev_entry) + bytes(cs.mesh_id) + bytes(cs.mesh_triangle) + bytes(cs.wall) + bytes(cs.wall_count) +
+       bytes(cs.mesh_first) + bytes(cs.plane_mask) + bytes(cs.rev_first) + bytes(cs.rev_entry) + bytes(cs.mesh_id) + bytes(cs.mesh_triangle) + bytes(cs.wall) + bytes(cs.wall_count) + bytes(cs.wall_spheres) +
        bytes(cs.sphere_force) + bytes(cs.sphere_torque) + bytes(cs.body_rotation) +
        bytes(cs.body_omega) + bytes(cs.body_first);
   return m;

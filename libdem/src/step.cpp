@@ -234,7 +234,18 @@ void compute_forces(World& w) {
   for (std::size_t a = 0; a < nm; ++a)
     for (std::size_t b = 0; b < nm; ++b) table[a * nm + b] = parameters(w, static_cast<int>(a), static_cast<int>(b));
 
-  // Pairs: each entry evaluated on its own, histories on the entries (no shared writes).
+  // Pairs: each entry evaluated on its own, histories on the entries. Per sphere the forces are
+  // summed in one fixed order: the entries where it is the partner (ascending i), then its own
+  // (ascending j). On one thread the loop scatters them as it goes (rows ascend, so that is the
+  // order); on more, each entry keeps its result and each sphere gathers them over the partner
+  // index afterwards: the same sums in the same order, so the result never depends on threads.
+  cs.sphere_force.resize(n);
+  cs.sphere_torque.resize(n);
+  const bool scatter = nt <= 1 || n < parallel_min;  // parallel_for_max runs serially then
+  if (scatter) {
+    std::fill(cs.sphere_force.begin(), cs.sphere_force.end(), Eigen::Vector3d::Zero());
+    std::fill(cs.sphere_torque.begin(), cs.sphere_torque.end(), Eigen::Vector3d::Zero());
+  }
   double max_overlap = parallel_for_max(n, nt, [&](std::size_t i) {
     double worst = 0;
     const Eigen::Vector4d xi = cs.sphere_xr[i];
@@ -263,28 +274,18 @@ void compute_forces(World& w) {
       g.m_eff = harmonic(bi.fixed ? INFINITY : bi.mass, bj.fixed ? INFINITY : bj.mass);
       g.v_rel = point_velocity(bi, side_i.omega, g.point) - point_velocity(bj, side_j.omega, g.point);
       const ContactResponse r = respond(w, g, table[si.material * nm + sj.material], cs.shear[e], cs.roll[e], side_i, side_j);
-      cs.force[e] = r.f, cs.torque_i[e] = r.torque_i, cs.torque_j[e] = r.torque_j;
+      if (scatter) {
+        cs.sphere_force[i] += r.f, cs.sphere_torque[i] += r.torque_i;
+        cs.sphere_force[j] -= r.f, cs.sphere_torque[j] += r.torque_j;
+      } else {
+        cs.force[e] = r.f, cs.torque_i[e] = r.torque_i, cs.torque_j[e] = r.torque_j;
+      }
       cs.touching[e] = 1;
       worst = std::max(worst, g.delta / std::min(si.radius, sj.radius));
     }
     return worst;
   });
-  // Per sphere, in one fixed order: the entries where it is the partner (ascending i), then its
-  // own (ascending j). One thread scatters in that order; more threads gather per sphere over
-  // the partner index, the same sums in the same order, so the result never depends on it.
-  cs.sphere_force.resize(n);
-  cs.sphere_torque.resize(n);
-  if (nt <= 1 || n < parallel_min) {
-    std::fill(cs.sphere_force.begin(), cs.sphere_force.end(), Eigen::Vector3d::Zero());
-    std::fill(cs.sphere_torque.begin(), cs.sphere_torque.end(), Eigen::Vector3d::Zero());
-    for (std::size_t i = 0; i < n; ++i)
-      for (int e = cs.first[i]; e < cs.first[i + 1]; ++e) {
-        if (!cs.touching[e]) continue;
-        const int j = cs.other[e];
-        cs.sphere_force[i] += cs.force[e], cs.sphere_torque[i] += cs.torque_i[e];
-        cs.sphere_force[j] -= cs.force[e], cs.sphere_torque[j] += cs.torque_j[e];
-      }
-  } else {
+  if (!scatter) {
     parallel_for(n, nt, [&](std::size_t i) {
       Eigen::Vector3d f = Eigen::Vector3d::Zero(), t = Eigen::Vector3d::Zero();
       for (int k = cs.rev_first[i]; k < cs.rev_first[i + 1]; ++k) {
@@ -297,10 +298,11 @@ void compute_forces(World& w) {
     });
   }
   std::string failure;  // an exception may not leave an OpenMP region
-  max_overlap = std::max(max_overlap, parallel_for_max(n, nt, [&](std::size_t i) {
+  const std::vector<int>& near_walls = cs.wall_spheres;
+  max_overlap = std::max(max_overlap, parallel_for_max(near_walls.size(), nt, [&](std::size_t k) {
     double worst = 0;
     try {
-      wall_contacts(w, table, i, worst);
+      wall_contacts(w, table, near_walls[k], worst);
     } catch (const Error& e) {
 #pragma omp critical(clumpkit_wall_failure)
       if (failure.empty()) failure = e.what();
@@ -320,9 +322,9 @@ void compute_forces(World& w) {
   w.plane_forces.assign(w.planes.size(), Eigen::Vector3d::Zero());
   w.mesh_forces.assign(w.meshes.size(), Eigen::Vector3d::Zero());
   const std::size_t np = w.planes.size();
-  for (std::size_t i = 0; i < n; ++i)
+  for (int i : near_walls)  // ascending; the other spheres have no wall contact
     for (int s = 0; s < cs.wall_count[i]; ++s) {
-      const WallContact& c = cs.wall[i * ContactState::wall_slots + s];
+      const WallContact& c = cs.wall[static_cast<std::size_t>(i) * ContactState::wall_slots + s];
       (static_cast<std::size_t>(c.wall) < np ? w.plane_forces[c.wall] : w.mesh_forces[c.wall - np]) -= c.force;
     }
   w.forces_ready = true;

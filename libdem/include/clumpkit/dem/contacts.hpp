@@ -52,6 +52,9 @@ struct ContactState {
   // grouped by mesh (so one mesh's triangles form one span).
   std::vector<int> mesh_first, mesh_id, mesh_triangle;
 
+  // Spheres with a plane or mesh candidate at the last build, ascending: the only ones that can
+  // touch a wall before the next build (the others' wall_count is 0).
+  std::vector<int> wall_spheres;
   // wall_slots per sphere; wall_count[i] of them in use.
   std::vector<WallContact> wall;
   std::vector<int> wall_count;
