@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 namespace clumpkit::dem {
@@ -123,18 +124,27 @@ inline void rotate_about(Eigen::Quaterniond& q, Eigen::Vector3d& Lb, const Eigen
   q.vec()[bb] = c * p.vec()[bb] - s * p.vec()[a];
 }
 
-// The free rotation of body b over h, split X(h/2) Y(h/2) Z(h) Y(h/2) X(h/2) about its
-// principal axes (each part exact): orientation and space-frame angular momentum updated.
-void free_rotation(Body& b, double h) {
-  Eigen::Vector3d Lb = b.q.conjugate() * b.L;
-  const Eigen::Vector3d inverse_inertia = b.inertia.cwiseInverse();
-  rotate_about<0>(b.q, Lb, inverse_inertia, 0.5 * h);
-  rotate_about<1>(b.q, Lb, inverse_inertia, 0.5 * h);
-  rotate_about<2>(b.q, Lb, inverse_inertia, h);
-  rotate_about<1>(b.q, Lb, inverse_inertia, 0.5 * h);
-  rotate_about<0>(b.q, Lb, inverse_inertia, 0.5 * h);
-  b.q.normalize();
-  b.L = b.q * Lb;
+// The free rotation of N bodies over h, each split X(h/2) Y(h/2) Z(h) Y(h/2) X(h/2) about its
+// principal axes (each part exact): orientation and space-frame angular momentum updated. The
+// parts of one body form a long dependent chain; N bodies side by side let the CPU overlap
+// them. |q| is brought back to 1 by a Newton step (q (3 - |q|^2) / 2: |q|^2 - 1 goes to its
+// square), as each part keeps it to round-off.
+template <int N>
+void free_rotation(const std::array<Body*, N>& b, double h) {
+  Eigen::Vector3d Lb[N], inverse_inertia[N];
+  Eigen::Quaterniond q[N];
+  for (int m = 0; m < N; ++m)
+    q[m] = b[m]->q, Lb[m] = q[m].conjugate() * b[m]->L, inverse_inertia[m] = b[m]->inertia.cwiseInverse();
+  for (int m = 0; m < N; ++m) rotate_about<0>(q[m], Lb[m], inverse_inertia[m], 0.5 * h);
+  for (int m = 0; m < N; ++m) rotate_about<1>(q[m], Lb[m], inverse_inertia[m], 0.5 * h);
+  for (int m = 0; m < N; ++m) rotate_about<2>(q[m], Lb[m], inverse_inertia[m], h);
+  for (int m = 0; m < N; ++m) rotate_about<1>(q[m], Lb[m], inverse_inertia[m], 0.5 * h);
+  for (int m = 0; m < N; ++m) rotate_about<0>(q[m], Lb[m], inverse_inertia[m], 0.5 * h);
+  for (int m = 0; m < N; ++m) {
+    q[m].coeffs() *= 1.5 - 0.5 * q[m].squaredNorm();
+    b[m]->q = q[m];
+    b[m]->L = q[m] * Lb[m];
+  }
 }
 
 // Sphere i against every plane and its candidate mesh triangles; carries the slot history.
@@ -337,13 +347,20 @@ void step(World& w) {
   if (!w.forces_ready) compute_forces(w);
   const double h = w.dt;
   const int nt = thread_count(w);
-  parallel_for(w.bodies.size(), nt, [&](std::size_t k) {
-    Body& b = w.bodies[k];
-    if (b.fixed) return;
-    b.v += 0.5 * h * b.force / b.mass;  // half kick
-    b.L += 0.5 * h * b.torque;
-    b.x += h * b.v;                     // drift
-    free_rotation(b, h);
+  const std::size_t nb = w.bodies.size();
+  parallel_for((nb + 1) / 2, nt, [&](std::size_t p) {  // bodies two at a time (free_rotation)
+    std::array<Body*, 2> moving;
+    int count = 0;
+    for (std::size_t k = 2 * p; k < std::min(2 * p + 2, nb); ++k) {
+      Body& b = w.bodies[k];
+      if (b.fixed) continue;
+      b.v += 0.5 * h * b.force / b.mass;  // half kick
+      b.L += 0.5 * h * b.torque;
+      b.x += h * b.v;                     // drift
+      moving[count++] = &b;
+    }
+    if (count == 2) free_rotation<2>(moving, h);
+    if (count == 1) free_rotation<1>({moving[0]}, h);
   });
   w.time += h;  // forces below belong to the end of the step (walls moved there)
   for (auto& m : w.meshes) move_wall(m, w.time);

@@ -8,7 +8,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <fstream>
+#include <utility>
 
 using namespace clumpkit;
 using namespace clumpkit::dem;
@@ -62,8 +64,14 @@ TEST(Piling, SmallBoxComesToRestWithBothAnglesAndResumesIdentically) {
   part.progress = {};
   part.resume = true;
   const ReposeResult again = run_piling(c, clump, part);
-  EXPECT_EQ(again.internal.mean_deg(), r.internal.mean_deg());
-  EXPECT_EQ(again.external.mean_deg(), r.external.mean_deg());
+  // The same angles bit for bit, or no angle both times (NaN), side by side.
+  const auto same = [](double a, double b) { return (std::isnan(a) && std::isnan(b)) || a == b; };
+  for (auto [x, y] : {std::pair{again.internal.left.angle_deg, r.internal.left.angle_deg},
+                      std::pair{again.internal.right.angle_deg, r.internal.right.angle_deg},
+                      std::pair{again.external.left.angle_deg, r.external.left.angle_deg},
+                      std::pair{again.external.right.angle_deg, r.external.right.angle_deg}})
+    EXPECT_TRUE(same(x, y)) << x << " vs " << y;
+  EXPECT_EQ(again.bulk_density, r.bulk_density);
   EXPECT_EQ(again.simulated_seconds, r.simulated_seconds);
   EXPECT_EQ(again.particles, r.particles);
   const std::string json = repose_json(r, c);
