@@ -203,9 +203,14 @@ void build_neighbours(World& w) {
   for (int j : cs.other) ++cs.rev_first[j + 1];
   std::partial_sum(cs.rev_first.begin(), cs.rev_first.end(), cs.rev_first.begin());
   cs.rev_entry.resize(ne);
+  cs.rev_row.resize(ne);
   {
     std::vector<int> fill(cs.rev_first.begin(), cs.rev_first.end() - 1);
-    for (std::size_t e = 0; e < ne; ++e) cs.rev_entry[fill[cs.other[e]]++] = static_cast<int>(e);
+    for (std::size_t i = 0; i < n; ++i)
+      for (int e = cs.first[i]; e < cs.first[i + 1]; ++e) {
+        const int k = fill[cs.other[e]]++;
+        cs.rev_entry[k] = e, cs.rev_row[k] = static_cast<int>(i);
+      }
   }
 
   // Mesh-wall candidates: triangles within r + skin of the sphere's centre, grouped by mesh.
@@ -244,7 +249,7 @@ void build_neighbours(World& w) {
     const std::size_t i = r.a & ~HistoryRecord::wall_bit;
     if (i >= n || cs.wall_count[i] == ContactState::wall_slots) continue;
     WallContact& c = cs.wall[i * ContactState::wall_slots + cs.wall_count[i]++];
-    c.key = r.b, c.wall = 0, c.shear = r.shear, c.roll = r.roll, c.force.setZero();
+    c.key = r.b, c.wall = 0, c.shear = r.shear, c.roll = r.roll, c.force.setZero(), c.torque.setZero();
   }
   cs.pending.clear();
   cs.wall_spheres.clear();
@@ -303,7 +308,7 @@ std::size_t memory_bytes(const World& w) {
   std::size_t m = bytes(w.bodies) + bytes(w.spheres);
   m += bytes(cs.reference) + bytes(cs.first) + bytes(cs.other) + bytes(cs.shear) + bytes(cs.roll) + bytes(cs.touching) +
        bytes(cs.force) + bytes(cs.torque_i) + bytes(cs.torque_j) + bytes(cs.sphere_xr) +
-       bytes(cs.mesh_first) + bytes(cs.plane_mask) + bytes(cs.rev_first) + bytes(cs.rev_entry) + bytes(cs.mesh_id) + bytes(cs.mesh_triangle) + bytes(cs.wall) + bytes(cs.wall_count) + bytes(cs.wall_spheres) +
+       bytes(cs.mesh_first) + bytes(cs.plane_mask) + bytes(cs.rev_first) + bytes(cs.rev_entry) + bytes(cs.rev_row) + bytes(cs.mesh_id) + bytes(cs.mesh_triangle) + bytes(cs.wall) + bytes(cs.wall_count) + bytes(cs.wall_spheres) +
        bytes(cs.sphere_force) + bytes(cs.sphere_torque) + bytes(cs.body_rotation) +
        bytes(cs.body_omega) + bytes(cs.body_first);
   return m;

@@ -26,7 +26,7 @@ struct WallContact {
   std::uint64_t key;      // plane k: k; mesh k, feature: a hash of (k, feature kind, feature id) with bit 62 set
   int wall;               // plane index, or planes.size() + mesh index
   Eigen::Vector3d shear, roll;
-  Eigen::Vector3d force;  // on the sphere, last evaluation
+  Eigen::Vector3d force, torque;  // on the sphere (torque about its body's COM), last evaluation
 };
 
 struct ContactState {
@@ -44,7 +44,7 @@ struct ContactState {
   std::vector<std::uint8_t> touching;            // entry in contact at the last evaluation
   std::vector<Eigen::Vector3d> force, torque_i, torque_j;  // last evaluation per entry (on i; torques about COMs)
   // Entries in which sphere j is the partner, ascending i: [rev_first[j], rev_first[j+1]) of rev_entry.
-  std::vector<int> rev_first, rev_entry;
+  std::vector<int> rev_first, rev_entry, rev_row;  // rev_row: the i of each such entry
 
   // Planes within reach of sphere i at the last build, bit k for plane k (all bits beyond 64 planes).
   std::vector<std::uint64_t> plane_mask;
