@@ -147,11 +147,11 @@ void free_rotation(const std::array<Body*, N>& b, double h) {
   }
 }
 
-// Sphere i against every plane and its candidate mesh triangles; carries the slot history.
+// Sphere i (one of cs.wall_spheres) against its near planes and candidate mesh triangles;
+// carries the slot history.
 void wall_contacts(World& w, const std::vector<PairParameters>& table, std::size_t i, double& max_overlap) {
   ContactState& cs = w.contacts;
   const std::uint64_t planes_near = cs.plane_mask[i];
-  if (planes_near == 0 && cs.mesh_first[i] == cs.mesh_first[i + 1] && cs.wall_count[i] == 0) return;  // far from walls
   const Sphere& si = w.spheres[i];
   const Body& b = w.bodies[si.body];
   const Eigen::Vector3d p = cs.centre(i);
