@@ -6,6 +6,7 @@
 //
 //   bench_dem_vs_liggghts CLUMP.json [--clumps N] [--pour S] [--settle S] [--ours-only T] [--sort-every K] [--dir D]
 #include "clumpkit/dem/insertion.hpp"
+#include "clumpkit/dem/piling_liggghts.hpp"
 #include "clumpkit/dem/step.hpp"
 #include "clumpkit/shape/clump_file.hpp"
 
@@ -109,7 +110,6 @@ Outcome run_ours(const Setup& s, int threads) {
 
 std::string deck(const Setup& s) {
   const shape::Clump& c = s.clump;
-  const Eigen::Matrix3d I = c.inertia();
   const double L = s.side;
   std::string d =
       "atom_style sphere\natom_modify map array\nboundary f f f\nnewton off\ncommunicate single vel yes\nunits si\n";
@@ -126,10 +126,7 @@ std::string deck(const Setup& s) {
   const std::string wall = "wall/gran model hertz tangential history rolling_friction cdt primitive type 1";
   d += fmt::format("fix w1 all {0} zplane 0.0\nfix w2 all {0} xplane 0.0\nfix w3 all {0} xplane {1}\n"
                    "fix w4 all {0} yplane 0.0\nfix w5 all {0} yplane {1}\n", wall, L);
-  d += fmt::format("fix pts1 all particletemplate/multisphere 15485863 atom_type 1 density constant {0:.17g} "
-                   "volume_limit 1e-18 nspheres {1} ntry 1000000 spheres file clump.multisphere scale 1.0 type 1 "
-                   "mass {2:.17g} inertia_tensor {3:.17g} 0 0 {4:.17g} 0 {5:.17g} use_density\n",
-                   c.density, c.spheres.size(), c.mass(), I(0, 0), I(1, 1), I(2, 2));
+  d += liggghts_template_fix("pts1", 15485863, c, 1.0, 1);
   d += "fix pdd1 all particledistribution/discrete 15485867 1 pts1 1.0\n";
   d += fmt::format("region ins block 0 {0} 0 {0} 0.002 {1} units box\n", L, s.top);
   d += fmt::format("fix ins all insert/pack seed 32452843 distributiontemplate pdd1 insert_every once overlapcheck yes "

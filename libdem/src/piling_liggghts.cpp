@@ -77,7 +77,6 @@ void write_piling_deck(const PilingConfig& c, const shape::Clump& clump, const L
   write_file_atomically(o.dir / "clump.multisphere", spheres);
 
   const auto E = [](double G, double nu) { return 2 * G * (1 + nu); };
-  const Eigen::Matrix3d I = clump.inertia();
   const int classes = c.size_sd > 0 ? 5 : 1;
   std::string d = "# clumpkit piling test (docs/piling.md): the paper's two-compartment box, SI units\n"
                   "atom_style sphere\natom_modify map array\nboundary f f f\nnewton off\ncommunicate single vel yes\nunits si\n";
@@ -113,12 +112,7 @@ void write_piling_deck(const PilingConfig& c, const shape::Clump& clump, const L
   std::string dist;
   for (int k = 0; k < classes; ++k) {
     const double s = classes == 1 ? 1.0 : std::clamp(1 + c.size_sd * class_z[k], 0.5, 1.5);
-    const double s5 = std::pow(s, 5);
-    d += fmt::format("fix pts{0} all particletemplate/multisphere {1} atom_type 1 density constant {2:.17g} volume_limit 1e-18 "
-                     "nspheres {3} ntry 1000000 spheres file clump.multisphere scale {4:.17g} type {0} mass {5:.17g} "
-                     "inertia_tensor {6:.17g} 0 0 {7:.17g} 0 {8:.17g} use_density\n",
-                     k + 1, primes[k], clump.density, clump.spheres.size(), s, clump.mass() * s * s * s, I(0, 0) * s5,
-                     I(1, 1) * s5, I(2, 2) * s5);
+    d += liggghts_template_fix(fmt::format("pts{}", k + 1), primes[k], clump, s, k + 1);
     dist += fmt::format(" pts{} {:g}", k + 1, 1.0 / classes);
   }
   d += fmt::format("fix pdd1 all particledistribution/discrete {} {}{}\n", primes[8], classes, dist);
@@ -146,6 +140,17 @@ void write_piling_deck(const PilingConfig& c, const shape::Clump& clump, const L
                    max_steps);
   d += "dump final all custom 1 final.dump id x y z radius\nrun 1\n";
   write_file_atomically(o.dir / "in.piling", d);
+}
+
+std::string liggghts_template_fix(const std::string& id, long seed, const shape::Clump& clump, double scale, int type,
+                                  const std::string& spheres_file) {
+  const Eigen::Matrix3d I = clump.inertia();
+  const double s5 = std::pow(scale, 5);  // m ~ s^3, I ~ s^5
+  return fmt::format("fix {0} all particletemplate/multisphere {1} atom_type 1 density constant {2:.17g} volume_limit 1e-18 "
+                     "nspheres {3} ntry 1000000 spheres file {4} scale {5:.17g} type {6} mass {7:.17g} "
+                     "inertia_tensor {8:.17g} 0 0 {9:.17g} 0 {10:.17g} use_density\n",
+                     id, seed, clump.density, clump.spheres.size(), spheres_file, scale, type, clump.mass() * scale * scale * scale,
+                     I(0, 0) * s5, I(1, 1) * s5, I(2, 2) * s5);
 }
 
 void require_liggghts(const std::string& executable) {

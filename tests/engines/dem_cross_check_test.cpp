@@ -1,6 +1,7 @@
 // libdem against LIGGGHTS (Debian's liggghts) on identical input: a Hertz impact on a wall and
 // a small pour of equal spheres from the same lattice.
 #include "clumpkit/dem/insertion.hpp"
+#include "clumpkit/dem/piling_liggghts.hpp"
 #include "clumpkit/dem/step.hpp"
 #include "clumpkit/shape/clump.hpp"
 #include "clumpkit/shape/fit_clump.hpp"
@@ -175,7 +176,6 @@ TEST(DemCrossCheck, ClumpPourSettlesLikeLiggghts) {
   std::string spheres;
   for (const auto& s : c.spheres) spheres += fmt::format("{:.17g} {:.17g} {:.17g} {:.17g}\n", s.centre.x(), s.centre.y(), s.centre.z(), s.radius);
   test::write_text(dir / "clump.multisphere", spheres);
-  const Eigen::Matrix3d I = c.inertia();
   std::string walls;
   for (const char* p : {"xplane 0.0", "yplane 0.0", "zplane 0.0"})
     walls += fmt::format("fix w_{0} all wall/gran model hertz tangential history primitive type 1 {1}\n", p[0], p);
@@ -187,10 +187,7 @@ TEST(DemCrossCheck, ClumpPourSettlesLikeLiggghts) {
           fmt::format("region domain block 0 {0} 0 {0} 0 0.02 units box\n", L) +
           "create_box 1 domain\nneighbor 0.0002 bin\nneigh_modify delay 0\n" + fmt::format(fmt::runtime(materials), 0.4, 0.5) +
           "fix gravi all gravity 9.81 vector 0.0 0.0 -1.0\n" + walls +
-          fmt::format("fix pts1 all particletemplate/multisphere 15485863 atom_type 1 density constant {0:.17g} "
-                      "volume_limit 1e-18 nspheres 9 ntry 1000000 spheres file clump.multisphere scale 1.0 type 1 "
-                      "mass {1:.17g} inertia_tensor {2:.17g} 0 0 {3:.17g} 0 {4:.17g} use_density\n",
-                      c.density, c.mass(), I(0, 0), I(1, 1), I(2, 2)) +
+          liggghts_template_fix("pts1", 15485863, c, 1.0, 1) +
           "fix pdd1 all particledistribution/discrete 15485867 1 pts1 1.0\n" +
           fmt::format("region ins block 0 {0} 0 {0} 0.002 0.018 units box\n", L) +
           fmt::format("fix ins all insert/pack seed {} distributiontemplate pdd1 insert_every once overlapcheck "

@@ -19,6 +19,12 @@ struct LiggghtsOptions {
   std::string executable = "liggghts";
 };
 
+// The `fix ID all particletemplate/multisphere` line (newline-terminated) of the clump scaled by
+// `scale`: spheres from `spheres_file` (x y z r in the clump's principal frame), our exact mass
+// and principal inertia (use_density keeps them), atom type `type`, seed a prime > 10000.
+std::string liggghts_template_fix(const std::string& id, long seed, const shape::Clump& clump, double scale, int type,
+                                  const std::string& spheres_file = "clump.multisphere");
+
 // Throws clumpkit::Error naming the package when `executable` or mpirun is not on the PATH.
 void require_liggghts(const std::string& executable = "liggghts");
 
