@@ -1,7 +1,7 @@
 // libdem against closed forms: Hertz impacts (contact time, restitution), sliding on an
 // incline, a free rigid body, an elastic gas in a box.
-#include "clumpkit/dem/insertion.hpp"
 #include "clumpkit/dem/step.hpp"
+#include "support/clump_pour.hpp"
 
 #include <gtest/gtest.h>
 
@@ -273,27 +273,7 @@ TEST(Threads, PourOfClumpsIsBitIdenticalOnOneAndTwoThreads) {
   // 250 three-sphere clumps (750 spheres, above libdem's 512-sphere threshold for threads)
   // poured into a box with friction and rolling friction settle to the same state bit for bit.
   const auto run = [](int threads) {
-    World w = world_with(0.4, 0.5);
-    w.threads = threads;
-    w.rolling = RollingModel::cdt;
-    set_interaction(w, 0, 0, {0.4, 0.5, 0.05});
-    w.gravity = {0, 0, -9.81};
-    const double L = 8e-3, r = 0.4e-3;
-    for (int k = 0; k < 3; ++k) {
-      w.planes.push_back({Eigen::Vector3d::Zero(), Eigen::Vector3d::Unit(k), 0});
-      if (k < 2) w.planes.push_back({Eigen::Vector3d::Constant(L), -Eigen::Vector3d::Unit(k), 0});
-    }
-    BodyTemplate t;
-    t.spheres = {{{-0.5 * r, 0, 0}, r}, {{0.5 * r, 0, 0}, r}, {{0, 0.6 * r, 0}, 0.8 * r}};
-    t.mass = 1e-6;
-    t.inertia = {2e-14, 3e-14, 4e-14};
-    Insertion how;
-    how.lo = {0, 0, 0};
-    how.hi = {L, L, 30e-3};
-    how.count = 250;
-    how.seed = 3;
-    insert_bodies(w, t, how);
-    w.dt = 2e-6;
+    World w = clumpkit::test::clump_pour(250, 3, threads);
     for (int s = 0; s < 45000; ++s) step(w);
     return w;
   };

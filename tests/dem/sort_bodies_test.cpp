@@ -1,8 +1,8 @@
 // sort_bodies: reordering the bodies by place changes nothing physical (forces, contact
 // histories), keeps runs bit-identical on any thread count and across a checkpoint resume.
 #include "clumpkit/dem/checkpoint.hpp"
-#include "clumpkit/dem/insertion.hpp"
 #include "clumpkit/dem/step.hpp"
+#include "support/clump_pour.hpp"
 #include "support/test_meshes.hpp"
 
 #include <gtest/gtest.h>
@@ -14,33 +14,12 @@ using namespace clumpkit::dem;
 
 namespace {
 
-// 300 three-sphere clumps (900 spheres) poured into an 8 mm box with friction and cdt rolling
-// friction; sorting on from the first sphere, every 400 steps.
+// 300 three-sphere clumps (900 spheres, support/clump_pour.hpp); sorting on from the first
+// sphere, every 400 steps.
 World pour_world(int threads) {
-  World w;
-  w.materials = {{{5e6, 0.3}, 2500}};
-  set_interaction(w, 0, 0, {0.4, 0.5, 0.05});
-  w.rolling = RollingModel::cdt;
-  w.gravity = {0, 0, -9.81};
-  w.threads = threads;
+  World w = clumpkit::test::clump_pour(300, 5, threads);
   w.sort_every = 400;
   w.sort_min_spheres = 0;
-  const double L = 8e-3, r = 0.4e-3;
-  for (int k = 0; k < 3; ++k) {
-    w.planes.push_back({Eigen::Vector3d::Zero(), Eigen::Vector3d::Unit(k), 0});
-    if (k < 2) w.planes.push_back({Eigen::Vector3d::Constant(L), -Eigen::Vector3d::Unit(k), 0});
-  }
-  BodyTemplate t;
-  t.spheres = {{{-0.5 * r, 0, 0}, r}, {{0.5 * r, 0, 0}, r}, {{0, 0.6 * r, 0}, 0.8 * r}};
-  t.mass = 1e-6;
-  t.inertia = {2e-14, 3e-14, 4e-14};
-  Insertion how;
-  how.lo = {0, 0, 0};
-  how.hi = {L, L, 30e-3};
-  how.count = 300;
-  how.seed = 5;
-  insert_bodies(w, t, how);
-  w.dt = 2e-6;
   return w;
 }
 
