@@ -7,11 +7,15 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <tuple>
 
 namespace clumpkit::dem {
 namespace {
 
 constexpr double default_skin_over_radius = 0.5;  // skin = 0.5 r_max unless set
+
+// History records in (a, b) order: pairs by i then j, wall records after them.
+bool by_key(const HistoryRecord& x, const HistoryRecord& y) { return std::tie(x.a, x.b) < std::tie(y.a, y.b); }
 
 
 // A dense grid of cells at least `reach` wide over the spheres' bounding box.
@@ -287,7 +291,7 @@ std::vector<HistoryRecord> contact_histories(const World& w) {
       out.push_back({i | HistoryRecord::wall_bit, c.key, c.shear, c.roll});
     }
   out.insert(out.end(), cs.pending.begin(), cs.pending.end());  // not yet picked up by a build
-  std::sort(out.begin(), out.end(), [](const auto& x, const auto& y) { return std::tie(x.a, x.b) < std::tie(y.a, y.b); });
+  std::sort(out.begin(), out.end(), by_key);
   return out;
 }
 
@@ -298,8 +302,7 @@ void restore_contact_histories(World& w, const std::vector<HistoryRecord>& recor
   w.contacts.skin = skin;
   w.contacts.builds = builds;
   w.contacts.pending = records;
-  std::sort(w.contacts.pending.begin(), w.contacts.pending.end(),
-            [](const auto& x, const auto& y) { return std::tie(x.a, x.b) < std::tie(y.a, y.b); });
+  std::sort(w.contacts.pending.begin(), w.contacts.pending.end(), by_key);
 }
 
 std::size_t memory_bytes(const World& w) {
@@ -332,9 +335,8 @@ void keep_bodies(World& w, const std::vector<int>& order) {
   std::vector<Sphere> spheres;
   spheres.reserve(w.spheres.size());
   const ContactState& cs = w.contacts;
-  const bool grouped = cs.body_first.size() == w.bodies.size() + 1 && cs.built_for == w.spheres.size();
   std::vector<int> first(w.bodies.size() + 1, 0);
-  if (grouped) {
+  if (body_spheres_known(w)) {
     first = cs.body_first;
   } else {
     for (const auto& sp : w.spheres) ++first[sp.body + 1];

@@ -38,6 +38,12 @@ void parallel_for(std::size_t n, int nt, F&& f) {
   });
 }
 
+// True when contacts.body_first still says which spheres are whose (the list was built for
+// these spheres; bodies reordered or removed reset it).
+inline bool body_spheres_known(const World& w) {
+  return w.contacts.built_for == w.spheres.size() && w.contacts.body_first.size() == w.bodies.size() + 1;
+}
+
 // True when a sphere or a mesh wall may have closed the skin since the last build (or the
 // spheres changed). Needs w.contacts.sphere_xr up to date.
 bool needs_rebuild(const World& w);

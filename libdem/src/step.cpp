@@ -226,7 +226,7 @@ void compute_forces(World& w) {
   cs.sphere_xr.resize(n);
   // Each body's rotation and spin, then (when the list knows which spheres are whose) its
   // spheres' centres in the same pass.
-  const bool grouped = cs.built_for == n && cs.body_first.size() == nb + 1;
+  const bool grouped = body_spheres_known(w);
   parallel_for(nb, nt, [&](std::size_t b) {
     const Body& body = w.bodies[b];
     const Eigen::Matrix3d R = body.q.toRotationMatrix();
