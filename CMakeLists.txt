@@ -25,6 +25,7 @@ find_package(OpenMP REQUIRED)
 
 add_subdirectory(libshape)
 add_subdirectory(libdem)
+add_subdirectory(libstudy)
 add_subdirectory(tools)
 
 if(CLUMPKIT_BUILD_TESTS)

@@ -29,7 +29,7 @@ clumpkit_test(shape_fit_tests unit
   shape/clump_export_test.cpp)
 
 clumpkit_test(dem_tests unit dem/contact_validation_test.cpp dem/scenario_test.cpp dem/mesh_wall_test.cpp dem/repose_test.cpp
-  dem/piling_test.cpp dem/sort_bodies_test.cpp)
+  dem/repose_heaps_test.cpp dem/piling_test.cpp dem/sort_bodies_test.cpp)
 add_dependencies(dem_tests clumpkit)
 target_link_libraries(dem_tests PRIVATE clumpkit::dem)
 
@@ -37,5 +37,8 @@ clumpkit_test(engine_tests engines engines/engines_test.cpp engines/dem_cross_ch
 target_link_libraries(engine_tests PRIVATE clumpkit::dem)
 set_tests_properties(${engine_tests_TESTS} PROPERTIES ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
 
-clumpkit_test(cli_tests integration cli/cli_mesh_test.cpp cli/cli_fit_test.cpp cli/cli_export_test.cpp)
+clumpkit_test(cli_tests integration cli/cli_mesh_test.cpp cli/cli_fit_test.cpp cli/cli_export_test.cpp cli/cli_study_test.cpp)
 add_dependencies(cli_tests clumpkit)
+
+clumpkit_test(study_tests unit study/statistics_test.cpp study/sphere_count_choice_test.cpp)
+target_link_libraries(study_tests PRIVATE clumpkit::study)

@@ -9,8 +9,8 @@ add_executable(clumpkit
   cmd_pile.cpp
   pile_run.cpp
   cmd_study.cpp
-  study_report.cpp
+  cmd_repose.cpp
   report.cpp
 )
 target_compile_definitions(clumpkit PRIVATE CLUMPKIT_VERSION="${PROJECT_VERSION}")
-target_link_libraries(clumpkit PRIVATE clumpkit::shape clumpkit::dem CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)
+target_link_libraries(clumpkit PRIVATE clumpkit::shape clumpkit::dem clumpkit::study CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)

@@ -2,6 +2,7 @@
 #include "cli.hpp"
 #include "clumpkit/error.hpp"
 #include "clumpkit/shape/clump_export.hpp"
+#include "clumpkit/shape/size_family.hpp"
 #include "clumpkit/shape/clump_file.hpp"
 
 #include <fmt/format.h>
@@ -21,66 +22,15 @@ struct ExportArgs {
   double density = 0, scale = 1;
 };
 
-// Inverse of the standard normal CDF by bisection on erfc (enough for bin centres).
-double normal_quantile(double p) {
-  double lo = -10, hi = 10;
-  for (int i = 0; i < 200; ++i) {
-    const double mid = 0.5 * (lo + hi);
-    (0.5 * std::erfc(-mid / std::numbers::sqrt2) < p ? lo : hi) = mid;
-  }
-  return 0.5 * (lo + hi);
-}
-
-// "0.9,1,1.1" or "normal:MEAN,SD,BINS" (equal-probability bins, each at its median).
-std::vector<std::pair<double, double>> size_family(const std::string& spec) {
-  std::vector<std::pair<double, double>> out;  // scale factor, number fraction
-  const auto parse_list = [](const std::string& s) {
-    std::vector<double> v;
-    std::size_t start = 0;
-    while (start <= s.size()) {
-      const auto end = s.find(',', start);
-      const std::string item = s.substr(start, end == std::string::npos ? std::string::npos : end - start);
-      try {
-        std::size_t used = 0;
-        v.push_back(std::stod(item, &used));
-        if (used != item.size()) throw std::invalid_argument(item);
-      } catch (const std::exception&) {
-        throw Error(fmt::format("--sizes: '{}' is not a number", item));
-      }
-      if (end == std::string::npos) break;
-      start = end + 1;
-    }
-    return v;
-  };
-  if (spec.rfind("normal:", 0) == 0) {
-    const auto v = parse_list(spec.substr(7));
-    if (v.size() != 3 || !(v[0] > 0) || !(v[1] >= 0) || v[2] < 1 || v[2] != std::floor(v[2]))
-      throw Error("--sizes normal:MEAN,SD,BINS needs MEAN > 0, SD >= 0 and a whole BINS >= 1");
-    const int bins = static_cast<int>(v[2]);
-    for (int k = 0; k < bins; ++k) {
-      const double s = v[0] + v[1] * normal_quantile((k + 0.5) / bins);
-      if (!(s > 0)) throw Error("--sizes: the normal distribution reaches non-positive sizes; lower SD");
-      out.emplace_back(s, 1.0 / bins);
-    }
-  } else {
-    const auto v = parse_list(spec);
-    for (double s : v) {
-      if (!(s > 0)) throw Error(fmt::format("--sizes: scale {} must be positive", s));
-      out.emplace_back(s, 1.0 / v.size());
-    }
-  }
-  return out;
-}
-
 void run_export(const ExportArgs& a) {
   const ClumpDocument doc = read_clump_file(a.clump);
   std::vector<ExportTarget> targets;
   if (a.to == "all") targets = all_export_targets();
   else targets.push_back(parse_export_target(a.to));
-  std::vector<std::pair<double, double>> sizes{{a.scale, 1.0}};
+  std::vector<SizeClass> sizes{{a.scale, 1.0}};
   if (!a.sizes.empty()) {
-    sizes = size_family(a.sizes);
-    for (auto& s : sizes) s.first *= a.scale;
+    sizes = parse_size_family(a.sizes);
+    for (auto& s : sizes) s.scale *= a.scale;
   }
   const std::string stem = a.name.empty() ? std::filesystem::path(a.clump).stem().string() : a.name;
   // Everything is made in memory first, so a bad option writes nothing.

@@ -31,6 +31,7 @@ int main(int argc, char** argv) {
   clumpkit::cli::add_run_command(app, status);
   clumpkit::cli::add_pile_command(app, status);
   clumpkit::cli::add_study_command(app, status);
+  clumpkit::cli::add_repose_command(app, status);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -1,49 +1,49 @@
 #include "pile_run.hpp"
 
-#include "clumpkit/atomic_file.hpp"
-#include "clumpkit/dem/piling_liggghts.hpp"
 #include "clumpkit/error.hpp"
 
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <cmath>
 #include <iostream>
 
 namespace clumpkit::cli {
 
-void check_engine(const Engine& e) {
-  if (e.name != "native" && e.name != "liggghts")
-    throw Error(fmt::format("--engine '{}' is unknown; use native or liggghts", e.name));
-  if (e.name == "liggghts") dem::require_liggghts();
-  if (e.processes < 1) throw Error("--np must be at least 1");
+std::function<void(const dem::PilingProgress&)> pile_progress_line() {
+  return [](const dem::PilingProgress& p) {
+    const double eta = p.time > 0 ? p.wall_seconds * std::max(0.0, p.expected - p.time) / p.time : 0;
+    std::cerr << fmt::format("\r  {:5s} t {:.3f} s of about {:.2f} s  rms speed {:.2e} m/s  ETA {:.0f} s   ", p.phase, p.time,
+                             p.expected, p.rms_speed, eta)
+              << std::flush;
+  };
 }
 
-dem::ReposeResult run_pile(const dem::PilingConfig& c, const shape::Clump& clump, const std::filesystem::path& dir,
-                           bool resume, bool frames, bool progress, const Engine& engine) {
-  if (engine.name == "liggghts") {
-    dem::LiggghtsOptions o;
-    o.dir = dir / "liggghts";
-    o.processes = engine.processes;
-    const dem::ReposeResult r = dem::run_piling_liggghts(c, clump, o);
-    write_file_atomically(dir / "result.json", dem::repose_json(r, c));
-    write_file_atomically(dir / "profile.svg", dem::repose_svg(r, c));
-    return r;
+std::string repose_summary(const dem::ReposeResult& r) {
+  const auto side = [](const dem::SlopeFit& f) {
+    return std::isfinite(f.angle_deg) ? fmt::format("{:.1f} ± {:.1f} over {} bins", f.angle_deg, f.angle_se_deg, f.points)
+                                      : std::string("none");
+  };
+  std::string s = fmt::format("internal angle {:.1f} ± {:.1f}° (left {}; right {})\nexternal angle {:.1f} ± {:.1f}° (left {}; right {})\n",
+                              r.internal.mean_deg(), r.internal.se_deg(), side(r.internal.left), side(r.internal.right),
+                              r.external.mean_deg(), r.external.se_deg(), side(r.external.left), side(r.external.right));
+  double ilo = INFINITY, ihi = -INFINITY, elo = INFINITY, ehi = -INFINITY;
+  for (const auto& v : r.sensitivity) {
+    if (std::isfinite(v.internal_deg)) ilo = std::min(ilo, v.internal_deg), ihi = std::max(ihi, v.internal_deg);
+    if (std::isfinite(v.external_deg)) elo = std::min(elo, v.external_deg), ehi = std::max(ehi, v.external_deg);
   }
-  dem::PilingControl control;
-  control.dir = dir;
-  control.resume = resume;
-  control.frames = frames;
-  if (progress)
-    control.progress = [](const dem::PilingProgress& p) {
-      const double eta = p.time > 0 ? p.wall_seconds * std::max(0.0, p.expected - p.time) / p.time : 0;
-      std::cerr << fmt::format("\r  {:5s} t {:.3f} s of about {:.2f} s  rms speed {:.2e} m/s  ETA {:.0f} s   ", p.phase, p.time,
-                               p.expected, p.rms_speed, eta)
-                << std::flush;
-    };
-  const dem::ReposeResult r = dem::run_piling(c, clump, control);
-  if (progress) std::cerr << "\n";
-  write_file_atomically(dir / "result.json", dem::repose_json(r, c));
-  write_file_atomically(dir / "profile.svg", dem::repose_svg(r, c));
-  return r;
+  if (!r.sensitivity.empty())
+    s += fmt::format("read-out sensitivity (bins 0.5-2 d_eq, bands 0.15-0.25 trimmed): internal {:.1f} to {:.1f}°, external {:.1f} "
+                     "to {:.1f}°\n",
+                     ilo, ihi, elo, ehi);
+  return s;
+}
+
+void apply_scale_option(dem::PilingConfig& c, const std::optional<double>& scale) {
+  if (!scale) return;
+  if (!std::isfinite(*scale) || *scale < 1e-3 || *scale > 100)
+    throw Error(fmt::format("--scale {} is out of range; give a box scale from 0.001 to 100 (1 is the paper's box)", *scale));
+  c.scale = *scale;
 }
 
 }  // namespace clumpkit::cli

@@ -1,22 +1,22 @@
 #pragma once
-// One piling run with its files (result.json, profile.svg) and terminal progress; shared by
-// `clumpkit pile` and `clumpkit study`.
+// Terminal pieces shared by `clumpkit pile`, `clumpkit repose` and `clumpkit study`: the
+// progress line of a pile, the read-out in lines, the range check of --scale.
 #include "clumpkit/dem/piling.hpp"
 
-#include <filesystem>
+#include <functional>
+#include <optional>
 #include <string>
 
 namespace clumpkit::cli {
 
-struct Engine {
-  std::string name = "native";  // or "liggghts"
-  int processes = 1;            // mpirun -np for liggghts
-};
+// A one-line progress display on stderr (phase, simulated time, rms speed, ETA).
+std::function<void(const dem::PilingProgress&)> pile_progress_line();
 
-// Checks the engine name (and that LIGGGHTS is there) before any work.
-void check_engine(const Engine& e);
+// The read-out in lines: each angle with its standard error and sides, the bins, the
+// sensitivity range.
+std::string repose_summary(const dem::ReposeResult& r);
 
-dem::ReposeResult run_pile(const dem::PilingConfig& c, const shape::Clump& clump, const std::filesystem::path& dir,
-                           bool resume, bool frames, bool progress, const Engine& engine = {});
+// --scale S given: finite and in [0.001, 100], else an error naming the option; sets c.scale.
+void apply_scale_option(dem::PilingConfig& c, const std::optional<double>& scale);
 
 }  // namespace clumpkit::cli

@@ -78,7 +78,7 @@ void write_checkpoint(const std::filesystem::path& path, const World& w, const R
 
 void read_checkpoint(const std::filesystem::path& path, World& w, RunCursor& c) {
   std::ifstream f(path, std::ios::binary);
-  if (!f) throw Error(fmt::format("no checkpoint '{}' to resume from; run without --resume first", path.string()));
+  if (!f) throw Error(fmt::format("no checkpoint '{}' to resume from; start the run afresh first", path.string()));
   std::stringstream ss;
   ss << f.rdbuf();
   const std::string bytes = ss.str();

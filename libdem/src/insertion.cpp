@@ -59,7 +59,12 @@ InsertionResult insert_bodies(World& w, const BodyTemplate& t, const Insertion& 
   InsertionResult res;
   for (int k = 0; k < how.count; ++k) {
     double s = 1;
-    if (how.size_sd > 0) s = 1 + how.size_sd * std::clamp(rng.normal(), -3.0, 3.0);
+    if (!how.size_classes.empty()) {
+      const auto n = how.size_classes.size();
+      s = how.size_classes[std::min(n - 1, static_cast<std::size_t>(rng.uniform() * static_cast<double>(n)))];
+    } else if (how.size_sd > 0) {
+      s = 1 + how.size_sd * std::clamp(rng.normal(), -3.0, 3.0);
+    }
     const BodyTemplate b = t.scaled(s);
     const double R = b.bounding_radius();
     const Eigen::Vector3d lo = how.lo + Eigen::Vector3d::Constant(R), hi = how.hi - Eigen::Vector3d::Constant(R);

@@ -4,9 +4,11 @@
 #include "clumpkit/dem/checkpoint.hpp"
 #include "clumpkit/dem/insertion.hpp"
 #include "clumpkit/dem/output.hpp"
+#include "clumpkit/dem/piling_readout.hpp"
 #include "clumpkit/dem/step.hpp"
 #include "clumpkit/error.hpp"
 #include "clumpkit/shape/clump_metrics.hpp"
+#include "clumpkit/shape/size_family.hpp"
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -20,12 +22,10 @@ namespace clumpkit::dem {
 namespace {
 
 constexpr int seed_material = 0, glass = 1, steel = 2;
-constexpr double g = 9.81;
-constexpr double fill_fraction = 0.5;    // solid fraction the struck fill is planned for (measured 0.44-0.5 in the small box)
-constexpr double insert_fraction = 0.12;  // solid fraction of the insertion region (random trials jam above ~0.2)
-constexpr double rest_window = 0.05;      // s the motion must stay below rest_speed
+using P = PilingProtocol;
+constexpr double g = P::gravity;
 
-ElasticProperties elastic(double G, double nu) { return {2 * G * (1 + nu), nu}; }
+ElasticProperties elastic(double G, double nu) { return {youngs_modulus(G, nu), nu}; }
 
 // A horizontal rectangle [x0, x1] x [0, W] at height z, two triangles.
 MeshWall rectangle(double x0, double x1, double W, double z, int material) {
@@ -48,8 +48,8 @@ World build_world(const PilingConfig& c, const shape::Clump& clump) {
   World w;
   w.threads = c.threads;
   w.materials = {{elastic(c.seed_shear_modulus, c.seed_poisson), clump.density},
-                 {elastic(c.glass_shear_modulus, c.glass_poisson), 2500},
-                 {elastic(c.steel_shear_modulus, c.steel_poisson), 7850}};
+                 {elastic(c.glass_shear_modulus, c.glass_poisson), P::glass_density},
+                 {elastic(c.steel_shear_modulus, c.steel_poisson), P::steel_density}};
   set_interaction(w, seed_material, seed_material, c.seed_seed);
   set_interaction(w, seed_material, glass, c.seed_glass);
   set_interaction(w, seed_material, steel, c.seed_steel);
@@ -73,15 +73,55 @@ double rms_speed(const World& w) {
   return m > 0 ? std::sqrt(2 * kinetic_energy(w) / m) : 0;
 }
 
-std::vector<Eigen::Vector4d> sphere_rows(const World& w) {
-  std::vector<Eigen::Vector4d> rows;
+// Every sphere as (x, y, z, r), its body and its speed |v + w x (q d)|.
+std::vector<SeedSphere> seed_spheres(const World& w) {
+  std::vector<SeedSphere> rows;
   rows.reserve(w.spheres.size());
   for (const auto& s : w.spheres) {
     const Body& b = w.bodies[s.body];
-    const Eigen::Vector3d p = b.x + b.q * s.offset;
-    rows.emplace_back(p.x(), p.y(), p.z(), s.radius);
+    const Eigen::Vector3d d = b.q * s.offset, p = b.x + d;
+    rows.push_back({{p.x(), p.y(), p.z(), s.radius}, s.body, (b.v + b.omega().cross(d)).norm()});
   }
   return rows;
+}
+
+std::vector<Eigen::Vector4d> sphere_rows(const World& w) {
+  std::vector<Eigen::Vector4d> rows;
+  for (const auto& s : seed_spheres(w)) rows.push_back(s.xyzr);
+  return rows;
+}
+
+// One read-out during the drain: time, both angles, the fraction of seeds moving.
+struct Readout {
+  double time = 0, internal = NAN, external = NAN, moving = 1;
+};
+
+Readout readout_now(const PilingConfig& c, const World& w, double d_eq) {
+  const RestingSpheres rest = resting_spheres(seed_spheres(w), c.moving_speed);
+  ReposeResult r;
+  measure_repose(c, rest.spheres, d_eq, r);
+  return {w.time, r.internal.mean_deg(), r.external.mean_deg(), rest.seeds ? double(rest.moving) / rest.seeds : 0.0};
+}
+
+// Both angles within converge_angle over the last converge_window (an angle with no value at
+// every read-out of the window is steady too), and fewer than moving_fraction of the seeds moving.
+bool readout_converged(const PilingConfig& c, const std::vector<Readout>& history) {
+  if (history.empty() || history.back().moving >= c.moving_fraction) return false;
+  const double t = history.back().time;
+  if (history.front().time > t - c.converge_window + 1e-9) return false;  // the window is not covered yet
+  for (auto angle : {&Readout::internal, &Readout::external}) {
+    double lo = INFINITY, hi = -INFINITY;
+    int missing = 0, n = 0;
+    for (const auto& h : history) {
+      if (h.time < t - c.converge_window - 1e-9) continue;
+      ++n;
+      if (!std::isfinite(h.*angle)) ++missing;
+      else lo = std::min(lo, h.*angle), hi = std::max(hi, h.*angle);
+    }
+    if (missing == n) continue;
+    if (missing > 0 || hi - lo > c.converge_angle) return false;
+  }
+  return true;
 }
 
 
@@ -91,33 +131,48 @@ struct RunState {
   double quiet_since = -1;  // start of the current stretch below rest_speed (s)
   int particles = 0;
   std::vector<std::string> notes;
+  std::vector<Readout> readouts;  // the drain's read-outs since the panels stopped
 };
 
 void save_state(const std::filesystem::path& dir, const RunState& s) {
+  nlohmann::json history = nlohmann::json::array();
+  const auto num = [](double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(); };
+  for (const auto& h : s.readouts) history.push_back({h.time, num(h.internal), num(h.external), h.moving});
   nlohmann::json j{{"phase", s.phase}, {"open_time", s.open_time}, {"bulk_density", s.bulk_density},
                    {"wall_seconds", s.wall_seconds}, {"particles", s.particles}, {"notes", s.notes},
-                   {"quiet_since", s.quiet_since}};
+                   {"quiet_since", s.quiet_since}, {"readouts", history}};
   write_file_atomically(dir / "state.json", j.dump(1) + "\n");
 }
 
 RunState load_state(const std::filesystem::path& dir) {
   std::ifstream in(dir / "state.json");
-  if (!in) throw Error(fmt::format("no {} to resume from; run without --resume first", (dir / "state.json").string()));
+  if (!in) throw Error(fmt::format("no {} to resume from; start the run afresh first", (dir / "state.json").string()));
   try {
     const nlohmann::json j = nlohmann::json::parse(in);
     RunState s;
     s.phase = j.at("phase"), s.open_time = j.at("open_time"), s.bulk_density = j.at("bulk_density");
     s.wall_seconds = j.at("wall_seconds"), s.particles = j.at("particles"), s.quiet_since = j.at("quiet_since");
     s.notes = j.at("notes").get<std::vector<std::string>>();
+    const auto num = [](const nlohmann::json& x) { return x.is_null() ? NAN : x.get<double>(); };
+    for (const auto& h : j.at("readouts")) s.readouts.push_back({h.at(0).get<double>(), num(h.at(1)), num(h.at(2)), h.at(3).get<double>()});
     return s;
   } catch (const nlohmann::json::exception& e) {
-    throw Error(fmt::format("{} is damaged ({}); run without --resume", (dir / "state.json").string(), e.what()));
+    throw Error(fmt::format("{} is damaged ({}); start the run afresh", (dir / "state.json").string(), e.what()));
   }
 }
 
 }  // namespace
 
-double profile_bin(const shape::Clump& clump) { return 0.5 * std::cbrt(6 * clump.union_unit.volume / std::numbers::pi); }
+double equivalent_diameter(const shape::Clump& clump) { return std::cbrt(6 * clump.union_unit.volume / std::numbers::pi); }
+
+const char* drain_end_name(DrainEnd e) { return e == DrainEnd::converged ? "converged" : "rest"; }
+
+std::vector<double> size_class_scales(const PilingConfig& c) {
+  if (c.size_sd <= 0 || c.size_classes <= 1) return {1.0};
+  std::vector<double> out;
+  for (const auto& k : shape::normal_size_classes(1, c.size_sd, c.size_classes)) out.push_back(k.scale);
+  return out;
+}
 
 double ReposeSide::mean_deg() const {
   double s = 0;
@@ -127,81 +182,38 @@ double ReposeSide::mean_deg() const {
   return n ? s / n : NAN;
 }
 
+int ReposeSide::sides() const { return std::isfinite(left.angle_deg) + std::isfinite(right.angle_deg); }
+
+double ReposeSide::se_deg() const {
+  double v = 0;
+  for (const SlopeFit* f : {&left, &right})
+    if (std::isfinite(f->angle_deg)) v += f->angle_se_deg * f->angle_se_deg;
+  const int n = sides();
+  return n ? std::sqrt(v) / n : NAN;  // se of the mean of n independent sides
+}
+
 PilingPlan plan_piling(const PilingConfig& c, const shape::Clump& clump) {
   if (clump.spheres.empty() || !(clump.union_unit.volume > 0)) throw Error("the clump has no spheres");
   const double reach = 2 * body_template(clump).bounding_radius();  // longest extent of a seed
   if (c.W() < 1.5 * reach || c.plate() < 2 * reach || c.fill() < reach || c.L() - 2 * c.plate() < 3 * reach)
     throw Error(fmt::format("the box at scale {:g} ({:.1f} x {:.1f} x {:.1f} mm, plates {:.1f} mm, fill {:.1f} mm) is too "
                             "small for seeds {:.2f} mm long: the width must hold 1.5 seeds, the plates 2, the fill 1 "
-                            "and the opening 3; raise --scale",
+                            "and the opening 3; raise the box scale (box.scale)",
                             c.scale, c.L() * 1e3, c.H() * 1e3, c.W() * 1e3, c.plate() * 1e3, c.fill() * 1e3, reach * 1e3));
   PilingPlan p;
   const double v = clump.union_unit.volume;
-  const double needed = fill_fraction * c.L() * c.W() * c.fill() / v;
+  const double needed = P::fill_fraction * c.L() * c.W() * c.fill() / v;
   if (needed < 40)
-    throw Error(fmt::format("scale {:g} leaves about {:.0f} seeds in the fill; a pile needs at least 40: raise --scale", c.scale,
+    throw Error(fmt::format("scale {:g} leaves about {:.0f} seeds in the fill; a pile needs at least 40: raise the box scale (box.scale)", c.scale,
                             needed));
   p.bodies = static_cast<int>(std::ceil(c.fill_margin * needed));
-  p.insert_top = c.divider() + reach + p.bodies * v / (insert_fraction * c.L() * c.W());
+  p.insert_top = c.divider() + reach + p.bodies * v / (P::insert_fraction * c.L() * c.W());
   const double fall = std::sqrt(2 * (p.insert_top - c.divider()) / g), drop = std::sqrt(2 * c.divider() / g);
-  const double r_min = clump.min_radius() * std::max(0.1, 1 - 3 * c.size_sd);
+  const auto classes = size_class_scales(c);
+  const double r_min = clump.min_radius() * *std::min_element(classes.begin(), classes.end());
   p.time_step = c.time_step_fraction * shape::rayleigh_time_step(r_min, clump.density, c.seed_shear_modulus, c.seed_poisson);
-  p.expected_time = fall + 0.15 + (0.5 * c.L() - c.plate()) / c.panel_speed + drop + 0.4;
+  p.expected_time = fall + P::settle_min + 0.1 + (0.5 * c.L() - c.plate()) / c.panel_speed + drop + 0.3;
   return p;
-}
-
-void measure_repose(const PilingConfig& c, const std::vector<Eigen::Vector4d>& spheres, double bin, ReposeResult& r) {
-  const double L = c.L(), a = c.plate(), z = c.divider(), below = z - c.panel_gap - bin;
-  // The band of each fit runs from the lowest bin (the toe: the plate edge, the floor or a
-  // wall) to the highest (the crest).
-  const auto fit = [&](double x0, double x1, double z0, double z1) {
-    const auto p = surface_profile(spheres, x0, x1, bin, z0, z1);
-    double base = INFINITY;
-    for (const auto& q : p) base = std::min(base, q.z);
-    return fit_slope(p, std::isfinite(base) ? base : z0);
-  };
-  // Upper compartment: the slopes left on the fixed plates (wall to plate edge). A surface that
-  // drops less than a third of the fill height over the plate did not drain: no slope there.
-  const auto drained = [&](double x0, double x1, const char* side) {
-    const auto p = surface_profile(spheres, x0, x1, bin, z, INFINITY);
-    double lo = INFINITY, hi = -INFINITY;
-    for (const auto& q : p) lo = std::min(lo, q.z), hi = std::max(hi, q.z);
-    if (!p.empty() && hi - lo >= c.fill() / 3) return fit(x0, x1, z, INFINITY);
-    r.notes.push_back(fmt::format("the fill on the {} plate did not drain (its surface drops {:.1f} mm of the {:.1f} mm fill): it "
-                                  "stood as a cliff at the plate edge, seeds jammed between the walls; no internal angle there",
-                                  side, p.empty() ? 0.0 : (hi - lo) * 1e3, c.fill() * 1e3));
-    SlopeFit none;
-    none.points = -1;  // said above, not by the generic check
-    return none;
-  };
-  r.internal.left = drained(0, a, "left");
-  r.internal.right = drained(L - a, L, "right");
-  // Lower compartment: both flanks of the pile on the floor.
-  r.external.left = fit(0, 0.5 * L, 0, below);
-  r.external.right = fit(0.5 * L, L, 0, below);
-  r.upper_profile = surface_profile(spheres, 0, L, bin, z, INFINITY);
-  r.lower_profile = surface_profile(spheres, 0, L, bin, 0, below);
-  const auto check = [&](SlopeFit& f, const char* name) {
-    if (f.points < 0) return;
-    if (std::isfinite(f.r2) && f.r2 < 0.3) {  // scatter about a flat line: no slope to report
-      r.notes.push_back(fmt::format("the {} surface is not a slope (R^2 = {:.2f} over {} bins); no angle there", name, f.r2, f.points));
-      f.angle_deg = NAN;
-      return;
-    }
-    if (!std::isfinite(f.angle_deg))
-      r.notes.push_back(fmt::format("the {} surface has {} bins between toe and crest, too few to fit: no slope formed "
-                                    "(a cliff of seeds jammed between the walls, or a box too small); raise --scale", name, f.points));
-    else if (f.r2 < 0.8)
-      r.notes.push_back(fmt::format("the {} slope is not straight (R^2 = {:.2f} over {} bins)", name, f.r2, f.points));
-  };
-  check(r.internal.left, "internal left");
-  check(r.internal.right, "internal right");
-  check(r.external.left, "external left");
-  check(r.external.right, "external right");
-  // A pile capped by the plates, or spread to the walls, is not a free slope.
-  double top = 0;
-  for (const auto& p : r.lower_profile) top = std::max(top, p.z);
-  if (top > below - 2 * bin) r.notes.push_back("the pile below reaches the plates: its crest is cut off (fill less or raise the box)");
 }
 
 ReposeResult run_piling(const PilingConfig& c, const shape::Clump& clump, const PilingControl& control) {
@@ -221,12 +233,12 @@ ReposeResult run_piling(const PilingConfig& c, const shape::Clump& clump, const 
     if (state.phase == 1) open_panels(w, c, state.open_time);
   } else {
     Insertion how;
-    how.lo = {0, 0, c.divider() + 1e-4};
+    how.lo = {0, 0, c.divider() + P::insert_gap};
     how.hi = {c.L(), c.W(), plan.insert_top};
     how.count = plan.bodies;
-    how.size_sd = c.size_sd;
+    how.size_classes = size_class_scales(c);
     how.seed = c.seed;
-    how.max_attempts_per_body = 20000;
+    how.max_attempts_per_body = P::insertion_tries;
     const int got = insert_bodies(w, body_template(clump), how).inserted;
     if (got < plan.bodies)
       state.notes.push_back(fmt::format("only {} of {} seeds fitted the insertion region", got, plan.bodies));
@@ -247,7 +259,10 @@ ReposeResult run_piling(const PilingConfig& c, const shape::Clump& clump, const 
   };
   const double fall = std::sqrt(2 * (plan.insert_top - c.divider()) / g);
   const double open_duration = (0.5 * c.L() - c.plate()) / c.panel_speed;
-  const int check_every = std::max(1, static_cast<int>(1e-3 / w.dt));  // every simulated millisecond
+  const int check_every = std::max(1, static_cast<int>(P::rest_check_every / w.dt));  // every simulated millisecond
+  const long readout_every = check_every * std::max(1L, std::lround(c.readout_every / (check_every * w.dt)));  // on a check step
+  const double d_eq = equivalent_diameter(clump);
+  std::string ended = "max_time";
   bool rested = false;
   double& quiet_since = state.quiet_since;
   for (;;) {
@@ -260,25 +275,25 @@ ReposeResult run_piling(const PilingConfig& c, const shape::Clump& clump, const 
     if (std::llround(w.time / w.dt) % check_every) continue;  // on the run's own step count, so a resume checks alike
     bool finite = true;
     for (const auto& b : w.bodies) finite = finite && b.x.allFinite() && b.v.allFinite();
-    if (!finite || w.max_overlap_ratio > 0.2)
+    if (!finite || w.max_overlap_ratio > P::overlap_limit)
       throw Error(fmt::format("the piling run blew up at t = {:.4g} s ({}); lower time_step_fraction (now {:g}) or raise "
                               "the seed's shear modulus", w.time, finite ? "overlap beyond 20 % of a radius" : "a non-finite state",
                               c.time_step_fraction));
     const double v = rms_speed(w);
     if (v >= c.rest_speed) quiet_since = -1;
     else if (quiet_since < 0) quiet_since = w.time;
-    const bool quiet = quiet_since >= 0 && w.time - quiet_since >= rest_window;
+    const bool quiet = quiet_since >= 0 && w.time - quiet_since >= P::settle_window;
     if (control.progress)
       control.progress({state.phase == 0 ? "fill" : "drain", w.time, plan.expected_time, v, wall_before + elapsed()});
     if (state.phase == 0) {
-      const bool settled = w.time > fall + 0.05 && quiet;
+      const bool settled = w.time > fall + P::settle_min && quiet;
       if (!settled && w.time < 0.5 * c.max_time) continue;
       if (!settled) state.notes.push_back(fmt::format("the fill had not settled at t = {:.2f} s (rms speed {:.3g} m/s); struck off anyway", w.time, v));
       // Strike off: a body with any sphere centre above the fill height goes (as LIGGGHTS' delete_atoms).
       std::vector<char> drop(w.bodies.size(), 0);
       const double level = c.divider() + c.fill();
       const auto rows = sphere_rows(w);
-      const double bin = 2 * profile_bin(clump);
+      const double bin = d_eq;
       const auto top = surface_profile(rows, 0, c.L(), bin, c.divider(), INFINITY);
       const bool gaps = top.size() < static_cast<std::size_t>(std::max(1.0, std::floor(c.L() / bin)));  // an empty bin
       double low = gaps ? c.divider() : INFINITY;
@@ -302,11 +317,20 @@ ReposeResult run_piling(const PilingConfig& c, const shape::Clump& clump, const 
       quiet_since = -1;
       save();
     } else {
-      const bool done = w.time > state.open_time + open_duration + 0.15 && quiet;
-      if (done || w.time > c.max_time) {
-        rested = done;
+      const double opened = state.open_time + open_duration;  // the panels have stopped
+      if (c.drain_end == DrainEnd::converged && w.time > opened && std::llround(w.time / w.dt) % readout_every == 0) {
+        state.readouts.push_back(readout_now(c, w, d_eq));
+        if (readout_converged(c, state.readouts)) {
+          rested = true, ended = "converged";
+          break;
+        }
+      }
+      // Either rule: a charge at rest cannot change its angles any more.
+      if (w.time > opened + P::drain_min && quiet) {
+        rested = true, ended = "rest";
         break;
       }
+      if (w.time > c.max_time) break;
     }
   }
   if (frames) frames->write(w);
@@ -314,9 +338,11 @@ ReposeResult run_piling(const PilingConfig& c, const shape::Clump& clump, const 
   ReposeResult r;
   r.notes = state.notes;
   if (!rested)
-    r.notes.push_back(fmt::format("stopped at max_time {:g} s before the seeds came to rest (rms speed {:.3g} m/s)", c.max_time,
-                                  rms_speed(w)));
-  measure_repose(c, sphere_rows(w), profile_bin(clump), r);
+    r.notes.push_back(fmt::format("stopped at max_time {:g} s before the {} (rms speed {:.3g} m/s)", c.max_time,
+                                  c.drain_end == DrainEnd::converged ? "read-out converged" : "seeds came to rest", rms_speed(w)));
+  read_out(c, seed_spheres(w), d_eq, r);
+  r.drain_end = ended;
+  for (const auto& h : state.readouts) r.drain_readouts.push_back({h.time, h.internal, h.external, h.moving});
   r.bulk_density = state.bulk_density;
   r.solid_fraction = state.bulk_density / clump.density;
   r.particles = state.particles;
@@ -327,78 +353,6 @@ ReposeResult run_piling(const PilingConfig& c, const shape::Clump& clump, const 
   r.open_time = state.open_time;
   r.came_to_rest = rested;
   return r;
-}
-
-std::string repose_json(const ReposeResult& r, const PilingConfig& c) {
-  const auto fit = [](const SlopeFit& f) {
-    return nlohmann::json{{"angle_deg", std::isfinite(f.angle_deg) ? nlohmann::json(f.angle_deg) : nlohmann::json()},
-                          {"r2", std::isfinite(f.r2) ? nlohmann::json(f.r2) : nlohmann::json()},
-                          {"bins", f.points}};
-  };
-  const auto num = [](double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(); };
-  nlohmann::json j{{"internal_angle_deg", num(r.internal.mean_deg())},
-                   {"external_angle_deg", num(r.external.mean_deg())},
-                   {"internal", {{"left", fit(r.internal.left)}, {"right", fit(r.internal.right)}}},
-                   {"external", {{"left", fit(r.external.left)}, {"right", fit(r.external.right)}}},
-                   {"bulk_density", r.bulk_density},
-                   {"solid_fraction", r.solid_fraction},
-                   {"particles", r.particles},
-                   {"spheres", r.spheres},
-                   {"simulated_seconds", r.simulated_seconds},
-                   {"wall_seconds", r.wall_seconds},
-                   {"time_step", r.time_step},
-                   {"open_time", r.open_time},
-                   {"came_to_rest", r.came_to_rest},
-                   {"scale", c.scale},
-                   {"box_mm", {c.L() * 1e3, c.H() * 1e3, c.W() * 1e3}},
-                   {"notes", r.notes}};
-  return j.dump(2) + "\n";
-}
-
-std::string repose_svg(const ReposeResult& r, const PilingConfig& c) {
-  const double px = 700 / c.L(), margin = 40;
-  const double Hpx = c.H() * px;
-  const auto X = [&](double x) { return margin + x * px; };
-  const auto Z = [&](double z) { return margin + Hpx - z * px; };
-  std::string s = fmt::format("<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{:.0f}\" height=\"{:.0f}\" "
-                              "font-family=\"sans-serif\" font-size=\"13\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n",
-                              2 * margin + 700, 2 * margin + Hpx + 30);
-  s += fmt::format("<rect x=\"{:.1f}\" y=\"{:.1f}\" width=\"{:.1f}\" height=\"{:.1f}\" fill=\"none\" stroke=\"#333\"/>\n", X(0),
-                   Z(c.H()), 700.0, Hpx);
-  const double z = c.divider(), a = c.plate();
-  for (auto [x0, x1] : {std::pair{0.0, a}, std::pair{c.L() - a, c.L()}})
-    s += fmt::format("<line x1=\"{:.1f}\" y1=\"{:.1f}\" x2=\"{:.1f}\" y2=\"{:.1f}\" stroke=\"#555\" stroke-width=\"3\"/>\n", X(x0),
-                     Z(z), X(x1), Z(z));
-  // The surfaces, broken where a bin is empty (the opening).
-  const double gap = 1.5 * (r.upper_profile.size() > 1 ? r.upper_profile[1].x - r.upper_profile[0].x : 1.0);
-  for (const auto* prof : {&r.upper_profile, &r.lower_profile}) {
-    std::string pts;
-    for (std::size_t k = 0; k < prof->size(); ++k) {
-      if (k > 0 && (*prof)[k].x - (*prof)[k - 1].x > gap) {
-        s += "<polyline points=\"" + pts + "\" fill=\"none\" stroke=\"#c8a040\" stroke-width=\"2\"/>\n";
-        pts.clear();
-      }
-      pts += fmt::format("{:.1f},{:.1f} ", X((*prof)[k].x), Z((*prof)[k].z));
-    }
-    s += "<polyline points=\"" + pts + "\" fill=\"none\" stroke=\"#c8a040\" stroke-width=\"2\"/>\n";
-  }
-  const auto line = [&](const SlopeFit& f, const char* colour) {
-    if (!std::isfinite(f.angle_deg) || f.used.empty()) return;
-    const double x0 = f.used.front().x, x1 = f.used.back().x;
-    s += fmt::format("<line x1=\"{:.1f}\" y1=\"{:.1f}\" x2=\"{:.1f}\" y2=\"{:.1f}\" stroke=\"{}\" stroke-width=\"2\"/>\n", X(x0),
-                     Z(f.intercept + f.slope * x0), X(x1), Z(f.intercept + f.slope * x1), colour);
-    s += fmt::format("<text x=\"{:.1f}\" y=\"{:.1f}\" fill=\"{}\">{:.1f}°</text>\n", X(0.5 * (x0 + x1)),
-                     Z(f.intercept + f.slope * 0.5 * (x0 + x1)) - 8, colour, f.angle_deg);
-  };
-  line(r.internal.left, "#1060c0");
-  line(r.internal.right, "#1060c0");
-  line(r.external.left, "#c02020");
-  line(r.external.right, "#c02020");
-  s += fmt::format("<text x=\"{:.1f}\" y=\"{:.1f}\">internal {:.1f}° (blue), external {:.1f}° (red); {} seeds, box {:.0f} x {:.0f} x "
-                   "{:.0f} mm (scale {:g})</text>\n",
-                   margin, 2 * margin + Hpx + 10, r.internal.mean_deg(), r.external.mean_deg(), r.particles, c.L() * 1e3,
-                   c.H() * 1e3, c.W() * 1e3, c.scale);
-  return s + "</svg>\n";
 }
 
 }  // namespace clumpkit::dem

@@ -5,25 +5,42 @@
 namespace clumpkit::dem {
 namespace {
 
-Interaction interaction(const Reader& r, const toml::table& root, const std::string& name, Interaction i) {
+Interaction interaction(const Reader& r, const toml::table& root, const std::string& name, const Interaction& i) {
   const auto* t = root[name].as_table();
   if (!t) return i;
-  const std::string at = name + ".";
-  r.only(*t, at, {"restitution", "friction", "rolling_friction", "rolling_damping"});
-  i.restitution = r.number(*t, at, "restitution", i.restitution, 0.01, 1.0);
-  i.friction = r.number(*t, at, "friction", i.friction, 0.0, 10.0);
-  i.rolling_friction = r.number(*t, at, "rolling_friction", i.rolling_friction, 0.0, 1.0);
-  i.rolling_damping = r.number(*t, at, "rolling_damping", i.rolling_damping, 0.0, 10.0);
-  return i;
+  r.only(*t, name + ".", {"restitution", "friction", "rolling_friction", "rolling_damping"});
+  return r.interaction(*t, name + ".", i);
 }
 
 }  // namespace
 
-PilingConfig load_piling_config(const std::filesystem::path& path) {
+PilingConfig study_piling_config() {
+  PilingConfig c;
+  c.scale = 0.4;
+  c.seed_shear_modulus = 2.5e6;
+  c.time_step_fraction = 0.3;
+  c.fill_margin = 1.15;
+  return c;
+}
+
+PilingConfig quick_piling_config() {
+  PilingConfig c = study_piling_config();
+  c.scale = 0.2;
+  return c;
+}
+
+PilingConfig piling_preset(const std::string& name, const std::string& what) {
+  if (name == "paper") return PilingConfig{};
+  if (name == "study") return study_piling_config();
+  if (name == "quick") return quick_piling_config();
+  throw Error(fmt::format("{} '{}' is unknown; use paper, study or quick", what, name));
+}
+
+PilingConfig load_piling_config(const std::filesystem::path& path, const PilingConfig& base) {
   const Reader r{path.string()};
   const toml::table root = parse_toml(path.string());
-  r.only(root, "", {"box", "seed", "glass", "steel", "seed_seed", "seed_glass", "seed_steel", "simulation"});
-  PilingConfig c;
+  r.only(root, "", {"box", "seed", "glass", "steel", "seed_seed", "seed_glass", "seed_steel", "simulation", "readout"});
+  PilingConfig c = base;
   if (const auto* t = root["box"].as_table()) {
     r.only(*t, "box.", {"length", "height", "width", "plate_width", "panel_gap", "panel_speed", "fill_height", "scale"});
     c.length = r.number(*t, "box.", "length", c.length, 1e-3, 10.0);
@@ -36,10 +53,11 @@ PilingConfig load_piling_config(const std::filesystem::path& path) {
     c.scale = r.number(*t, "box.", "scale", c.scale, 1e-3, 100.0);
   }
   if (const auto* t = root["seed"].as_table()) {
-    r.only(*t, "seed.", {"shear_modulus", "poisson_ratio", "size_sd"});
+    r.only(*t, "seed.", {"shear_modulus", "poisson_ratio", "size_sd", "size_classes"});
     c.seed_shear_modulus = r.number(*t, "seed.", "shear_modulus", c.seed_shear_modulus, 1e4, 1e12);
     c.seed_poisson = r.number(*t, "seed.", "poisson_ratio", c.seed_poisson, 0.0, 0.49);
     c.size_sd = r.number(*t, "seed.", "size_sd", c.size_sd, 0.0, 0.3);
+    c.size_classes = static_cast<int>(r.number(*t, "seed.", "size_classes", c.size_classes, 1, 8));
   }
   for (auto [name, G, nu] : {std::tuple{"glass", &c.glass_shear_modulus, &c.glass_poisson},
                              std::tuple{"steel", &c.steel_shear_modulus, &c.steel_poisson}}) {
@@ -55,21 +73,32 @@ PilingConfig load_piling_config(const std::filesystem::path& path) {
   c.seed_steel = interaction(r, root, "seed_steel", c.seed_steel);
   if (const auto* t = root["simulation"].as_table()) {
     r.only(*t, "simulation.", {"rolling_model", "time_step_fraction", "rest_speed", "max_time", "fill_margin", "seed",
-                               "frame_every", "threads"});
-    const std::string m = r.text(*t, "simulation.", "rolling_model", "cdt");
-    if (m == "none") c.rolling = RollingModel::none;
-    else if (m == "standard") c.rolling = RollingModel::standard;
-    else if (m == "cdt") c.rolling = RollingModel::cdt;
-    else if (m == "epsd") c.rolling = RollingModel::epsd;
-    else r.fail("simulation.rolling_model", "'" + m + "' is not one of none, standard, cdt, epsd");
+                               "frame_every", "threads", "drain_end", "converge_angle", "converge_window", "moving_fraction",
+                               "readout_every"});
+    c.rolling = r.rolling_model(*t, "simulation.", c.rolling);
+    const std::string end = r.text(*t, "simulation.", "drain_end", std::string(drain_end_name(c.drain_end)));
+    if (end == "converged") c.drain_end = DrainEnd::converged;
+    else if (end == "rest") c.drain_end = DrainEnd::rest;
+    else r.fail("simulation.drain_end", "'" + end + "' is not one of converged, rest");
+    c.converge_angle = r.number(*t, "simulation.", "converge_angle", c.converge_angle, 0.01, 10.0);
+    c.converge_window = r.number(*t, "simulation.", "converge_window", c.converge_window, 0.01, 10.0);
+    c.moving_fraction = r.number(*t, "simulation.", "moving_fraction", c.moving_fraction, 0.0, 1.0);
+    c.readout_every = r.number(*t, "simulation.", "readout_every", c.readout_every, 1e-4, 1.0);
     c.time_step_fraction = r.number(*t, "simulation.", "time_step_fraction", c.time_step_fraction, 0.01, 0.4);
     c.rest_speed = r.number(*t, "simulation.", "rest_speed", c.rest_speed, 1e-6, 1.0);
     c.max_time = r.number(*t, "simulation.", "max_time", c.max_time, 0.01, 1e4);
     c.fill_margin = r.number(*t, "simulation.", "fill_margin", c.fill_margin, 1.0, 3.0);
     c.seed = static_cast<std::uint64_t>(r.number(*t, "simulation.", "seed", static_cast<double>(c.seed), 0.0, 1e15));
     c.frame_every = r.number(*t, "simulation.", "frame_every", c.frame_every, 1e-4, 100.0);
-    c.threads = static_cast<int>(r.number(*t, "simulation.", "threads", 0.0, 0.0, 256.0));
+    c.threads = static_cast<int>(r.number(*t, "simulation.", "threads", c.threads, 0.0, 256.0));
   }
+  if (const auto* t = root["readout"].as_table()) {
+    r.only(*t, "readout.", {"bin_diameters", "band_trim", "moving_speed"});
+    c.bin_diameters = r.number(*t, "readout.", "bin_diameters", c.bin_diameters, 0.1, 10.0);
+    c.band_trim = r.number(*t, "readout.", "band_trim", c.band_trim, 0.0, 0.45);
+    c.moving_speed = r.number(*t, "readout.", "moving_speed", c.moving_speed, 1e-6, 10.0);
+  }
+  if (c.readout_every > c.converge_window) r.fail("simulation.readout_every", "must not exceed simulation.converge_window");
   if (2 * c.plate_width >= c.length) r.fail("box.plate_width", "two plates must leave an opening (2 plate_width < length)");
   return c;
 }

@@ -1,6 +1,7 @@
 #include "clumpkit/dem/piling_liggghts.hpp"
 
 #include "clumpkit/atomic_file.hpp"
+#include "clumpkit/dem/piling_readout.hpp"
 #include "clumpkit/error.hpp"
 
 #include <fmt/format.h>
@@ -15,10 +16,11 @@
 namespace clumpkit::dem {
 namespace {
 
-// Five equal-weight size classes at the quintile midpoints of the normal scale distribution.
-constexpr double class_z[] = {-1.2816, -0.5244, 0.0, 0.5244, 1.2816};
-// Primes above 10000, as LIGGGHTS requires of its seeds.
+using P = PilingProtocol;
+// Primes above 10000, as LIGGGHTS requires of its seeds: one per size class, then the
+// distribution's and the insertion's.
 constexpr long primes[] = {15485863, 15485867, 32452843, 32452867, 49979687, 49979693, 67867967, 67867979, 86028121, 86028157};
+constexpr int max_classes = 8;
 
 bool on_path(const std::string& program) {
   return std::system(fmt::format("command -v '{}' >/dev/null 2>&1", program).c_str()) == 0;
@@ -41,26 +43,6 @@ std::string pair_matrix(double ss, double sg, double st) {
   return fmt::format("{0} {1} {2} {1} {0} {0} {2} {0} {0}", ss, sg, st);
 }
 
-std::vector<Eigen::Vector4d> read_dump(const std::filesystem::path& p) {
-  std::ifstream in(p);
-  if (!in) throw Error(fmt::format("LIGGGHTS wrote no {}; see log.liggghts beside it", p.string()));
-  std::vector<Eigen::Vector4d> rows;
-  bool atoms = false;
-  for (std::string line; std::getline(in, line);) {
-    if (line.rfind("ITEM:", 0) == 0) {
-      if (line.rfind("ITEM: TIMESTEP", 0) == 0) rows.clear();  // keep the last snapshot
-      atoms = line.rfind("ITEM: ATOMS", 0) == 0;
-      continue;
-    }
-    if (!atoms) continue;
-    std::stringstream ss(line);
-    long id;
-    double x, y, z, r;
-    if (ss >> id >> x >> y >> z >> r) rows.emplace_back(x, y, z, r);
-  }
-  return rows;
-}
-
 }  // namespace
 
 void write_piling_deck(const PilingConfig& c, const shape::Clump& clump, const LiggghtsOptions& o) {
@@ -76,8 +58,11 @@ void write_piling_deck(const PilingConfig& c, const shape::Clump& clump, const L
     spheres += fmt::format("{:.17g} {:.17g} {:.17g} {:.17g}\n", s.centre.x(), s.centre.y(), s.centre.z(), s.radius);
   write_file_atomically(o.dir / "clump.multisphere", spheres);
 
-  const auto E = [](double G, double nu) { return 2 * G * (1 + nu); };
-  const int classes = c.size_sd > 0 ? 5 : 1;
+  const auto E = youngs_modulus;
+  const std::vector<double> scales = size_class_scales(c);  // the native engine's classes
+  const int classes = static_cast<int>(scales.size());
+  if (classes > max_classes)
+    throw Error(fmt::format("the LIGGGHTS deck takes at most {} size classes (seed.size_classes is {})", max_classes, classes));
   std::string d = "# clumpkit piling test (docs/piling.md): the paper's two-compartment box, SI units\n"
                   "atom_style sphere\natom_modify map array\nboundary f f f\nnewton off\ncommunicate single vel yes\nunits si\n";
   d += fmt::format("region domain block -0.001 {} -0.001 {} -0.001 {} units box\ncreate_box 3 domain\n", L + 0.001, W + 0.001,
@@ -93,7 +78,7 @@ void write_piling_deck(const PilingConfig& c, const shape::Clump& clump, const L
        pair_matrix(c.seed_seed.friction, c.seed_glass.friction, c.seed_steel.friction) + "\n";
   const char* rolling = c.rolling == RollingModel::none ? "" : c.rolling == RollingModel::epsd ? " rolling_friction epsd" : " rolling_friction cdt";
   if (c.rolling == RollingModel::standard)
-    throw Error("LIGGGHTS has no EDEM 'standard' rolling model; use simulation.rolling_model = \"cdt\" or \"epsd\" with --engine liggghts");
+    throw Error("LIGGGHTS has no EDEM 'standard' rolling model; use simulation.rolling_model = \"cdt\" or \"epsd\" with the LIGGGHTS engine");
   if (*rolling) {
     d += "fix m5 all property/global coefficientRollingFriction peratomtypepair 3 " +
          pair_matrix(c.seed_seed.rolling_friction, c.seed_glass.rolling_friction, c.seed_steel.rolling_friction) + "\n";
@@ -102,7 +87,7 @@ void write_piling_deck(const PilingConfig& c, const shape::Clump& clump, const L
            pair_matrix(c.seed_seed.rolling_damping, c.seed_glass.rolling_damping, c.seed_steel.rolling_damping) + "\n";
   }
   const std::string model = std::string("model hertz tangential history") + rolling;
-  d += "pair_style gran " + model + "\npair_coeff * *\nfix gravi all gravity 9.81 vector 0.0 0.0 -1.0\n";
+  d += fmt::format("pair_style gran {}\npair_coeff * *\nfix gravi all gravity {} vector 0.0 0.0 -1.0\n", model, P::gravity);
   d += fmt::format("fix w1 all wall/gran {0} primitive type 2 zplane 0.0\nfix w2 all wall/gran {0} primitive type 2 xplane 0.0\n"
                    "fix w3 all wall/gran {0} primitive type 2 xplane {1:.17g}\nfix w4 all wall/gran {0} primitive type 2 yplane 0.0\n"
                    "fix w5 all wall/gran {0} primitive type 2 yplane {2:.17g}\n",
@@ -111,34 +96,44 @@ void write_piling_deck(const PilingConfig& c, const shape::Clump& clump, const L
   d += "fix meshes all wall/gran " + model + " mesh n_meshes 4 meshes plateL plateR panelL panelR\n";
   std::string dist;
   for (int k = 0; k < classes; ++k) {
-    const double s = classes == 1 ? 1.0 : std::clamp(1 + c.size_sd * class_z[k], 0.5, 1.5);
-    d += liggghts_template_fix(fmt::format("pts{}", k + 1), primes[k], clump, s, k + 1);
+    d += liggghts_template_fix(fmt::format("pts{}", k + 1), primes[k], clump, scales[k], k + 1);
     dist += fmt::format(" pts{} {:g}", k + 1, 1.0 / classes);
   }
   d += fmt::format("fix pdd1 all particledistribution/discrete {} {}{}\n", primes[8], classes, dist);
-  d += fmt::format("region ins block 0 {:.17g} 0 {:.17g} {:.17g} {:.17g} units box\n", L, W, z + 1e-4, plan.insert_top);
+  d += fmt::format("region ins block 0 {:.17g} 0 {:.17g} {:.17g} {:.17g} units box\n", L, W, z + P::insert_gap, plan.insert_top);
   d += fmt::format("fix ins all insert/pack seed {} distributiontemplate pdd1 insert_every once overlapcheck yes orientation random "
                    "all_in yes particles_in_region {} region ins ntry_mc 100000\n",
                    primes[9], plan.bodies);
   d += "fix integr all multisphere allow_group_and_set yes\n";  // for mass(all) in the rest check
   const long check = std::max(1L, std::lround(0.01 / plan.time_step));  // rest checks every 10 ms
-  const double fall = std::sqrt(2 * (plan.insert_top - z) / 9.81);
+  const double fall = std::sqrt(2 * (plan.insert_top - z) / P::gravity);
   const long max_steps = std::lround(c.max_time / plan.time_step);
   d += fmt::format("timestep {:.9g}\nvariable vrms equal sqrt(2*ke/(mass(all)+1e-30))\nvariable st equal step\n"
                    "thermo_style custom step atoms ke v_vrms\nthermo {}\n",
                    plan.time_step, check);
   d += fmt::format("run {}\nlabel fill\nrun {}\nif \"${{vrms}} > {} && ${{st}} < {}\" then \"jump SELF fill\"\n",
-                   std::lround((fall + 0.05) / plan.time_step), check, c.rest_speed, max_steps / 2);
+                   std::lround((fall + P::settle_min) / plan.time_step), check, c.rest_speed, max_steps / 2);
   d += fmt::format("region above block INF INF INF INF {:.17g} INF units box\ndelete_atoms region above\n", z + c.fill());
   // The rest of a struck body's spheres go on the following steps: dump the fill after them.
-  d += "run 10\ndump fill all custom 1 fill.dump id x y z radius\nrun 1\nundump fill\n";
+  d += "run 10\ndump fill all custom 1 fill.dump id id_multisphere x y z radius\nrun 1\nundump fill\n";
   const double open = (0.5 * L - a) / c.panel_speed;
   d += fmt::format("fix movL all move/mesh mesh panelL linear {0:.9g} 0 0\nfix movR all move/mesh mesh panelR linear {1:.9g} 0 0\n"
-                   "run {2}\nunfix movL\nunfix movR\nrun {3}\n",
-                   -c.panel_speed, c.panel_speed, std::lround(open / plan.time_step), std::lround(0.15 / plan.time_step));
-  d += fmt::format("label drain\nrun {}\nif \"${{vrms}} > {} && ${{st}} < {}\" then \"jump SELF drain\"\n", check, c.rest_speed,
-                   max_steps);
-  d += "dump final all custom 1 final.dump id x y z radius\nrun 1\n";
+                   "run {2}\nunfix movL\nunfix movR\n",
+                   -c.panel_speed, c.panel_speed, std::lround(open / plan.time_step));
+  if (c.drain_end == DrainEnd::rest) {
+    d += fmt::format("run {}\nlabel drain\nrun {}\nif \"${{vrms}} > {} && ${{st}} < {}\" then \"jump SELF drain\"\n",
+                     std::lround(P::drain_min / plan.time_step), check, c.rest_speed, max_steps);
+  } else {
+    // LIGGGHTS cannot read the angles while it runs: the drain ends when fewer than
+    // moving_fraction of the spheres move faster than moving_speed, at least converge_window
+    // after the panels stopped (docs/piling.md says how this differs from the native rule).
+    d += fmt::format("variable fast atom \"vx*vx+vy*vy+vz*vz > {:.9g}\"\ncompute nfast all reduce sum v_fast\n"
+                     "variable frac equal c_nfast/(atoms+1e-30)\nthermo_style custom step atoms ke v_vrms v_frac\n"
+                     "run {}\nlabel drain\nrun {}\nif \"${{frac}} >= {} && ${{st}} < {}\" then \"jump SELF drain\"\n",
+                     c.moving_speed * c.moving_speed, std::lround(c.converge_window / plan.time_step),
+                     std::max(1L, std::lround(c.readout_every / plan.time_step)), c.moving_fraction, max_steps);
+  }
+  d += "dump final all custom 1 final.dump id id_multisphere x y z radius vx vy vz\nrun 1\n";
   write_file_atomically(o.dir / "in.piling", d);
 }
 
@@ -155,14 +150,14 @@ std::string liggghts_template_fix(const std::string& id, long seed, const shape:
 
 void require_liggghts(const std::string& executable) {
   if (!on_path(executable))
-    throw Error(fmt::format("'{}' is not installed; run scripts/install-deps (Debian package liggghts) or use --engine native",
+    throw Error(fmt::format("'{}' is not installed; run scripts/install-deps (Debian package liggghts) or use the native engine",
                             executable));
   if (!on_path("mpirun")) throw Error("mpirun is not installed; run scripts/install-deps (Debian package openmpi-bin)");
 }
 
 ReposeResult run_piling_liggghts(const PilingConfig& c, const shape::Clump& clump, const LiggghtsOptions& o) {
   require_liggghts(o.executable);
-  if (o.processes < 1) throw Error("--np must be at least 1");
+  if (o.processes < 1) throw Error(fmt::format("the number of MPI processes must be at least 1 (got {})", o.processes));
   const PilingPlan plan = plan_piling(c, clump);
   for (const char* f : {"fill.dump", "final.dump"}) std::filesystem::remove(o.dir / f);
   write_piling_deck(c, clump, o);
@@ -176,19 +171,19 @@ ReposeResult run_piling_liggghts(const PilingConfig& c, const shape::Clump& clum
   r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   // The struck fill: whole bodies (delete_atoms takes a body with any of its spheres), and a
   // body's mass is m0 s^3 with s^3 = sum r^3 over its spheres / sum r^3 of the template.
-  const auto fill = read_dump(o.dir / "fill.dump");
+  const auto fill = read_final_state(o.dir / "fill.dump");
   double r3_template = 0, r3 = 0;
   for (const auto& s : clump.spheres) r3_template += std::pow(s.radius, 3);
-  for (const auto& s : fill) r3 += std::pow(s[3], 3);
+  for (const auto& s : fill) r3 += std::pow(s.xyzr[3], 3);
   r.particles = static_cast<int>(fill.size() / clump.spheres.size());
   r.bulk_density = clump.mass() * r3 / r3_template / (c.L() * c.W() * c.fill());
   r.solid_fraction = r.bulk_density / clump.density;
-  const auto final_rows = read_dump(o.dir / "final.dump");
+  const auto final_rows = read_final_state(o.dir / "final.dump");
   r.spheres = static_cast<int>(final_rows.size());
   if (final_rows.size() != fill.size())
     r.notes.push_back(fmt::format("LIGGGHTS lost {} spheres between the strike and the end", fill.size() - final_rows.size()));
   r.time_step = plan.time_step;
-  measure_repose(c, final_rows, profile_bin(clump), r);
+  read_out(c, final_rows, equivalent_diameter(clump), r);
   // Simulated time and rest from the log's last thermo line.
   std::ifstream log(o.dir / "log.liggghts");
   long last_step = 0;
@@ -200,9 +195,10 @@ ReposeResult run_piling_liggghts(const PilingConfig& c, const shape::Clump& clum
     if (ss >> step >> atoms >> ke >> v) last_step = step, last_v = v;
   }
   r.simulated_seconds = last_step * plan.time_step;
-  r.came_to_rest = last_v <= c.rest_speed;
+  r.came_to_rest = last_step < std::lround(c.max_time / plan.time_step);
+  r.drain_end = r.came_to_rest ? (c.drain_end == DrainEnd::rest ? "rest" : "moving_fraction") : "max_time";
   if (!r.came_to_rest)
-    r.notes.push_back(fmt::format("LIGGGHTS stopped at max_time {:g} s before the seeds came to rest", c.max_time));
+    r.notes.push_back(fmt::format("LIGGGHTS stopped at max_time {:g} s before the drain ended (rms speed {:.3g} m/s)", c.max_time, last_v));
   return r;
 }
 

@@ -43,7 +43,7 @@ Scenario load_scenario(const std::filesystem::path& path) {
       double E = 0;
       if (t.contains("youngs_modulus") && t.contains("shear_modulus"))
         r.fail(at + "shear_modulus", "give youngs_modulus or shear_modulus, not both");
-      if (t.contains("shear_modulus")) E = 2 * (1 + nu) * r.number(t, at, "shear_modulus", std::nullopt, 1.0, 1e13);
+      if (t.contains("shear_modulus")) E = youngs_modulus(r.number(t, at, "shear_modulus", std::nullopt, 1.0, 1e13), nu);
       else E = r.number(t, at, "youngs_modulus", std::nullopt, 1.0, 1e13);
       const double rho = r.number(t, at, "density", std::nullopt, 1.0, 1e5);
       if (material.count(name)) r.fail(at + "name", "'" + name + "' is defined twice");
@@ -67,10 +67,7 @@ Scenario load_scenario(const std::filesystem::path& path) {
         r.fail(at + "materials", "must be a list of two material names");
       const int a = material_of(at + "materials", *(*m)[0].value<std::string>());
       const int b = material_of(at + "materials", *(*m)[1].value<std::string>());
-      set_interaction(w, a, b,
-                      {r.number(t, at, "restitution", 0.5, 1e-3, 1.0), r.number(t, at, "friction", 0.5, 0.0, 10.0),
-                       r.number(t, at, "rolling_friction", 0.0, 0.0, 1.0),
-                       r.number(t, at, "rolling_damping", 0.3, 0.0, 10.0)});
+      set_interaction(w, a, b, r.interaction(t, at, Interaction{}));
     }
 
   // Simulation settings.
@@ -88,12 +85,7 @@ Scenario load_scenario(const std::filesystem::path& path) {
     const auto* f = sim->get("force_time_step");
     if (f && !f->is_boolean()) r.fail("simulation.force_time_step", "must be true or false");
     force = f && *f->value<bool>();
-    const std::string rm = r.text(*sim, "simulation.", "rolling_model", std::string("none"));
-    if (rm == "none") w.rolling = RollingModel::none;
-    else if (rm == "standard") w.rolling = RollingModel::standard;
-    else if (rm == "cdt") w.rolling = RollingModel::cdt;
-    else if (rm == "epsd") w.rolling = RollingModel::epsd;
-    else r.fail("simulation.rolling_model", "'" + rm + "' is not one of none, standard, cdt, epsd");
+    w.rolling = r.rolling_model(*sim, "simulation.", RollingModel::none);
   } else {
     r.fail("simulation", "a [simulation] table with at least duration is required");
   }

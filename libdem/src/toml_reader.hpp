@@ -1,6 +1,7 @@
 #pragma once
 // Reading TOML configs with errors that name the file, the key and what is expected
 // (scenarios and piling configs share it).
+#include "clumpkit/dem/world.hpp"
 #include "clumpkit/error.hpp"
 
 #include <Eigen/Dense>
@@ -72,6 +73,27 @@ struct Reader {
     const auto v = node->value<std::string>();
     if (!v) fail(where + key, "must be a string");
     return *v;
+  }
+
+  // The keys restitution, friction, rolling_friction, rolling_damping of one interaction
+  // (the piling config's [seed_seed] and the scenario's [[interaction]] alike); others are
+  // left to the caller's only().
+  Interaction interaction(const toml::table& t, const std::string& where, const Interaction& fallback) const {
+    Interaction i;
+    i.restitution = number(t, where, "restitution", fallback.restitution, 1e-3, 1.0);
+    i.friction = number(t, where, "friction", fallback.friction, 0.0, 10.0);
+    i.rolling_friction = number(t, where, "rolling_friction", fallback.rolling_friction, 0.0, 1.0);
+    i.rolling_damping = number(t, where, "rolling_damping", fallback.rolling_damping, 0.0, 10.0);
+    return i;
+  }
+
+  RollingModel rolling_model(const toml::table& t, const std::string& where, RollingModel fallback) const {
+    const auto* node = t.get("rolling_model");
+    if (!node) return fallback;
+    const std::string m = text(t, where, "rolling_model", std::nullopt);
+    for (RollingModel k : {RollingModel::none, RollingModel::standard, RollingModel::cdt, RollingModel::epsd})
+      if (m == rolling_model_name(k)) return k;
+    fail(where + "rolling_model", "'" + m + "' is not one of none, standard, cdt, epsd");
   }
 
   const toml::array* tables(const toml::table& root, const std::string& key) const {

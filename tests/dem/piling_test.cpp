@@ -2,6 +2,7 @@
 // seed accounted for, a resumed run identical to an uninterrupted one; and the bad input that
 // must fail before any long work.
 #include "clumpkit/dem/piling.hpp"
+#include "clumpkit/dem/piling_readout.hpp"
 #include "clumpkit/shape/clump_file.hpp"
 #include "support/run_command.hpp"
 #include "support/test_meshes.hpp"
@@ -20,7 +21,7 @@ namespace {
 shape::Clump sesame9() { return shape::read_clump_file(test::source_path("examples/sesame9.json")).clump; }
 
 PilingConfig small_box() {
-  PilingConfig c = load_piling_config(test::source_path("examples/study-quick.toml"));
+  PilingConfig c = quick_piling_config();
   c.scale = 0.15;
   return c;
 }
@@ -88,7 +89,7 @@ TEST(Piling, BadBoxesAndConfigsFailBeforeAnyWork) {
   c.scale = 0.12;
   c.fill_height = 0.02;
   c.width = 0.05;
-  test::expect_error([&] { plan_piling(c, clump); }, "raise --scale");
+  test::expect_error([&] { plan_piling(c, clump); }, "raise the box scale");
   const auto dir = test::scratch_dir();
   test::write_text(dir / "unknown.toml", "[box]\nscale = 0.2\nlenght = 0.1\n");
   test::expect_error([&] { load_piling_config(dir / "unknown.toml"); }, "box.lenght: unknown key");
@@ -108,7 +109,7 @@ TEST(CliPile, RefusesBadInputWithClearErrors) {
   EXPECT_NE(r.err.find("not_a_clump.json"), std::string::npos) << r.err;
   r = test::run_clumpkit("pile " + test::source_path("examples/sesame9.json") + " --scale 0.05 -o " + test::shell_quote(dir / "o2"));
   EXPECT_EQ(r.status, 1);
-  EXPECT_NE(r.err.find("raise --scale"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("raise the box scale"), std::string::npos) << r.err;
   EXPECT_FALSE(std::filesystem::exists(dir / "o2" / "result.json"));
   r = test::run_clumpkit("study " + test::source_path("meshes/sesame.stl") + " --counts 9,x --measured-internal 41.1 "
                          "--measured-external 46.8 -o " + test::shell_quote(dir / "s"));

@@ -1,6 +1,7 @@
 // The angle measurement against closed forms: straight slopes of known angle, with a crest
 // plateau and a toe, must come back exactly; a built heap in the paper's box gives its angles.
 #include "clumpkit/dem/piling.hpp"
+#include "clumpkit/dem/piling_readout.hpp"
 #include "clumpkit/dem/repose.hpp"
 
 #include <gtest/gtest.h>
@@ -41,7 +42,7 @@ TEST(Repose, ProfileTakesTheHighestSphereTopPerBin) {
   const std::vector<Eigen::Vector4d> s = {{0.5, 0, 1.0, 0.1}, {0.6, 0, 2.0, 0.2}, {1.5, 0, 0.5, 0.1}, {3.5, 0, 9, 0.1}};
   const auto p = surface_profile(s, 0, 3, 1, 0, 5);  // the last sphere is outside [0, 3)
   ASSERT_EQ(p.size(), 2u);
-  EXPECT_DOUBLE_EQ(p[0].x, 0.5);
+  EXPECT_DOUBLE_EQ(p[0].x, 0.6);  // the x of the highest sphere, not the bin centre
   EXPECT_DOUBLE_EQ(p[0].z, 2.2);
   EXPECT_DOUBLE_EQ(p[1].z, 0.6);
 }
@@ -63,7 +64,7 @@ TEST(Repose, BuiltHeapInThePaperBoxGivesItsAngles) {
     s.push_back({x, 0.02, std::min(h, 0.8 * z0) - r, r});
   }
   ReposeResult res;
-  measure_repose(c, s, d, res);
+  measure_repose(c, s, 2 * d, res);  // bins of d
   EXPECT_NEAR(res.internal.left.angle_deg, 40, 1.0);
   EXPECT_NEAR(res.internal.right.angle_deg, 40, 1.0);
   EXPECT_NEAR(res.external.mean_deg(), 48, 1.0);

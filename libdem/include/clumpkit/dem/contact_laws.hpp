@@ -16,6 +16,9 @@ struct ElasticProperties {
   double shear_modulus() const { return youngs_modulus / (2 * (1 + poisson_ratio)); }
 };
 
+// E = 2 G (1 + nu)
+inline double youngs_modulus(double shear_modulus, double poisson_ratio) { return 2 * shear_modulus * (1 + poisson_ratio); }
+
 // 1/E* = (1 - nu_i^2)/E_i + (1 - nu_j^2)/E_j
 inline double effective_youngs(const ElasticProperties& a, const ElasticProperties& b) {
   return 1 / ((1 - a.poisson_ratio * a.poisson_ratio) / a.youngs_modulus +
@@ -92,6 +95,16 @@ inline Eigen::Vector3d tangential_history(Eigen::Vector3d& shear, const Eigen::V
 }
 
 enum class RollingModel { none, standard, cdt, epsd };
+
+inline const char* rolling_model_name(RollingModel m) {
+  switch (m) {
+    case RollingModel::none: return "none";
+    case RollingModel::standard: return "standard";
+    case RollingModel::cdt: return "cdt";
+    case RollingModel::epsd: return "epsd";
+  }
+  return "none";
+}
 
 // EDEM standard (Sakaguchi): tau_i = -mu_r F_n R_i w_hat_i, R_i contact point to COM distance,
 // w_i the body's own angular velocity.

@@ -25,6 +25,7 @@ struct Insertion {
   Eigen::Vector3d lo, hi;       // box region the whole body must fit in
   int count = 0;
   double size_sd = 0;           // standard deviation of the scale factor (mean 1), clipped to +-3 sd
+  std::vector<double> size_classes;  // if given: each body's scale is one of these, equally likely (size_sd unused)
   bool random_orientation = true;
   std::uint64_t seed = 1;
   int material = 0;

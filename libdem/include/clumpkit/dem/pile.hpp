@@ -1,0 +1,33 @@
+#pragma once
+// One pile on either engine, with its files: the native run (run_piling) or the LIGGGHTS deck
+// (run_piling_liggghts), then DIR/result.json and DIR/profile.svg. What `clumpkit pile` runs
+// and what every pile of a study or a calibration runs.
+#include "clumpkit/dem/piling.hpp"
+
+#include <filesystem>
+#include <functional>
+#include <string>
+
+namespace clumpkit::dem {
+
+enum class PilingEngine { native, liggghts };
+const char* piling_engine_name(PilingEngine e);
+// "native" or "liggghts"; an unknown name is an error naming `what` (the setting).
+PilingEngine parse_piling_engine(const std::string& name, const std::string& what = "engine");
+
+struct PileRequest {
+  std::filesystem::path dir;  // result.json, profile.svg, frames, checkpoint (native) or the deck (liggghts/)
+  PilingEngine engine = PilingEngine::native;
+  int processes = 1;          // MPI processes for LIGGGHTS
+  bool resume = false;        // native: continue from DIR/checkpoint.bin
+  bool frames = true;         // native: VTP frames
+  std::function<void(const PilingProgress&)> progress;
+};
+
+// Throws clumpkit::Error before any work when the engine cannot run (LIGGGHTS or mpirun
+// missing, fewer than one process).
+void check_piling_engine(PilingEngine e, int processes);
+
+ReposeResult run_pile(const PilingConfig& c, const shape::Clump& clump, const PileRequest& request);
+
+}  // namespace clumpkit::dem

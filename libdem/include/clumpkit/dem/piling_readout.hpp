@@ -1,0 +1,41 @@
+#pragma once
+// The piling test's read-out, the same for every engine: from the spheres of a final state,
+// the surface profiles over the plates and over the floor, the four slope fits (internal: both
+// plates; external: both flanks of the pile below), their standard errors, and how much the
+// angles move with the bin width and the height band (the sensitivity block).
+#include "clumpkit/dem/piling.hpp"
+#include "clumpkit/dem/repose.hpp"
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace clumpkit::dem {
+
+// Both angles from the resting spheres (x, y, z, r) with bins of c.bin_diameters x d_eq and the
+// band c.band_trim; the sides without an angle get a note saying why.
+void measure_repose(const PilingConfig& c, const std::vector<Eigen::Vector4d>& spheres, double d_eq, ReposeResult& r);
+
+// Both angles for bins of 0.5, 1 and 2 d_eq and bands 0.15-0.85, 0.2-0.8, 0.25-0.75.
+std::vector<ReadoutVariant> repose_sensitivity(const PilingConfig& c, const std::vector<Eigen::Vector4d>& spheres, double d_eq);
+
+// The whole read-out of a final state: the seeds moving faster than c.moving_speed left out
+// (counted in r.moving_seeds), both angles, the sensitivity block, the spheres for the picture.
+void read_out(const PilingConfig& c, const std::vector<SeedSphere>& state, double d_eq, ReposeResult& r);
+
+// A final state written by any engine: a clumpkit VTP frame (Points, radius, body_id and
+// velocity arrays) or a LIGGGHTS/LAMMPS text dump whose ATOMS columns include x y z radius and
+// a body column (mol, or id_multisphere), optionally vx vy vz; the last snapshot is read.
+// Throws clumpkit::Error naming the file and what is missing.
+std::vector<SeedSphere> read_final_state(const std::filesystem::path& path);
+
+// The equivalent-volume diameter of the seeds in a state: the median of the exact union
+// volumes of up to 25 of its seeds (for states without their clump file).
+double state_equivalent_diameter(const std::vector<SeedSphere>& state);
+
+std::string repose_json(const ReposeResult& r, const PilingConfig& c);
+// A side view through the glass: the resting spheres, both surface profiles, the fitted bins
+// and lines with their angles, the box and the plates.
+std::string repose_svg(const ReposeResult& r, const PilingConfig& c);
+
+}  // namespace clumpkit::dem

@@ -1,0 +1,156 @@
+// Final states of any engine for the read-out: clumpkit VTP frames and LIGGGHTS/LAMMPS dumps.
+#include "clumpkit/dem/piling_readout.hpp"
+#include "clumpkit/error.hpp"
+#include "clumpkit/shape/sphere_union.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <numbers>
+#include <sstream>
+
+namespace clumpkit::dem {
+namespace {
+
+constexpr std::uintmax_t max_state_bytes = std::uintmax_t{4} << 30;  // 4 GiB: larger is not a pile's final state
+
+std::string read_text(const std::filesystem::path& p) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(p, ec)) throw Error(fmt::format("cannot read '{}': not a regular file; check the path", p.string()));
+  if (std::filesystem::file_size(p, ec) > max_state_bytes)
+    throw Error(fmt::format("'{}' is larger than 4 GiB; a final state is a single snapshot", p.string()));
+  std::ifstream in(p, std::ios::binary);
+  if (!in) throw Error(fmt::format("cannot read '{}'; check the permissions", p.string()));
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// The numbers inside <DataArray ... Name="name" ...> ... </DataArray> (name empty: the first
+// DataArray inside <Points>).
+std::vector<double> vtp_array(const std::string& text, const std::string& name, const std::filesystem::path& p) {
+  std::size_t at = std::string::npos;
+  if (name.empty()) {
+    const auto points = text.find("<Points>");
+    if (points != std::string::npos) at = text.find("<DataArray", points);
+  } else {
+    for (auto k = text.find("<DataArray"); k != std::string::npos; k = text.find("<DataArray", k + 1)) {
+      const auto end = text.find('>', k);
+      if (text.substr(k, end - k).find("Name=\"" + name + "\"") != std::string::npos) {
+        at = k;
+        break;
+      }
+    }
+  }
+  if (at == std::string::npos)
+    throw Error(fmt::format("'{}' has no {} array; a clumpkit frame has Points, radius, body_id and velocity", p.string(),
+                            name.empty() ? "Points" : name));
+  const auto open = text.find('>', at), close = text.find("</DataArray>", at);
+  if (open == std::string::npos || close == std::string::npos || close < open)
+    throw Error(fmt::format("'{}': the {} array is not closed (a truncated file?)", p.string(), name.empty() ? "Points" : name));
+  if (text.substr(at, open - at).find("format=\"ascii\"") == std::string::npos)
+    throw Error(fmt::format("'{}': only ASCII VTP arrays are read (ParaView: Save Data, Data Mode Ascii)", p.string()));
+  std::vector<double> v;
+  std::stringstream ss(text.substr(open + 1, close - open - 1));
+  for (double x; ss >> x;) {
+    if (!std::isfinite(x)) throw Error(fmt::format("'{}': a non-finite number in the {} array", p.string(), name));
+    v.push_back(x);
+  }
+  return v;
+}
+
+std::vector<SeedSphere> read_vtp(const std::string& text, const std::filesystem::path& p) {
+  const auto xyz = vtp_array(text, "", p), radius = vtp_array(text, "radius", p), body = vtp_array(text, "body_id", p);
+  const std::size_t n = radius.size();
+  if (xyz.size() != 3 * n || body.size() != n)
+    throw Error(fmt::format("'{}': {} points, {} radii and {} body ids do not match", p.string(), xyz.size() / 3, n, body.size()));
+  std::vector<double> vel;
+  if (text.find("Name=\"velocity\"") != std::string::npos) vel = vtp_array(text, "velocity", p);
+  if (!vel.empty() && vel.size() != 3 * n) throw Error(fmt::format("'{}': the velocity array has the wrong length", p.string()));
+  std::vector<SeedSphere> out(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    out[i].xyzr = {xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2], radius[i]};
+    out[i].body = static_cast<long>(body[i]);
+    if (!vel.empty()) out[i].speed = Eigen::Vector3d(vel[3 * i], vel[3 * i + 1], vel[3 * i + 2]).norm();
+  }
+  return out;
+}
+
+std::vector<SeedSphere> read_dump(const std::string& text, const std::filesystem::path& p) {
+  std::stringstream in(text);
+  std::vector<SeedSphere> out;
+  std::map<std::string, int> col;
+  bool atoms = false;
+  long line_no = 0;
+  for (std::string line; std::getline(in, line);) {
+    ++line_no;
+    if (line.rfind("ITEM:", 0) == 0) {
+      if (line.rfind("ITEM: TIMESTEP", 0) == 0) out.clear();  // keep the last snapshot
+      atoms = line.rfind("ITEM: ATOMS", 0) == 0;
+      if (atoms) {
+        col.clear();
+        std::stringstream h(line.substr(11));
+        int k = 0;
+        for (std::string name; h >> name; ++k) col[name] = k;
+        for (const char* need : {"x", "y", "z", "radius"})
+          if (!col.count(need))
+            throw Error(fmt::format("'{}' line {}: the dump has no '{}' column; dump at least id mol x y z radius (and vx vy vz)",
+                                    p.string(), line_no, need));
+      }
+      continue;
+    }
+    if (!atoms) continue;
+    std::stringstream ss(line);
+    std::vector<double> v;
+    for (double x; ss >> x;) v.push_back(x);
+    if (v.empty()) continue;
+    if (v.size() < col.size() || !std::all_of(v.begin(), v.end(), [](double x) { return std::isfinite(x); }))
+      throw Error(fmt::format("'{}' line {}: {} numbers for {} columns, or a non-finite one (a truncated dump?)", p.string(), line_no,
+                              v.size(), col.size()));
+    SeedSphere s;
+    s.xyzr = {v[col["x"]], v[col["y"]], v[col["z"]], v[col["radius"]]};
+    long body = out.size();  // no body column: each sphere its own seed
+    for (const char* name : {"mol", "id_multisphere", "body", "clump"})
+      if (col.count(name)) {
+        body = static_cast<long>(v[col[name]]);
+        break;
+      }
+    s.body = body;
+    if (col.count("vx") && col.count("vy") && col.count("vz")) s.speed = Eigen::Vector3d(v[col["vx"]], v[col["vy"]], v[col["vz"]]).norm();
+    out.push_back(s);
+  }
+  if (col.empty()) throw Error(fmt::format("'{}' has no 'ITEM: ATOMS' section; give a LIGGGHTS/LAMMPS text dump or a clumpkit .vtp frame", p.string()));
+  return out;
+}
+
+}  // namespace
+
+std::vector<SeedSphere> read_final_state(const std::filesystem::path& path) {
+  const std::string text = read_text(path);
+  std::vector<SeedSphere> s;
+  if (text.find("<VTKFile") != std::string::npos) s = read_vtp(text, path);
+  else if (text.find("ITEM:") != std::string::npos) s = read_dump(text, path);
+  else throw Error(fmt::format("'{}' is neither a VTP frame nor a LIGGGHTS/LAMMPS dump", path.string()));
+  if (s.empty()) throw Error(fmt::format("'{}' holds no spheres", path.string()));
+  for (const auto& q : s)
+    if (!(q.xyzr[3] > 0)) throw Error(fmt::format("'{}': a sphere of radius {:g}; radii must be positive", path.string(), q.xyzr[3]));
+  return s;
+}
+
+double state_equivalent_diameter(const std::vector<SeedSphere>& state) {
+  std::map<long, std::vector<shape::Sphere>> seeds;
+  for (const auto& s : state) seeds[s.body].push_back({s.xyzr.head<3>(), s.xyzr[3]});
+  if (seeds.empty()) throw Error("no seeds in the state");
+  std::vector<double> volumes;
+  const std::size_t step = std::max<std::size_t>(1, seeds.size() / 25);
+  std::size_t k = 0;
+  for (const auto& [id, spheres] : seeds)
+    if (k++ % step == 0 && volumes.size() < 25) volumes.push_back(shape::union_properties(spheres).volume);
+  std::nth_element(volumes.begin(), volumes.begin() + volumes.size() / 2, volumes.end());
+  return std::cbrt(6 * volumes[volumes.size() / 2] / std::numbers::pi);  // d = (6 V / pi)^(1/3)
+}
+
+}  // namespace clumpkit::dem

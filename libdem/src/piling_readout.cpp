@@ -1,0 +1,145 @@
+#include "clumpkit/dem/piling_readout.hpp"
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+
+namespace clumpkit::dem {
+namespace {
+
+// A side with no angle for a reason already said.
+SlopeFit said_no_angle() {
+  SlopeFit none;
+  none.points = -1;
+  return none;
+}
+
+}  // namespace
+
+void measure_repose(const PilingConfig& c, const std::vector<Eigen::Vector4d>& spheres, double d_eq, ReposeResult& r) {
+  const double bin = c.bin_diameters * d_eq;
+  const double L = c.L(), a = c.plate(), z = c.divider(), below = z - c.panel_gap - 0.5 * d_eq;
+  r.equivalent_diameter = d_eq;
+  // The band of each fit runs from the lowest bin (the toe: the plate edge, the floor or a
+  // wall) to the highest (the crest).
+  const auto fit = [&](const std::vector<SurfacePoint>& p, double z0) { return fit_slope(p, profile_base(p, z0), c.band_trim); };
+  // Upper compartment: the slopes left on the fixed plates (wall to plate edge). A surface that
+  // drops less than a third of the fill height over the plate did not drain: no slope there.
+  const auto drained = [&](double x0, double x1, const char* side) {
+    const auto p = surface_profile(spheres, x0, x1, bin, z, INFINITY);
+    double lo = INFINITY, hi = -INFINITY;
+    for (const auto& q : p) lo = std::min(lo, q.z), hi = std::max(hi, q.z);
+    if (!p.empty() && hi - lo >= c.fill() / 3) return fit(p, z);
+    r.notes.push_back(fmt::format("the fill on the {} plate did not drain (its surface drops {:.1f} mm of the {:.1f} mm fill): it "
+                                  "stood as a cliff at the plate edge, seeds jammed between the walls; no internal angle there",
+                                  side, p.empty() ? 0.0 : (hi - lo) * 1e3, c.fill() * 1e3));
+    return said_no_angle();
+  };
+  r.internal.left = drained(0, a, "left");
+  r.internal.right = drained(L - a, L, "right");
+  // Lower compartment: both flanks of the pile on the floor.
+  r.external.left = fit(surface_profile(spheres, 0, 0.5 * L, bin, 0, below), 0);
+  r.external.right = fit(surface_profile(spheres, 0.5 * L, L, bin, 0, below), 0);
+  r.upper_profile = surface_profile(spheres, 0, L, bin, z, INFINITY);
+  r.lower_profile = surface_profile(spheres, 0, L, bin, 0, below);
+  const auto check = [&](SlopeFit& f, const char* name) {
+    if (f.points < 0) return;
+    if (std::isfinite(f.r2) && f.r2 < 0.3) {  // scatter about a flat line: no slope to report
+      r.notes.push_back(fmt::format("the {} surface is not a slope (R^2 = {:.2f} over {} bins); no angle there", name, f.r2, f.points));
+      f.angle_deg = f.angle_se_deg = NAN;
+      return;
+    }
+    if (!std::isfinite(f.angle_deg))
+      r.notes.push_back(fmt::format("the {} surface has {} bins between toe and crest, too few to fit: no slope formed "
+                                    "(a cliff of seeds jammed between the walls, or a box too small); raise the scale",
+                                    name, f.points));
+    else if (f.r2 < 0.8)
+      r.notes.push_back(fmt::format("the {} slope is not straight (R^2 = {:.2f} over {} bins)", name, f.r2, f.points));
+  };
+  check(r.internal.left, "internal left");
+  check(r.internal.right, "internal right");
+  check(r.external.left, "external left");
+  check(r.external.right, "external right");
+  // A pile capped by the plates is not a free slope.
+  double top = 0;
+  for (const auto& p : r.lower_profile) top = std::max(top, p.z);
+  if (top > below - d_eq) r.notes.push_back("the pile below reaches the plates: its crest is cut off (fill less or raise the box)");
+}
+
+std::vector<ReadoutVariant> repose_sensitivity(const PilingConfig& c, const std::vector<Eigen::Vector4d>& spheres, double d_eq) {
+  std::vector<ReadoutVariant> out;
+  for (double bins : {0.5, 1.0, 2.0})
+    for (double trim : {0.15, 0.2, 0.25}) {
+      PilingConfig v = c;
+      v.bin_diameters = bins, v.band_trim = trim;
+      ReposeResult scratch;
+      measure_repose(v, spheres, d_eq, scratch);
+      out.push_back({bins, trim, scratch.internal.mean_deg(), scratch.external.mean_deg()});
+    }
+  return out;
+}
+
+void read_out(const PilingConfig& c, const std::vector<SeedSphere>& state, double d_eq, ReposeResult& r) {
+  RestingSpheres rest = resting_spheres(state, c.moving_speed);
+  r.seeds_in_state = rest.seeds;
+  r.moving_seeds = rest.moving;
+  if (rest.moving > 0)
+    r.notes.push_back(fmt::format("{} of {} seeds still moved faster than {:g} m/s and were left out of the read-out", rest.moving,
+                                  rest.seeds, c.moving_speed));
+  measure_repose(c, rest.spheres, d_eq, r);
+  r.sensitivity = repose_sensitivity(c, rest.spheres, d_eq);
+  r.final_spheres = std::move(rest.spheres);
+}
+
+std::string repose_json(const ReposeResult& r, const PilingConfig& c) {
+  const auto num = [](double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(); };
+  const auto fit = [&](const SlopeFit& f) {
+    return nlohmann::json{{"angle_deg", num(f.angle_deg)},
+                          {"angle_se_deg", num(f.angle_se_deg)},
+                          {"r2", num(f.r2)},
+                          {"bins", f.points},
+                          {"x_from_mm", num(f.x_from * 1e3)},
+                          {"x_to_mm", num(f.x_to * 1e3)}};
+  };
+  nlohmann::json sens = nlohmann::json::array();
+  for (const auto& v : r.sensitivity)
+    sens.push_back({{"bin_diameters", v.bin_diameters},
+                    {"band", {v.trim, 1 - v.trim}},
+                    {"internal_angle_deg", num(v.internal_deg)},
+                    {"external_angle_deg", num(v.external_deg)}});
+  nlohmann::json drain = nlohmann::json::array();  // [time s, internal deg, external deg, moving fraction]
+  for (const auto& h : r.drain_readouts) drain.push_back({h.time, num(h.internal_deg), num(h.external_deg), h.moving_fraction});
+  nlohmann::json j{{"internal_angle_deg", num(r.internal.mean_deg())},
+                   {"internal_angle_se_deg", num(r.internal.se_deg())},
+                   {"external_angle_deg", num(r.external.mean_deg())},
+                   {"external_angle_se_deg", num(r.external.se_deg())},
+                   {"internal", {{"left", fit(r.internal.left)}, {"right", fit(r.internal.right)}}},
+                   {"external", {{"left", fit(r.external.left)}, {"right", fit(r.external.right)}}},
+                   {"readout",
+                    {{"equivalent_diameter_mm", r.equivalent_diameter * 1e3},
+                     {"bin_mm", c.bin_diameters * r.equivalent_diameter * 1e3},
+                     {"band", {c.band_trim, 1 - c.band_trim}},
+                     {"moving_speed", c.moving_speed},
+                     {"seeds_in_state", r.seeds_in_state},
+                     {"moving_seeds_left_out", r.moving_seeds}}},
+                   {"sensitivity", sens},
+                   {"drain_readouts", drain},
+                   {"bulk_density", r.bulk_density},
+                   {"solid_fraction", r.solid_fraction},
+                   {"particles", r.particles},
+                   {"spheres", r.spheres},
+                   {"simulated_seconds", r.simulated_seconds},
+                   {"wall_seconds", r.wall_seconds},
+                   {"time_step", r.time_step},
+                   {"open_time", r.open_time},
+                   {"came_to_rest", r.came_to_rest},
+                   {"drain_end", r.drain_end},
+                   {"scale", c.scale},
+                   {"box_mm", {c.L() * 1e3, c.H() * 1e3, c.W() * 1e3}},
+                   {"notes", r.notes}};
+  return j.dump(2) + "\n";
+}
+
+}  // namespace clumpkit::dem

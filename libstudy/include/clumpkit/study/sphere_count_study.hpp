@@ -1,0 +1,81 @@
+#pragma once
+// The sphere-count study (the paper's Figure 10 as a measurement): for each N, fit the clump,
+// pile it R times with different insertion seeds, estimate both angles and the bulk density
+// with 95 % confidence intervals, and choose N by statistics, not by the closest mean:
+// the smallest N whose two angles are each statistically equal to the measured ones (Welch,
+// alpha 0.05) with CIs inside the tolerance, and the smallest N beyond which more spheres no
+// longer change the angles significantly.
+#include "clumpkit/dem/pile.hpp"
+#include "clumpkit/dem/piling.hpp"
+#include "clumpkit/shape/clump_document.hpp"
+#include "clumpkit/shape/mesh.hpp"
+#include "clumpkit/study/statistics.hpp"
+
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace clumpkit::study {
+
+struct StudySpec {
+  std::string mesh_name;            // for the report
+  std::vector<int> counts{9, 11, 15, 19, 28};
+  double seed_mass = 2.70e-6;       // kg of one seed (each clump's mass)
+  Measured internal, external;      // the laboratory's angles (degrees)
+  double tolerance = 2;             // degrees
+  double alpha = 0.05;              // of the t-tests
+  int repeats = 3;                  // piles per N, insertion seeds config.seed + 0 .. R - 1
+  int jobs = 1;                     // piles at once (the cores are shared out)
+  dem::PilingConfig config;
+  dem::PilingEngine engine = dem::PilingEngine::native;
+  int processes = 1;                // MPI processes per LIGGGHTS pile
+  bool frames = false;
+  bool quick = false;               // a preset whose piles are too small to decide N (said in the verdict)
+  std::filesystem::path dir;        // N09/clump.json, N09/pile1/..., the report
+};
+
+struct StudyRow {
+  int spheres = 0;
+  shape::ClumpDocument doc;
+  double fit_seconds = 0;
+  std::vector<dem::ReposeResult> piles;  // one per repeat
+};
+
+struct RowSummary {
+  Estimate internal, external, bulk;
+  double wall_seconds = 0;            // the piles of the count, summed
+  TTest vs_internal, vs_external;     // against the measured values
+  bool equal = false;                 // both angles not significantly different from the measured ones
+  bool precise = false;               // both 95 % CIs within the tolerance
+  TTest to_next_internal, to_next_external;  // against the next larger N
+};
+
+struct StudySummary {
+  std::vector<RowSummary> rows;
+  int matched = -1;   // row of the smallest N statistically equal with precise CIs, or -1
+  int plateau = -1;   // row of the smallest N that no larger N differs from significantly, or -1
+  int closest = -1;   // row with the smallest worst-angle distance to the measured values
+  std::string verdict;  // a paragraph: the choice and what would decide it
+};
+
+struct StudyProgress {
+  std::string message;  // one line: a fit done, a pile done
+};
+
+// Fits every count (a box too small is said before any pile runs), runs the piles R at a time
+// as jobs, and returns the rows. Each pile is resumed when its directory holds an unfinished
+// run. Throws clumpkit::Error naming the count and the pile that failed.
+std::vector<StudyRow> run_study(const StudySpec& spec, const shape::Mesh& mesh,
+                                const std::function<void(const StudyProgress&)>& progress = {});
+
+StudySummary summarise(const StudySpec& spec, const std::vector<StudyRow>& rows);
+
+// Markdown table of the rows with CIs and the measured line.
+std::string study_table(const StudySpec& spec, const std::vector<StudyRow>& rows, const StudySummary& s);
+
+// study.md (table, verdict, plots, one profile picture per N, the piles' notes), study.json,
+// study.csv, angles.svg, cost.svg in spec.dir.
+void write_study_report(const StudySpec& spec, const std::vector<StudyRow>& rows, const StudySummary& s);
+
+}  // namespace clumpkit::study

@@ -1,0 +1,190 @@
+#include "clumpkit/study/sphere_count_study.hpp"
+
+#include "clumpkit/dem/piling_readout.hpp"
+#include "clumpkit/error.hpp"
+#include "clumpkit/shape/clump_file.hpp"
+#include "clumpkit/shape/fit_clump.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <atomic>
+#include <mutex>
+#include <thread>
+
+namespace clumpkit::study {
+
+std::vector<StudyRow> run_study(const StudySpec& spec, const shape::Mesh& mesh,
+                                const std::function<void(const StudyProgress&)>& progress) {
+  if (spec.counts.empty()) throw Error("the study needs at least one sphere count");
+  if (spec.repeats < 1 || spec.jobs < 1) throw Error("the study needs at least one repeat and one job");
+  dem::check_piling_engine(spec.engine, spec.processes);
+  const auto say = [&](const std::string& m) {
+    if (progress) progress({m});
+  };
+  dem::PilingConfig config = spec.config;
+  const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+  if (config.threads == 0) config.threads = std::max(1, static_cast<int>(cores) / spec.jobs);
+  std::filesystem::create_directories(spec.dir);
+
+  // Fits first (fast), so a box too small for the seeds is said before any pile runs.
+  const shape::ClumpFitter fitter(mesh, shape::FitOptions{});
+  shape::MassSpec mass;
+  mass.mass = spec.seed_mass;
+  std::vector<StudyRow> rows;
+  for (int n : spec.counts) {
+    StudyRow row;
+    row.spheres = n;
+    const shape::FitResult fit = fitter.fit(n);
+    row.doc = shape::make_clump_document(mesh, fit.spheres, mass, shape::TimeStepMaterial{config.seed_shear_modulus, config.seed_poisson});
+    row.fit_seconds = fit.seconds;
+    const auto dir = spec.dir / fmt::format("N{:02d}", n);
+    std::filesystem::create_directories(dir);
+    shape::write_clump_file(dir / "clump.json", row.doc);
+    const dem::PilingPlan plan = dem::plan_piling(config, row.doc.clump);
+    say(fmt::format("N={:<3} precision {:.3f}, fitted in {:.1f} s; {} seeds to insert", n, row.doc.metrics->precision, fit.seconds,
+                    plan.bodies));
+    row.piles.resize(spec.repeats);
+    rows.push_back(std::move(row));
+  }
+
+  // Piles: R repeats per count, J at a time, each on cores/J threads; the larger counts first
+  // (they take longest), so the last job to finish is a short one.
+  struct Job {
+    std::size_t row;
+    int repeat;
+  };
+  std::vector<Job> jobs;
+  for (int k = 0; k < spec.repeats; ++k)
+    for (std::size_t r = rows.size(); r-- > 0;) jobs.push_back({r, k});
+  std::atomic<std::size_t> next{0};
+  std::mutex io;
+  std::string failure;
+  const auto worker = [&] {
+    for (std::size_t j; (j = next++) < jobs.size();) {
+      const Job job = jobs[j];
+      StudyRow& row = rows[job.row];
+      dem::PilingConfig c = config;
+      c.seed = config.seed + static_cast<std::uint64_t>(job.repeat);
+      dem::PileRequest request;
+      request.dir = spec.dir / fmt::format("N{:02d}", row.spheres) / fmt::format("pile{}", job.repeat + 1);
+      request.engine = spec.engine;
+      request.processes = spec.processes;
+      request.frames = spec.frames;
+      request.resume = spec.engine == dem::PilingEngine::native && !std::filesystem::exists(request.dir / "result.json") &&
+                       std::filesystem::exists(request.dir / "state.json");
+      try {
+        row.piles[job.repeat] = dem::run_pile(c, row.doc.clump, request);
+        const dem::ReposeResult& r = row.piles[job.repeat];
+        std::lock_guard lock(io);
+        say(fmt::format("N={:<3} pile {}/{}: internal {:.1f} ± {:.1f}°, external {:.1f} ± {:.1f}°, bulk {:.0f} kg/m³, {} seeds, {:.0f} s{}",
+                        row.spheres, job.repeat + 1, spec.repeats, r.internal.mean_deg(), r.internal.se_deg(), r.external.mean_deg(),
+                        r.external.se_deg(), r.bulk_density, r.particles, r.wall_seconds, request.resume ? " (resumed)" : ""));
+      } catch (const std::exception& e) {
+        std::lock_guard lock(io);
+        if (failure.empty()) failure = fmt::format("N={} pile {}: {}", row.spheres, job.repeat + 1, e.what());
+        next = jobs.size();
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 0; t < std::min<int>(spec.jobs, static_cast<int>(jobs.size())); ++t) pool.emplace_back(worker);
+  for (auto& t : pool) t.join();
+  if (!failure.empty()) throw Error(failure);
+  return rows;
+}
+
+StudySummary summarise(const StudySpec& spec, const std::vector<StudyRow>& rows) {
+  StudySummary s;
+  double best = INFINITY;
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    RowSummary row;
+    std::vector<double> a, b, rho;
+    for (const auto& p : rows[i].piles) {
+      a.push_back(p.internal.mean_deg()), b.push_back(p.external.mean_deg()), rho.push_back(p.bulk_density);
+      row.wall_seconds += p.wall_seconds;
+    }
+    row.internal = estimate(a), row.external = estimate(b), row.bulk = estimate(rho);
+    row.vs_internal = welch_test(row.internal, spec.internal);
+    row.vs_external = welch_test(row.external, spec.external);
+    row.equal = std::isfinite(row.vs_internal.p) && std::isfinite(row.vs_external.p) && !row.vs_internal.significant(spec.alpha) &&
+                !row.vs_external.significant(spec.alpha);
+    row.precise = row.internal.ci95 <= spec.tolerance && row.external.ci95 <= spec.tolerance;
+    if (row.equal && row.precise && s.matched < 0) s.matched = static_cast<int>(i);
+    const double worst = std::max(std::abs(row.internal.mean - spec.internal.mean), std::abs(row.external.mean - spec.external.mean));
+    if (std::isfinite(worst) && worst < best) best = worst, s.closest = static_cast<int>(i);
+    s.rows.push_back(row);
+  }
+  for (std::size_t i = 0; i + 1 < rows.size(); ++i) {
+    s.rows[i].to_next_internal = welch_test(s.rows[i].internal, s.rows[i + 1].internal);
+    s.rows[i].to_next_external = welch_test(s.rows[i].external, s.rows[i + 1].external);
+  }
+  // The plateau: the smallest N (not the largest) that no larger N differs from, in either angle.
+  for (std::size_t i = 0; i + 1 < rows.size() && s.plateau < 0; ++i) {
+    bool same = true;
+    for (std::size_t j = i + 1; j < rows.size() && same; ++j) {
+      const TTest ti = welch_test(s.rows[i].internal, s.rows[j].internal), te = welch_test(s.rows[i].external, s.rows[j].external);
+      same = std::isfinite(ti.p) && std::isfinite(te.p) && !ti.significant(spec.alpha) && !te.significant(spec.alpha);
+    }
+    if (same) s.plateau = static_cast<int>(i);
+  }
+
+  // The verdict.
+  const auto n_of = [&](int row) { return rows[row].spheres; };
+  std::string v;
+  if (spec.quick)
+    v += "Quick preset: its piles are too small to decide N (each slope is a few bins, and one pile's sides differ by more "
+         "than the effect of N); use the default scale for a decision. ";
+  if (s.matched >= 0) {
+    const RowSummary& m = s.rows[s.matched];
+    v += fmt::format("Chosen: N = {}, the smallest count whose angles are both statistically equal to the measured ones (Welch, "
+                     "alpha {:g}: internal {:.1f} ± {:.1f}° against {:.1f}°, p = {:.2f}; external {:.1f} ± {:.1f}° against {:.1f}°, "
+                     "p = {:.2f}) with 95 % CIs within ±{:g}°; its {} piles took {:.0f} s. ",
+                     n_of(s.matched), spec.alpha, m.internal.mean, m.internal.ci95, spec.internal.mean, m.vs_internal.p,
+                     m.external.mean, m.external.ci95, spec.external.mean, m.vs_external.p, spec.tolerance, m.internal.of,
+                     m.wall_seconds);
+  } else if (s.closest >= 0) {
+    const RowSummary& c = s.rows[s.closest];
+    v += fmt::format("No count is statistically equal to the measured {:.1f}° / {:.1f}° with CIs within ±{:g}°. Closest: N = {} "
+                     "(internal {:.1f} ± {:.1f}°, {:+.1f}°; external {:.1f} ± {:.1f}°, {:+.1f}°; 95 % CIs over {} / {} piles). ",
+                     spec.internal.mean, spec.external.mean, spec.tolerance, n_of(s.closest), c.internal.mean, c.internal.ci95,
+                     c.internal.mean - spec.internal.mean, c.external.mean, c.external.ci95, c.external.mean - spec.external.mean,
+                     c.internal.n, c.external.n);
+    // What would decide it.
+    std::vector<std::string> would;
+    bool wide = false;
+    for (const auto& r : s.rows) wide = wide || !(r.internal.ci95 <= spec.tolerance) || !(r.external.ci95 <= spec.tolerance);
+    if (wide) {
+      const double sd = std::max(c.internal.sd, c.external.sd);
+      const double n = std::isfinite(sd) ? std::ceil(std::pow(2.0 * sd / spec.tolerance, 2)) : NAN;  // t ~ 2: n = (2 s / tol)^2
+      would.push_back(std::isfinite(n) ? fmt::format("more repeats (CIs wider than ±{:g}°: about {:.0f} piles per count for that "
+                                                     "spread)", spec.tolerance, std::max(n, 3.0))
+                                       : "more repeats (some counts have fewer than two piles with an angle)");
+    }
+    bool all_low = true, all_high = true;
+    for (const auto& r : s.rows)
+      for (auto [e, m] : {std::pair{r.internal, spec.internal.mean}, std::pair{r.external, spec.external.mean}}) {
+        all_low = all_low && e.hi() < m;
+        all_high = all_high && e.lo() > m;
+      }
+    if (all_low || all_high)
+      would.push_back(fmt::format("calibration of the contact parameters: every count's angles lie {} the measured ones, so the "
+                                  "sphere count alone cannot reach them (`clumpkit calibrate`, friction and rolling friction)",
+                                  all_low ? "below" : "above"));
+    if (spec.config.scale < 1) would.push_back(fmt::format("a larger box (scale {:g} now; the angles still move with scale, docs/piling.md)", spec.config.scale));
+    v += "What would decide it: ";
+    for (std::size_t k = 0; k < would.size(); ++k) v += (k ? "; " : "") + would[k];
+    v += ". ";
+  } else {
+    v += "No count gave both angles (every pile failed to measure); see the notes in each result.json. ";
+  }
+  if (s.plateau >= 0)
+    v += fmt::format("Plateau: from N = {} on, more spheres no longer change either angle significantly (Welch, alpha {:g}, "
+                     "against every larger count).", n_of(s.plateau), spec.alpha);
+  else if (rows.size() > 1)
+    v += "Plateau: none within these counts (a larger count still differs significantly, or too few piles to say).";
+  s.verdict = v;
+  return s;
+}
+
+}  // namespace clumpkit::study

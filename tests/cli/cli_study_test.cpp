@@ -1,0 +1,85 @@
+// The real binary: a tiny sphere-count study end to end (one count, two piles at once, the
+// quick preset shrunk further), its report with confidence intervals, and `clumpkit repose`
+// reading a pile's last frame to the same angles as the pile's own result.
+#include "support/run_command.hpp"
+#include "support/test_meshes.hpp"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <fstream>
+
+using namespace clumpkit;
+using test::run_clumpkit;
+
+namespace {
+const auto q = test::shell_quote;
+nlohmann::json read_json(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  return nlohmann::json::parse(in);
+}
+std::string read_text(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  return {std::istreambuf_iterator<char>(in), {}};
+}
+}  // namespace
+
+TEST(CliStudy, TinyStudyReportsIntervalsAndReposeReadsItsFrameAlike) {
+  const auto dir = test::scratch_dir();
+  const std::string mesh = test::source_path("meshes/sesame.stl");
+  auto r = run_clumpkit("study " + mesh + " --counts 9 --repeats 2 --jobs 2 --preset quick --scale 0.15 --frames "
+                        "--measured-internal 41.1:1.5:5 --measured-external 46.8 -o " + q(dir / "s"));
+  ASSERT_EQ(r.status, 0) << r.err << r.out;
+  EXPECT_NE(r.out.find("pile 2/2"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("Quick preset: its piles are too small to decide N"), std::string::npos) << r.out;
+  const auto j = read_json(dir / "s" / "study.json");
+  ASSERT_EQ(j["rows"].size(), 1u);
+  const auto& row = j["rows"][0];
+  EXPECT_EQ(row["spheres"], 9);
+  EXPECT_EQ(row["external"]["of"], 2);
+  EXPECT_EQ(row["piles"].size(), 2u);
+  EXPECT_EQ(j["measured"]["internal"]["n"], 5);
+  if (row["external"]["n"] == 2) {
+    EXPECT_TRUE(row["external"]["ci95"].is_number());
+  }
+  const std::string md = read_text(dir / "s" / "study.md");
+  EXPECT_NE(md.find("95 % confidence interval"), std::string::npos);
+  EXPECT_NE(md.find("N09/pile1/profile.svg"), std::string::npos);
+  EXPECT_NE(read_text(dir / "s" / "N09" / "pile1" / "profile.svg").find("<circle"), std::string::npos);  // the seeds drawn
+
+  // The last frame of pile 1, read by `clumpkit repose` with the pile's clump: the same angles.
+  const auto pile = dir / "s" / "N09" / "pile1";
+  const auto result = read_json(pile / "result.json");
+  std::filesystem::path last;
+  for (const auto& e : std::filesystem::directory_iterator(pile / "frames"))
+    if (e.path().extension() == ".vtp" && e.path().filename().string().find("walls") == std::string::npos &&
+        (last.empty() || e.path().filename() > last.filename()))
+      last = e.path();
+  ASSERT_FALSE(last.empty());
+  r = run_clumpkit("repose " + q(last) + " --scale 0.15 --clump " + q(dir / "s" / "N09" / "clump.json") + " --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto again = nlohmann::json::parse(r.out);
+  for (const char* side : {"internal", "external"})
+    for (const char* lr : {"left", "right"}) {
+      const auto& a = result[side][lr]["angle_deg"];
+      const auto& b = again[side][lr]["angle_deg"];
+      ASSERT_EQ(a.is_null(), b.is_null()) << side << " " << lr;
+      if (!a.is_null()) {
+        EXPECT_NEAR(a.get<double>(), b.get<double>(), 0.01) << side << " " << lr;
+      }
+    }
+  // Bad input is refused with the reason.
+  test::write_text(dir / "junk.dump", "ITEM: ATOMS id x y z\n1 0 0 0\n");
+  r = run_clumpkit("repose " + q(dir / "junk.dump"));
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("no 'radius' column"), std::string::npos) << r.err;
+  r = run_clumpkit("study " + mesh + " --counts 9 --measured-internal nan --measured-external 46.8 -o " + q(dir / "bad"));
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("not a finite number"), std::string::npos) << r.err;
+  for (const char* scale : {"0", "-1", "nan", "inf"}) {
+    r = run_clumpkit("pile " + test::source_path("examples/sesame9.json") + " --scale " + scale + " -o " + q(dir / "z"));
+    EXPECT_EQ(r.status, 1) << scale;
+    EXPECT_NE(r.err.find("--scale"), std::string::npos) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(dir / "z" / "result.json"));
+  }
+}
