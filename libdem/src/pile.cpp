@@ -38,8 +38,17 @@ ReposeResult run_pile(const PilingConfig& c, const shape::Clump& clump, const Pi
     control.progress = request.progress;
     r = run_piling(c, clump, control);
   }
+  r.fingerprint = piling_fingerprint(c, clump) + "-" + piling_engine_name(request.engine);
   write_file_atomically(request.dir / "result.json", repose_json(r, c));
   write_file_atomically(request.dir / "profile.svg", repose_svg(r, c));
+  return r;
+}
+
+std::optional<ReposeResult> finished_pile(const PilingConfig& c, const shape::Clump& clump, const PileRequest& request) {
+  const auto path = request.dir / "result.json";
+  if (!std::filesystem::exists(path)) return std::nullopt;
+  ReposeResult r = repose_from_json(path);
+  if (r.failed || r.fingerprint != piling_fingerprint(c, clump) + "-" + piling_engine_name(request.engine)) return std::nullopt;
   return r;
 }
 

@@ -2,6 +2,8 @@
 
 #include "toml_reader.hpp"
 
+#include <fmt/format.h>
+
 namespace clumpkit::dem {
 namespace {
 
@@ -27,6 +29,24 @@ PilingConfig quick_piling_config() {
   PilingConfig c = study_piling_config();
   c.scale = 0.2;
   return c;
+}
+
+std::string piling_fingerprint(const PilingConfig& c, const shape::Clump& clump) {
+  std::string t = fmt::format("{:a} {:a} {:a} {:a} {:a} {:a} {:a} {:a}|{:a} {:a} {:a} {:a} {:a} {:a}|", c.length, c.height, c.width,
+                              c.plate_width, c.panel_gap, c.panel_speed, c.fill_height, c.scale, c.seed_shear_modulus,
+                              c.seed_poisson, c.glass_shear_modulus, c.glass_poisson, c.steel_shear_modulus, c.steel_poisson);
+  for (const Interaction& i : {c.seed_seed, c.seed_glass, c.seed_steel})
+    t += fmt::format("{:a} {:a} {:a} {:a}|", i.restitution, i.friction, i.rolling_friction, i.rolling_damping);
+  // Not the threads, frames or checkpoint cadence: they do not change a result (bit-identical).
+  t += fmt::format("{} {:a} {}|{:a} {:a} {:a} {:a} {}|{:a} {:a} {:a}|{} {:a} {:a} {:a} {:a}|", rolling_model_name(c.rolling), c.size_sd,
+                   c.size_classes, c.time_step_fraction, c.rest_speed, c.max_time, c.fill_margin, c.seed,
+                   c.bin_diameters, c.band_trim, c.moving_speed, drain_end_name(c.drain_end), c.converge_angle,
+                   c.converge_window, c.moving_fraction, c.readout_every);
+  for (const auto& sp : clump.spheres) t += fmt::format("{:a} {:a} {:a} {:a};", sp.centre.x(), sp.centre.y(), sp.centre.z(), sp.radius);
+  t += fmt::format("|{:a}", clump.density);
+  std::uint64_t h = 1469598103934665603ull;  // FNV-1a offset basis
+  for (unsigned char ch : t) h = (h ^ ch) * 1099511628211ull;
+  return fmt::format("{:016x}", h);
 }
 
 PilingConfig piling_preset(const std::string& name, const std::string& what) {

@@ -1,10 +1,13 @@
 #include "clumpkit/dem/piling_readout.hpp"
 
+#include "clumpkit/error.hpp"
+
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 
 namespace clumpkit::dem {
 namespace {
@@ -52,9 +55,10 @@ void measure_repose(const PilingConfig& c, const std::vector<Eigen::Vector4d>& s
       return;
     }
     if (!std::isfinite(f.angle_deg))
-      r.notes.push_back(fmt::format("the {} surface has {} bins between toe and crest, too few to fit: no slope formed "
-                                    "(a cliff of seeds jammed between the walls, or a box too small); raise the scale",
-                                    name, f.points));
+      r.notes.push_back(fmt::format("the {} surface has {} bins in the {:.0f}-{:.0f} % band between toe and crest, too few to "
+                                    "fit: no slope formed (a cliff of seeds jammed between the walls, or a box too small); raise "
+                                    "the box scale",
+                                    name, f.points, 100 * c.band_trim, 100 * (1 - c.band_trim)));
     else if (f.r2 < 0.8)
       r.notes.push_back(fmt::format("the {} slope is not straight (R^2 = {:.2f} over {} bins)", name, f.r2, f.points));
   };
@@ -138,8 +142,49 @@ std::string repose_json(const ReposeResult& r, const PilingConfig& c) {
                    {"drain_end", r.drain_end},
                    {"scale", c.scale},
                    {"box_mm", {c.L() * 1e3, c.H() * 1e3, c.W() * 1e3}},
-                   {"notes", r.notes}};
+                   {"notes", r.notes},
+                   {"failed", r.failed},
+                   {"fingerprint", r.fingerprint}};
   return j.dump(2) + "\n";
+}
+
+ReposeResult repose_from_json(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  if (!in) throw Error(fmt::format("cannot read '{}'", path.string()));
+  try {
+    const nlohmann::json j = nlohmann::json::parse(in);
+    const auto num = [](const nlohmann::json& x) { return x.is_null() ? NAN : x.get<double>(); };
+    const auto fit = [&](const nlohmann::json& f) {
+      SlopeFit s;
+      s.angle_deg = num(f.at("angle_deg")), s.angle_se_deg = num(f.at("angle_se_deg")), s.r2 = num(f.at("r2"));
+      s.points = f.at("bins").get<int>();
+      s.x_from = num(f.at("x_from_mm")) * 1e-3, s.x_to = num(f.at("x_to_mm")) * 1e-3;
+      return s;
+    };
+    ReposeResult r;
+    r.internal.left = fit(j.at("internal").at("left")), r.internal.right = fit(j.at("internal").at("right"));
+    r.external.left = fit(j.at("external").at("left")), r.external.right = fit(j.at("external").at("right"));
+    for (const auto& v : j.at("sensitivity"))
+      r.sensitivity.push_back({v.at("bin_diameters").get<double>(), v.at("band").at(0).get<double>(), num(v.at("internal_angle_deg")),
+                               num(v.at("external_angle_deg"))});
+    const auto& ro = j.at("readout");
+    r.equivalent_diameter = ro.at("equivalent_diameter_mm").get<double>() * 1e-3;
+    r.seeds_in_state = ro.at("seeds_in_state").get<int>(), r.moving_seeds = ro.at("moving_seeds_left_out").get<int>();
+    for (const auto& h : j.at("drain_readouts"))
+      r.drain_readouts.push_back({h.at(0).get<double>(), num(h.at(1)), num(h.at(2)), h.at(3).get<double>()});
+    r.bulk_density = num(j.at("bulk_density")), r.solid_fraction = num(j.at("solid_fraction"));
+    r.particles = j.at("particles").get<int>(), r.spheres = j.at("spheres").get<int>();
+    r.simulated_seconds = j.at("simulated_seconds").get<double>(), r.wall_seconds = j.at("wall_seconds").get<double>();
+    r.time_step = j.at("time_step").get<double>(), r.open_time = j.at("open_time").get<double>();
+    r.came_to_rest = j.at("came_to_rest").get<bool>();
+    r.drain_end = j.at("drain_end").get<std::string>();
+    r.notes = j.at("notes").get<std::vector<std::string>>();
+    r.failed = j.value("failed", false);
+    r.fingerprint = j.value("fingerprint", std::string());
+    return r;
+  } catch (const nlohmann::json::exception& e) {
+    throw Error(fmt::format("'{}' is not a pile's result.json ({}); delete it to run the pile again", path.string(), e.what()));
+  }
 }
 
 }  // namespace clumpkit::dem

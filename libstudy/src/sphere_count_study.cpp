@@ -59,7 +59,6 @@ std::vector<StudyRow> run_study(const StudySpec& spec, const shape::Mesh& mesh,
     for (std::size_t r = rows.size(); r-- > 0;) jobs.push_back({r, k});
   std::atomic<std::size_t> next{0};
   std::mutex io;
-  std::string failure;
   const auto worker = [&] {
     for (std::size_t j; (j = next++) < jobs.size();) {
       const Job job = jobs[j];
@@ -73,24 +72,36 @@ std::vector<StudyRow> run_study(const StudySpec& spec, const shape::Mesh& mesh,
       request.frames = spec.frames;
       request.resume = spec.engine == dem::PilingEngine::native && !std::filesystem::exists(request.dir / "result.json") &&
                        std::filesystem::exists(request.dir / "state.json");
+      dem::ReposeResult r;
+      std::string how = request.resume ? " (resumed)" : "";
       try {
-        row.piles[job.repeat] = dem::run_pile(c, row.doc.clump, request);
-        const dem::ReposeResult& r = row.piles[job.repeat];
-        std::lock_guard lock(io);
-        say(fmt::format("N={:<3} pile {}/{}: internal {:.1f} ± {:.1f}°, external {:.1f} ± {:.1f}°, bulk {:.0f} kg/m³, {} seeds, {:.0f} s{}",
-                        row.spheres, job.repeat + 1, spec.repeats, r.internal.mean_deg(), r.internal.se_deg(), r.external.mean_deg(),
-                        r.external.se_deg(), r.bulk_density, r.particles, r.wall_seconds, request.resume ? " (resumed)" : ""));
+        if (auto done = dem::finished_pile(c, row.doc.clump, request)) {
+          r = std::move(*done), how = " (finished before: reused)";
+        } else {
+          r = dem::run_pile(c, row.doc.clump, request);
+        }
       } catch (const std::exception& e) {
+        // One pile that fails is a result of the study (said in its notes and the verdict),
+        // not the end of it; the other piles go on.
+        r = {};
+        r.failed = true;
+        r.bulk_density = r.solid_fraction = NAN;
+        r.notes.push_back(fmt::format("the pile failed: {}", e.what()));
         std::lock_guard lock(io);
-        if (failure.empty()) failure = fmt::format("N={} pile {}: {}", row.spheres, job.repeat + 1, e.what());
-        next = jobs.size();
+        say(fmt::format("N={:<3} pile {}/{}: failed: {}", row.spheres, job.repeat + 1, spec.repeats, e.what()));
+        row.piles[job.repeat] = std::move(r);
+        continue;
       }
+      std::lock_guard lock(io);
+      say(fmt::format("N={:<3} pile {}/{}: internal {:.1f} ± {:.1f}°, external {:.1f} ± {:.1f}°, bulk {:.0f} kg/m³, {} seeds, {:.0f} s{}",
+                      row.spheres, job.repeat + 1, spec.repeats, r.internal.mean_deg(), r.internal.se_deg(), r.external.mean_deg(),
+                      r.external.se_deg(), r.bulk_density, r.particles, r.wall_seconds, how));
+      row.piles[job.repeat] = std::move(r);
     }
   };
   std::vector<std::thread> pool;
   for (int t = 0; t < std::min<int>(spec.jobs, static_cast<int>(jobs.size())); ++t) pool.emplace_back(worker);
   for (auto& t : pool) t.join();
-  if (!failure.empty()) throw Error(failure);
   return rows;
 }
 
@@ -178,6 +189,12 @@ StudySummary summarise(const StudySpec& spec, const std::vector<StudyRow>& rows)
   } else {
     v += "No count gave both angles (every pile failed to measure); see the notes in each result.json. ";
   }
+  std::string failed;
+  for (const auto& r : rows)
+    for (std::size_t k = 0; k < r.piles.size(); ++k)
+      if (r.piles[k].failed) failed += fmt::format("{}N = {} pile {}", failed.empty() ? "" : ", ", r.spheres, k + 1);
+  if (!failed.empty())
+    v += fmt::format("Failed piles, counted as missing (their notes say why): {}. ", failed);
   if (s.plateau >= 0)
     v += fmt::format("Plateau: from N = {} on, more spheres no longer change either angle significantly (Welch, alpha {:g}, "
                      "against every larger count).", n_of(s.plateau), spec.alpha);

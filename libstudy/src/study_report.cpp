@@ -14,6 +14,13 @@ namespace {
 
 nlohmann::json num(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(); }
 
+// The first pile of a row that ran to the end (the charge and sphere count to show).
+const dem::ReposeResult& shown_pile(const StudyRow& row) {
+  for (const auto& p : row.piles)
+    if (!p.failed) return p;
+  return row.piles.front();
+}
+
 // "mean ± ci (n of m)"; a single value has no interval.
 std::string ci(const Estimate& e, int digits = 1) {
   if (!std::isfinite(e.mean)) return fmt::format("— (0 of {})", e.of);
@@ -122,7 +129,7 @@ std::string study_table(const StudySpec& spec, const std::vector<StudyRow>& rows
                   "pile s |\n|---|---|---|---|---|---|---|---|---|---|\n";
   for (std::size_t i = 0; i < rows.size(); ++i) {
     const RowSummary& r = s.rows[i];
-    const auto& p = rows[i].piles.front();
+    const auto& p = shown_pile(rows[i]);
     std::string mark;
     if (static_cast<int>(i) == s.matched) mark += " ← chosen";
     else if (s.matched < 0 && static_cast<int>(i) == s.closest) mark += " ← closest";
@@ -175,7 +182,7 @@ void write_study_report(const StudySpec& spec, const std::vector<StudyRow>& rows
   };
   for (std::size_t i = 0; i < rows.size(); ++i) {
     const RowSummary& r = s.rows[i];
-    const auto& p = rows[i].piles.front();
+    const auto& p = shown_pile(rows[i]);
     csv += fmt::format("{},{:.4f},{:.3f},{:.3f},{},{:.4f},{:.3f},{:.3f},{},{:.4f},{:.1f},{:.1f},{},{},{:.1f}\n", rows[i].spheres,
                        rows[i].doc.metrics->precision, r.internal.mean, r.internal.ci95, r.internal.n, r.vs_internal.p, r.external.mean,
                        r.external.ci95, r.external.n, r.vs_external.p, r.bulk.mean, r.bulk.ci95, p.particles, p.spheres, r.wall_seconds);

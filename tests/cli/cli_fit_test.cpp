@@ -9,14 +9,11 @@
 #include <fstream>
 
 using namespace clumpkit;
+using test::read_json;
 using test::run_clumpkit;
 
 namespace {
 const auto q = test::shell_quote;
-nlohmann::json read_json(const std::filesystem::path& p) {
-  std::ifstream in(p);
-  return nlohmann::json::parse(in);
-}
 const std::string sesame = test::source_path("meshes/sesame.stl");
 const std::string quick = " --volume-samples 15000 --surface-samples 1500 -q";
 }  // namespace

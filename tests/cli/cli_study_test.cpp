@@ -10,18 +10,12 @@
 #include <fstream>
 
 using namespace clumpkit;
+using test::read_json;
+using test::read_text;
 using test::run_clumpkit;
 
 namespace {
 const auto q = test::shell_quote;
-nlohmann::json read_json(const std::filesystem::path& p) {
-  std::ifstream in(p);
-  return nlohmann::json::parse(in);
-}
-std::string read_text(const std::filesystem::path& p) {
-  std::ifstream in(p);
-  return {std::istreambuf_iterator<char>(in), {}};
-}
 }  // namespace
 
 TEST(CliStudy, TinyStudyReportsIntervalsAndReposeReadsItsFrameAlike) {

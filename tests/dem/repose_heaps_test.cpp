@@ -191,3 +191,37 @@ TEST(ReposeHeaps, FrameAndDumpOfOneStateReadAlike) {
   clumpkit::test::write_text(dir / "junk.txt", "hello\n");
   clumpkit::test::expect_error([&] { read_final_state(dir / "junk.txt"); }, "neither a VTP frame nor a LIGGGHTS/LAMMPS dump");
 }
+
+TEST(ReposeHeaps, ResultJsonReadsBackForAStudyToReuse) {
+  const PilingConfig c;
+  Heap h;
+  ReposeResult r;
+  std::vector<SeedSphere> state;
+  for (const auto& q : build_heap(c, h)) state.push_back({q, static_cast<long>(state.size()), 0.0});
+  read_out(c, state, d, r);
+  r.particles = 7, r.bulk_density = 600, r.fingerprint = "abc-native", r.drain_end = "converged";
+  r.drain_readouts = {{0.5, 40, NAN, 0.01}};
+  const auto dir = clumpkit::test::scratch_dir();
+  clumpkit::test::write_text(dir / "result.json", repose_json(r, c));
+  const ReposeResult back = repose_from_json(dir / "result.json");
+  EXPECT_DOUBLE_EQ(back.internal.mean_deg(), r.internal.mean_deg());
+  EXPECT_DOUBLE_EQ(back.external.se_deg(), r.external.se_deg());
+  EXPECT_EQ(back.internal.left.points, r.internal.left.points);
+  EXPECT_EQ(back.sensitivity.size(), 9u);
+  EXPECT_EQ(back.fingerprint, "abc-native");
+  EXPECT_EQ(back.particles, 7);
+  EXPECT_TRUE(std::isnan(back.drain_readouts[0].external_deg));
+  clumpkit::test::write_text(dir / "bad.json", "{\"internal\": 1}");
+  clumpkit::test::expect_error([&] { repose_from_json(dir / "bad.json"); }, "delete it to run the pile again");
+  // The fingerprint changes with any config value or the clump, not with the thread count.
+  clumpkit::shape::Clump clump;
+  clump.spheres = {{{0, 0, 0}, 1e-3}};
+  PilingConfig other = c;
+  other.threads = 2;
+  EXPECT_EQ(piling_fingerprint(c, clump), piling_fingerprint(other, clump));
+  other.seed_seed.friction += 1e-12;
+  EXPECT_NE(piling_fingerprint(c, clump), piling_fingerprint(other, clump));
+  const std::string before = piling_fingerprint(c, clump);
+  clump.spheres[0].radius = std::nextafter(clump.spheres[0].radius, 1.0);
+  EXPECT_NE(piling_fingerprint(c, clump), before);
+}

@@ -76,3 +76,15 @@ TEST(SphereCountChoice, ASideWithoutAnAngleCountsAsMissingNotAsZero) {
   EXPECT_EQ(s.rows[0].internal.of, 3);
   EXPECT_NEAR(s.rows[0].internal.mean, 41.1, 1e-12);
 }
+
+TEST(SphereCountChoice, AFailedPileIsCountedAsMissingAndNamedInTheVerdict) {
+  std::vector<StudyRow> rows = {row(9, {{41, 46.8}, {41.2, 46.9}, {41.1, 46.7}})};
+  rows[0].piles[1] = {};
+  rows[0].piles[1].failed = true;
+  rows[0].piles[1].bulk_density = NAN;
+  rows[0].piles[1].notes = {"the pile failed: the piling run blew up"};
+  const StudySummary s = summarise(spec(), rows);
+  EXPECT_EQ(s.rows[0].internal.n, 2);
+  EXPECT_EQ(s.rows[0].bulk.n, 2);
+  EXPECT_NE(s.verdict.find("Failed piles, counted as missing (their notes say why): N = 9 pile 2"), std::string::npos) << s.verdict;
+}

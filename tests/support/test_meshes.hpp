@@ -4,6 +4,7 @@
 #include "clumpkit/shape/mesh.hpp"
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <filesystem>
 #include <string>
@@ -20,6 +21,9 @@ shape::Mesh overlapping_cubes();
 std::filesystem::path scratch_dir();
 // Writes text (or bytes) to a file.
 void write_text(const std::filesystem::path& path, const std::string& text);
+// A whole file as text ("" when it cannot be read), and parsed as JSON.
+std::string read_text(const std::filesystem::path& path);
+nlohmann::json read_json(const std::filesystem::path& path);
 
 // Runs f and expects clumpkit::Error whose message contains `part`.
 template <class F>

@@ -6,6 +6,7 @@
 
 #include <filesystem>
 #include <functional>
+#include <optional>
 #include <string>
 
 namespace clumpkit::dem {
@@ -29,5 +30,9 @@ struct PileRequest {
 void check_piling_engine(PilingEngine e, int processes);
 
 ReposeResult run_pile(const PilingConfig& c, const shape::Clump& clump, const PileRequest& request);
+
+// The result of a pile already finished in `dir` with this config, clump and engine (the same
+// fingerprint in its result.json), so that a study picks up where it stopped; else nothing.
+std::optional<ReposeResult> finished_pile(const PilingConfig& c, const shape::Clump& clump, const PileRequest& request);
 
 }  // namespace clumpkit::dem

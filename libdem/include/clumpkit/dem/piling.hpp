@@ -142,7 +142,13 @@ struct ReposeResult {
   std::vector<SurfacePoint> upper_profile, lower_profile;  // for the picture
   std::vector<Eigen::Vector4d> final_spheres;              // resting spheres, for the picture
   std::vector<std::string> notes;
+  std::string fingerprint;  // of the config and the clump the pile ran with (piling_fingerprint)
+  bool failed = false;      // the pile stopped with an error (in notes); no angles
 };
+
+// A hash (FNV-1a, 64 bits, hex) of every config value and the clump's spheres and density: two
+// piles with the same fingerprint and engine are the same computation.
+std::string piling_fingerprint(const PilingConfig& c, const shape::Clump& clump);
 
 struct PilingProgress {
   std::string phase;  // "fill", "drain"

@@ -34,6 +34,9 @@ std::vector<SeedSphere> read_final_state(const std::filesystem::path& path);
 double state_equivalent_diameter(const std::vector<SeedSphere>& state);
 
 std::string repose_json(const ReposeResult& r, const PilingConfig& c);
+// Reads back what repose_json wrote (the angles and fits, the charge, the costs, the notes,
+// the fingerprint; not the profiles or spheres). Throws clumpkit::Error naming the file.
+ReposeResult repose_from_json(const std::filesystem::path& path);
 // A side view through the glass: the resting spheres, both surface profiles, the fitted bins
 // and lines with their angles, the box and the plates.
 std::string repose_svg(const ReposeResult& r, const PilingConfig& c);
