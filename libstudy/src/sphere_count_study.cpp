@@ -195,9 +195,14 @@ StudySummary summarise(const StudySpec& spec, const std::vector<StudyRow>& rows)
       if (r.piles[k].failed) failed += fmt::format("{}N = {} pile {}", failed.empty() ? "" : ", ", r.spheres, k + 1);
   if (!failed.empty())
     v += fmt::format("Failed piles, counted as missing (their notes say why): {}. ", failed);
-  if (s.plateau >= 0)
+  if (s.plateau >= 0) {
     v += fmt::format("Plateau: from N = {} on, more spheres no longer change either angle significantly (Welch, alpha {:g}, "
-                     "against every larger count).", n_of(s.plateau), spec.alpha);
+                     "against every larger count)", n_of(s.plateau), spec.alpha);
+    bool wide = false;
+    for (std::size_t i = s.plateau; i < s.rows.size(); ++i) wide = wide || !s.rows[i].precise;
+    v += wide ? "; with CIs wider than the tolerance this is weak evidence (the tests have little power), not a plateau shown."
+              : ".";
+  }
   else if (rows.size() > 1)
     v += "Plateau: none within these counts (a larger count still differs significantly, or too few piles to say).";
   s.verdict = v;
