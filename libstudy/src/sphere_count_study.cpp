@@ -1,5 +1,6 @@
 #include "clumpkit/study/sphere_count_study.hpp"
 
+#include "clumpkit/atomic_file.hpp"
 #include "clumpkit/dem/piling_readout.hpp"
 #include "clumpkit/error.hpp"
 #include "clumpkit/shape/clump_file.hpp"
@@ -9,10 +10,21 @@
 
 #include <algorithm>
 #include <atomic>
+#include <fstream>
 #include <mutex>
 #include <thread>
 
 namespace clumpkit::study {
+namespace {
+
+std::string read_stamp(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  std::string s;
+  std::getline(in, s);
+  return s;
+}
+
+}  // namespace
 
 std::vector<StudyRow> run_study(const StudySpec& spec, const shape::Mesh& mesh,
                                 const std::function<void(const StudyProgress&)>& progress) {
@@ -70,14 +82,19 @@ std::vector<StudyRow> run_study(const StudySpec& spec, const shape::Mesh& mesh,
       request.engine = spec.engine;
       request.processes = spec.processes;
       request.frames = spec.frames;
+      // An unfinished run is resumed only when it is this pile's (the fingerprint it started with).
+      const std::string fingerprint = dem::piling_fingerprint(c, row.doc.clump) + "-" + dem::piling_engine_name(spec.engine);
+      const auto stamp = request.dir / "fingerprint.txt";
       request.resume = spec.engine == dem::PilingEngine::native && !std::filesystem::exists(request.dir / "result.json") &&
-                       std::filesystem::exists(request.dir / "state.json");
+                       std::filesystem::exists(request.dir / "state.json") && read_stamp(stamp) == fingerprint;
       dem::ReposeResult r;
       std::string how = request.resume ? " (resumed)" : "";
       try {
         if (auto done = dem::finished_pile(c, row.doc.clump, request)) {
           r = std::move(*done), how = " (finished before: reused)";
         } else {
+          std::filesystem::create_directories(request.dir);
+          write_file_atomically(stamp, fingerprint + "\n");
           r = dem::run_pile(c, row.doc.clump, request);
         }
       } catch (const std::exception& e) {
