@@ -22,6 +22,10 @@ void check_piling_engine(PilingEngine e, int processes) {
   if (e == PilingEngine::liggghts) require_liggghts();
 }
 
+std::string pile_fingerprint(const PilingConfig& c, const shape::Clump& clump, PilingEngine e) {
+  return piling_fingerprint(c, clump) + "-" + piling_engine_name(e);
+}
+
 ReposeResult run_pile(const PilingConfig& c, const shape::Clump& clump, const PileRequest& request) {
   check_piling_engine(request.engine, request.processes);
   ReposeResult r;
@@ -38,7 +42,7 @@ ReposeResult run_pile(const PilingConfig& c, const shape::Clump& clump, const Pi
     control.progress = request.progress;
     r = run_piling(c, clump, control);
   }
-  r.fingerprint = piling_fingerprint(c, clump) + "-" + piling_engine_name(request.engine);
+  r.fingerprint = pile_fingerprint(c, clump, request.engine);
   write_file_atomically(request.dir / "result.json", repose_json(r, c));
   write_file_atomically(request.dir / "profile.svg", repose_svg(r, c));
   return r;
@@ -48,7 +52,7 @@ std::optional<ReposeResult> finished_pile(const PilingConfig& c, const shape::Cl
   const auto path = request.dir / "result.json";
   if (!std::filesystem::exists(path)) return std::nullopt;
   ReposeResult r = repose_from_json(path);
-  if (r.failed || r.fingerprint != piling_fingerprint(c, clump) + "-" + piling_engine_name(request.engine)) return std::nullopt;
+  if (r.failed || r.fingerprint != pile_fingerprint(c, clump, request.engine)) return std::nullopt;
   return r;
 }
 

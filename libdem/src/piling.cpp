@@ -9,6 +9,7 @@
 #include "clumpkit/error.hpp"
 #include "clumpkit/shape/clump_metrics.hpp"
 #include "clumpkit/shape/size_family.hpp"
+#include "json_values.hpp"
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -92,9 +93,7 @@ std::vector<Eigen::Vector4d> sphere_rows(const World& w) {
 }
 
 // One read-out during the drain: time, both angles, the fraction of seeds moving.
-struct Readout {
-  double time = 0, internal = NAN, external = NAN, moving = 1;
-};
+using Readout = ReposeResult::DrainReadout;
 
 Readout readout_now(const PilingConfig& c, const World& w, double d_eq) {
   const RestingSpheres rest = resting_spheres(seed_spheres(w), c.moving_speed);
@@ -106,10 +105,10 @@ Readout readout_now(const PilingConfig& c, const World& w, double d_eq) {
 // Both angles within converge_angle over the last converge_window (an angle with no value at
 // every read-out of the window is steady too), and fewer than moving_fraction of the seeds moving.
 bool readout_converged(const PilingConfig& c, const std::vector<Readout>& history) {
-  if (history.empty() || history.back().moving >= c.moving_fraction) return false;
+  if (history.empty() || history.back().moving_fraction >= c.moving_fraction) return false;
   const double t = history.back().time;
   if (history.front().time > t - c.converge_window + 1e-9) return false;  // the window is not covered yet
-  for (auto angle : {&Readout::internal, &Readout::external}) {
+  for (auto angle : {&Readout::internal_deg, &Readout::external_deg}) {
     double lo = INFINITY, hi = -INFINITY;
     int missing = 0, n = 0;
     for (const auto& h : history) {
@@ -135,12 +134,9 @@ struct RunState {
 };
 
 void save_state(const std::filesystem::path& dir, const RunState& s) {
-  nlohmann::json history = nlohmann::json::array();
-  const auto num = [](double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(); };
-  for (const auto& h : s.readouts) history.push_back({h.time, num(h.internal), num(h.external), h.moving});
   nlohmann::json j{{"phase", s.phase}, {"open_time", s.open_time}, {"bulk_density", s.bulk_density},
                    {"wall_seconds", s.wall_seconds}, {"particles", s.particles}, {"notes", s.notes},
-                   {"quiet_since", s.quiet_since}, {"readouts", history}};
+                   {"quiet_since", s.quiet_since}, {"readouts", drain_readouts_json(s.readouts)}};
   write_file_atomically(dir / "state.json", j.dump(1) + "\n");
 }
 
@@ -153,8 +149,7 @@ RunState load_state(const std::filesystem::path& dir) {
     s.phase = j.at("phase"), s.open_time = j.at("open_time"), s.bulk_density = j.at("bulk_density");
     s.wall_seconds = j.at("wall_seconds"), s.particles = j.at("particles"), s.quiet_since = j.at("quiet_since");
     s.notes = j.at("notes").get<std::vector<std::string>>();
-    const auto num = [](const nlohmann::json& x) { return x.is_null() ? NAN : x.get<double>(); };
-    for (const auto& h : j.at("readouts")) s.readouts.push_back({h.at(0).get<double>(), num(h.at(1)), num(h.at(2)), h.at(3).get<double>()});
+    s.readouts = drain_readouts_from_json(j.at("readouts"));
     return s;
   } catch (const nlohmann::json::exception& e) {
     throw Error(fmt::format("{} is damaged ({}); start the run afresh", (dir / "state.json").string(), e.what()));
@@ -277,7 +272,7 @@ ReposeResult run_piling(const PilingConfig& c, const shape::Clump& clump, const 
     for (const auto& b : w.bodies) finite = finite && b.x.allFinite() && b.v.allFinite();
     if (!finite || w.max_overlap_ratio > P::overlap_limit)
       throw Error(fmt::format("the piling run blew up at t = {:.4g} s ({}); lower time_step_fraction (now {:g}) or raise "
-                              "the seed's shear modulus", w.time, finite ? "overlap beyond 20 % of a radius" : "a non-finite state",
+                              "the seed's shear modulus", w.time, finite ? fmt::format("overlap beyond {:g} % of a radius", 100 * P::overlap_limit) : "a non-finite state",
                               c.time_step_fraction));
     const double v = rms_speed(w);
     if (v >= c.rest_speed) quiet_since = -1;
@@ -342,7 +337,7 @@ ReposeResult run_piling(const PilingConfig& c, const shape::Clump& clump, const 
                                   c.drain_end == DrainEnd::converged ? "read-out converged" : "seeds came to rest", rms_speed(w)));
   read_out(c, seed_spheres(w), d_eq, r);
   r.drain_end = ended;
-  for (const auto& h : state.readouts) r.drain_readouts.push_back({h.time, h.internal, h.external, h.moving});
+  r.drain_readouts = state.readouts;
   r.bulk_density = state.bulk_density;
   r.solid_fraction = state.bulk_density / clump.density;
   r.particles = state.particles;

@@ -1,6 +1,7 @@
 #include "clumpkit/dem/piling_readout.hpp"
 
 #include "clumpkit/error.hpp"
+#include "json_values.hpp"
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -98,7 +99,7 @@ void read_out(const PilingConfig& c, const std::vector<SeedSphere>& state, doubl
 }
 
 std::string repose_json(const ReposeResult& r, const PilingConfig& c) {
-  const auto num = [](double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(); };
+  const auto num = finite_or_null;
   const auto fit = [&](const SlopeFit& f) {
     return nlohmann::json{{"angle_deg", num(f.angle_deg)},
                           {"angle_se_deg", num(f.angle_se_deg)},
@@ -113,8 +114,6 @@ std::string repose_json(const ReposeResult& r, const PilingConfig& c) {
                     {"band", {v.trim, 1 - v.trim}},
                     {"internal_angle_deg", num(v.internal_deg)},
                     {"external_angle_deg", num(v.external_deg)}});
-  nlohmann::json drain = nlohmann::json::array();  // [time s, internal deg, external deg, moving fraction]
-  for (const auto& h : r.drain_readouts) drain.push_back({h.time, num(h.internal_deg), num(h.external_deg), h.moving_fraction});
   nlohmann::json j{{"internal_angle_deg", num(r.internal.mean_deg())},
                    {"internal_angle_se_deg", num(r.internal.se_deg())},
                    {"external_angle_deg", num(r.external.mean_deg())},
@@ -129,7 +128,7 @@ std::string repose_json(const ReposeResult& r, const PilingConfig& c) {
                      {"seeds_in_state", r.seeds_in_state},
                      {"moving_seeds_left_out", r.moving_seeds}}},
                    {"sensitivity", sens},
-                   {"drain_readouts", drain},
+                   {"drain_readouts", drain_readouts_json(r.drain_readouts)},
                    {"bulk_density", r.bulk_density},
                    {"solid_fraction", r.solid_fraction},
                    {"particles", r.particles},
@@ -153,7 +152,7 @@ ReposeResult repose_from_json(const std::filesystem::path& path) {
   if (!in) throw Error(fmt::format("cannot read '{}'", path.string()));
   try {
     const nlohmann::json j = nlohmann::json::parse(in);
-    const auto num = [](const nlohmann::json& x) { return x.is_null() ? NAN : x.get<double>(); };
+    const auto num = number_or_nan;
     const auto fit = [&](const nlohmann::json& f) {
       SlopeFit s;
       s.angle_deg = num(f.at("angle_deg")), s.angle_se_deg = num(f.at("angle_se_deg")), s.r2 = num(f.at("r2"));
@@ -170,8 +169,7 @@ ReposeResult repose_from_json(const std::filesystem::path& path) {
     const auto& ro = j.at("readout");
     r.equivalent_diameter = ro.at("equivalent_diameter_mm").get<double>() * 1e-3;
     r.seeds_in_state = ro.at("seeds_in_state").get<int>(), r.moving_seeds = ro.at("moving_seeds_left_out").get<int>();
-    for (const auto& h : j.at("drain_readouts"))
-      r.drain_readouts.push_back({h.at(0).get<double>(), num(h.at(1)), num(h.at(2)), h.at(3).get<double>()});
+    r.drain_readouts = drain_readouts_from_json(j.at("drain_readouts"));
     r.bulk_density = num(j.at("bulk_density")), r.solid_fraction = num(j.at("solid_fraction"));
     r.particles = j.at("particles").get<int>(), r.spheres = j.at("spheres").get<int>();
     r.simulated_seconds = j.at("simulated_seconds").get<double>(), r.wall_seconds = j.at("wall_seconds").get<double>();

@@ -83,7 +83,7 @@ std::vector<StudyRow> run_study(const StudySpec& spec, const shape::Mesh& mesh,
       request.processes = spec.processes;
       request.frames = spec.frames;
       // An unfinished run is resumed only when it is this pile's (the fingerprint it started with).
-      const std::string fingerprint = dem::piling_fingerprint(c, row.doc.clump) + "-" + dem::piling_engine_name(spec.engine);
+      const std::string fingerprint = dem::pile_fingerprint(c, row.doc.clump, spec.engine);
       const auto stamp = request.dir / "fingerprint.txt";
       request.resume = spec.engine == dem::PilingEngine::native && !std::filesystem::exists(request.dir / "result.json") &&
                        std::filesystem::exists(request.dir / "state.json") && read_stamp(stamp) == fingerprint;

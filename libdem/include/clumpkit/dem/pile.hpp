@@ -29,6 +29,9 @@ struct PileRequest {
 // missing, fewer than one process).
 void check_piling_engine(PilingEngine e, int processes);
 
+// The fingerprint of a pile: piling_fingerprint of its config and clump, and the engine.
+std::string pile_fingerprint(const PilingConfig& c, const shape::Clump& clump, PilingEngine e);
+
 ReposeResult run_pile(const PilingConfig& c, const shape::Clump& clump, const PileRequest& request);
 
 // The result of a pile already finished in `dir` with this config, clump and engine (the same
