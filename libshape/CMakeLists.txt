@@ -30,6 +30,7 @@ add_library(clumpkit_shape
   src/export/export_generic.cpp
   src/clump_import.cpp
   src/size_family.cpp
+  src/sphere_masses.cpp
 )
 add_library(clumpkit::shape ALIAS clumpkit_shape)
 target_include_directories(clumpkit_shape PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

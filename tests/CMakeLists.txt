@@ -26,7 +26,9 @@ clumpkit_test(shape_mesh_tests unit
 clumpkit_test(shape_fit_tests unit
   shape/fit_clump_test.cpp
   shape/clump_file_test.cpp
-  shape/clump_export_test.cpp)
+  shape/clump_export_test.cpp
+  shape/sphere_masses_test.cpp
+  shape/export_readers_test.cpp)
 
 clumpkit_test(dem_tests unit dem/contact_validation_test.cpp dem/scenario_test.cpp dem/mesh_wall_test.cpp dem/repose_test.cpp
   dem/repose_heaps_test.cpp dem/size_classes_test.cpp dem/piling_test.cpp dem/sort_bodies_test.cpp)

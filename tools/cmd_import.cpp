@@ -6,6 +6,7 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
 #include <memory>
 
 namespace clumpkit::cli {
@@ -20,11 +21,24 @@ struct ImportArgs {
 
 void run_import(const ImportArgs& a) {
   const LengthUnit unit = parse_length_unit(a.units);
-  const auto spheres = import_spheres(a.file, parse_import_format(a.from), unit);
+  const ImportFormat format = parse_import_format(a.from);
+  const auto spheres = import_spheres(a.file, format, unit);
   ClumpDocument doc;
   doc.clump = canonical_clump(spheres);
-  doc.clump.density = a.density > 0 ? a.density : 1000.0;
-  if (!(a.density > 0)) doc.notes.push_back("no --density given: 1000 kg/m^3 assumed on the union volume");
+  const StatedMass stated = format == ImportFormat::lammps ? lammps_molecule_mass(a.file, unit) : StatedMass{};
+  if (a.density > 0) {
+    doc.clump.density = a.density;
+    if (stated.kg && std::abs(doc.clump.mass() / *stated.kg - 1) > 1e-9)
+      doc.notes.push_back(fmt::format("--density {} kg/m^3 gives {:.6g} kg; the molecule file's header says {:.6g} kg",
+                                      a.density, doc.clump.mass(), *stated.kg));
+  } else if (stated.kg) {
+    doc.clump.density = *stated.kg / doc.clump.union_unit.volume;
+    doc.notes.push_back(fmt::format("{}: density {:.6g} kg/m^3 on the union volume", stated.note, doc.clump.density));
+  } else {
+    doc.clump.density = 1000.0;
+    doc.notes.push_back(format == ImportFormat::lammps ? stated.note + "; no --density given: 1000 kg/m^3 assumed"
+                                                       : "no --density given: 1000 kg/m^3 assumed on the union volume");
+  }
   doc.source_mesh = {{"imported_from", a.file}, {"format", a.from}, {"file_units", a.units}};
   write_clump_file(a.output, doc);
   print_clump_summary(doc, LengthUnit::mm);
@@ -43,7 +57,7 @@ void add_import_command(CLI::App& app, Status&) {
   cmd->add_option("--units", a->units, "length unit of the file (default m)")
       ->check(CLI::IsMember({"mm", "cm", "m", "in"}))
       ->default_val("m");
-  cmd->add_option("--density", a->density, "density on the union volume, kg/m^3 (default 1000)");
+  cmd->add_option("--density", a->density, "density on the union volume, kg/m^3 (default: a LAMMPS molecule file's mass header, else 1000)");
   cmd->callback([a] { run_import(*a); });
 }
 

@@ -142,11 +142,13 @@ ClumpDocument document_from_json(const nlohmann::json& j, const std::string& whe
     if ((R * R.transpose() - Eigen::Matrix3d::Identity()).norm() > 1e-6 || R.determinant() < 0)
       throw Error(where + ": body_from_mesh.rotation is not a rotation matrix");
   }
-  // Recompute from the spheres laid back in the mesh frame; the canonical frame follows.
-  std::vector<Sphere> mesh_frame;
-  for (const auto& s : body) mesh_frame.push_back({R.transpose() * (s.centre - t), s.radius});
+  // Recompute the union from the body-frame spheres as written: a file in its canonical frame
+  // keeps its numbers bit for bit (canonical_clump leaves such spheres where they are), a
+  // hand-edited one is re-framed, and body_from_mesh follows: x' = Rc (R x_mesh + t) + tc.
   ClumpDocument doc;
-  doc.clump = canonical_clump(mesh_frame);
+  doc.clump = canonical_clump(body);
+  doc.clump.translation = doc.clump.rotation * t + doc.clump.translation;
+  doc.clump.rotation = doc.clump.rotation * R;
   double density = 1000;
   if (j.contains("mass_properties") && j["mass_properties"].contains("density")) {
     if (!j["mass_properties"]["density"].is_number() || !(j["mass_properties"]["density"].get<double>() > 0))

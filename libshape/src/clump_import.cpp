@@ -151,4 +151,24 @@ std::vector<Sphere> import_spheres(const std::filesystem::path& path, ImportForm
   return out;
 }
 
+StatedMass lammps_molecule_mass(const std::filesystem::path& path, LengthUnit unit) {
+  const auto lines = lines_of(path);
+  std::vector<double> v;
+  for (std::size_t i = 1; i < lines.size(); ++i) {  // header lines come before the first section
+    const auto f = fields(strip_comment(lines[i]), ' ');
+    if (f.size() == 1 && !numbers(f, 0, 1, v)) break;  // a section keyword: the header is over
+    if (f.size() != 2 || f[1] != "mass") continue;
+    const std::string where = fmt::format("'{}' line {}", path.string(), i + 1);
+    if (!numbers(f, 0, 1, v) || !std::isfinite(v[0]) || !(v[0] > 0))
+      throw Error(where + ": the mass header must be a positive number, `M mass`");
+    if (unit == LengthUnit::m) return {v[0], fmt::format("mass {} kg from the molecule file's header (units si)", v[0])};
+    if (unit == LengthUnit::cm)
+      return {v[0] * 1e-3, fmt::format("mass {} g from the molecule file's header (units cgs)", v[0])};
+    return {std::nullopt, fmt::format("the molecule file's mass header ({}) is not used: no LAMMPS unit style has "
+                                      "lengths in {}; give --density",
+                                      v[0], to_string(unit))};
+  }
+  return {std::nullopt, "the molecule file has no mass header line"};
+}
+
 }  // namespace clumpkit::shape

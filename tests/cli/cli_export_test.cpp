@@ -29,7 +29,7 @@ TEST(CliExport, AllTargets) {
                         "c_edem.txt", "c_pfc.p3dat", "c_mercurydpm/Clump/Clump.txt", "c_mercurydpm/Inertia/TOI.txt",
                         "c_chrono.py", "c_demengine.csv", "c_demengine.cpp", "c.clu", "c.csv", "c.vtp", "c_union.stl"})
     EXPECT_TRUE(std::filesystem::exists(dir / "out" / f)) << f;
-  EXPECT_NE(r.out.find("wrote 22 files for 12 targets"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("wrote 21 files for 12 targets"), std::string::npos) << r.out;
 }
 
 TEST(CliExport, SizeFamilyAndImportRoundTrip) {
@@ -51,6 +51,39 @@ TEST(CliExport, SizeFamilyAndImportRoundTrip) {
   }
   // Same union, integrated in two frames: equal within the stated error bounds.
   EXPECT_NEAR(b.clump.mass() / a.clump.mass(), 1, a.clump.union_unit.relative_error + b.clump.union_unit.relative_error);
+}
+
+TEST(CliExport, LammpsImportTakesTheMoleculeFilesMass) {
+  const auto dir = test::scratch_dir();
+  auto r = run_clumpkit("export " + q(clump_file(dir)) + " --to lammps -o " + q(dir / "lmp"));
+  ASSERT_EQ(r.status, 0) << r.err;
+  r = run_clumpkit("import " + q(dir / "lmp" / "c.mol") + " --from lammps -o " + q(dir / "back.json"));
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("from the molecule file's header (units si)"), std::string::npos) << r.out;
+  const auto a = shape::read_clump_file(dir / "c.json"), b = shape::read_clump_file(dir / "back.json");
+  EXPECT_NEAR(b.clump.mass() / a.clump.mass(), 1, 1e-12);  // not 1000 kg/m^3 assumed
+  // --density wins, and the disagreement with the header is said.
+  r = run_clumpkit("import " + q(dir / "lmp" / "c.mol") + " --from lammps --density 900 -o " + q(dir / "b900.json"));
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("the molecule file's header says"), std::string::npos) << r.out;
+  EXPECT_EQ(shape::read_clump_file(dir / "b900.json").clump.density, 900);
+  // A fitted clump (whose file also carries its mesh frame) comes back bit for bit.
+  r = run_clumpkit("export " + q(test::source_path("examples/sesame9.json")) + " --to lammps -o " + q(dir / "s9"));
+  ASSERT_EQ(r.status, 0) << r.err;
+  r = run_clumpkit("import " + q(dir / "s9" / "sesame9.mol") + " --from lammps -o " + q(dir / "s9.json"));
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto s9 = shape::read_clump_file(test::source_path("examples/sesame9.json"));
+  const auto s9_back = shape::read_clump_file(dir / "s9.json");
+  ASSERT_EQ(s9.clump.spheres.size(), s9_back.clump.spheres.size());
+  for (std::size_t i = 0; i < s9.clump.spheres.size(); ++i) {
+    EXPECT_EQ(s9.clump.spheres[i].centre, s9_back.clump.spheres[i].centre) << i;
+    EXPECT_EQ(s9.clump.spheres[i].radius, s9_back.clump.spheres[i].radius) << i;
+  }
+  EXPECT_EQ(test::read_json(test::source_path("examples/sesame9.json"))["spheres"], test::read_json(dir / "s9.json")["spheres"]);
+  // A length unit no LAMMPS unit style has: the header is not used, and the note says why.
+  r = run_clumpkit("import " + q(dir / "lmp" / "c.mol") + " --from lammps --units mm -o " + q(dir / "mm.json"));
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("no LAMMPS unit style has lengths in mm"), std::string::npos) << r.out;
 }
 
 TEST(CliExport, BadInput) {

@@ -5,9 +5,11 @@
 #include "clumpkit/shape/fit_clump.hpp"
 #include "clumpkit/shape/mesh_io.hpp"
 #include "support/run_command.hpp"
+#include "engines/engine_body.hpp"
 #include "support/test_meshes.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -53,13 +55,7 @@ std::vector<double> last_row(const std::filesystem::path& p) {
 }
 
 // An asymmetric test clump (distinct moments) and the sesame clump, as documents.
-ClumpDocument asymmetric() {
-  ClumpDocument d;
-  d.clump = canonical_clump({{{0, 0, 0}, 1.0e-3}, {{1.2e-3, 0.2e-3, 0}, 0.7e-3}, {{-0.9e-3, 0.5e-3, 0.1e-3}, 0.5e-3},
-                             {{0.3e-3, -0.8e-3, 0.3e-3}, 0.45e-3}});
-  d.clump.density = 1500;
-  return d;
-}
+ClumpDocument asymmetric() { return test::asymmetric_clump(); }
 
 ClumpDocument sesame() {
   const Mesh m = load_mesh(test::source_path("meshes/sesame.stl"));
@@ -121,10 +117,18 @@ compute ke all ke/multisphere
 thermo_style custom step c_ke
 thermo 10000
 run 1
-dump bd all local 1000 bodies.txt c_cm c_ci[1] c_ci[2] c_ci[3] c_cx[1] c_cx[2] c_cx[3] c_cv[1] c_cv[2] c_cv[3]
+compute co all multisphere property omega
+compute ce all multisphere property ex_space
+compute cy all multisphere property ey_space
+compute cz all multisphere property ez_space
+dump bd all local 1000 bodies.txt c_cm c_ci[1] c_ci[2] c_ci[3] c_cx[1] c_cx[2] c_cx[3] c_cv[1] c_cv[2] c_cv[3] c_co[1] c_co[2] c_co[3] c_ce[1] c_ce[2] c_ce[3] c_cy[1] c_cy[2] c_cy[3] c_cz[1] c_cz[2] c_cz[3]
+dump_modify bd format "{4}"
+dump at all custom 1000 atoms.txt id x y z
+dump_modify at sort id format "%d %.17g %.17g %.17g"
 run {3}
 )",
-                     c.density, c.spheres.size(), mass, static_cast<int>(seconds / 2e-6));
+                     c.density, c.spheres.size(), mass, static_cast<int>(seconds / 2e-6),
+                     fmt::format("{}", fmt::join(std::vector<std::string>(22, "%.17g"), " ")));
 }
 
 }  // namespace
@@ -143,6 +147,11 @@ TEST(Engines, LiggghtsMonteCarloAgreesWithOurUnion) {
     std::vector<double> got{row[1], row[2], row[3]};
     std::sort(got.begin(), got.end());
     for (int k = 0; k < 3; ++k) expect_rel(got[k], doc.clump.density * doc.clump.principal_moments[k], 5e-3, "moment");
+    // What docs/export.md quotes: the Monte Carlo's deviations on this clump.
+    std::printf("liggghts monte carlo, %s: mass %+.3f %%, moments %+.3f %+.3f %+.3f %%\n", name, 100 * (row[0] / doc.clump.mass() - 1),
+                100 * (got[0] / (doc.clump.density * doc.clump.principal_moments[0]) - 1),
+                100 * (got[1] / (doc.clump.density * doc.clump.principal_moments[1]) - 1),
+                100 * (got[2] / (doc.clump.density * doc.clump.principal_moments[2]) - 1));
   }
 }
 
@@ -168,89 +177,176 @@ TEST(Engines, LiggghtsTakesOurMassAndTheClumpSettles) {
   EXPECT_LT(row[6], 2e-3);
 }
 
-TEST(Engines, LammpsInfileAndDepositCarryOurMassAndInertia) {
+// One LAMMPS deck for every path: the body made by `create` (create_atoms, or nothing when fix
+// deposit makes it), held by `rigid`, in free fall under fix gravity with no contact, through
+// three `run` commands (rigid/small re-initialises its bodies at each unless told not to).
+std::string lammps_deck(const std::string& create, const std::string& rigid) {
+  return "units si\natom_style sphere\natom_modify map array\nboundary f f f\nnewton off\ncomm_modify vel yes\n"
+         "region box block -0.02 0.02 -0.02 0.02 -0.02 0.02\ncreate_box 1 box\n"
+         "fix prop all property/atom mol ghost yes\nmolecule clump clump.mol\n" + create +
+         "\npair_style granular\npair_coeff * * hertz/material 1e7 0.5 0.3 tangential linear_history 0.5 0.5 0.5\n"
+         "neigh_modify exclude molecule/intra all\n" + rigid +
+         "\nfix g all gravity 9.81 vector 0 0 -1\n"
+         "compute rl all rigid/local rig mass x y z quatw quati quatj quatk inertiax inertiay inertiaz "
+         "omegax omegay omegaz\n"
+         "thermo_style custom step atoms\ntimestep 1e-5\nrun 2\nrun 1000\n"
+         "dump d all local 1 bodies.txt c_rl[1] c_rl[2] c_rl[3] c_rl[4] c_rl[5] c_rl[6] c_rl[7] c_rl[8] c_rl[9] "
+         "c_rl[10] c_rl[11] c_rl[12] c_rl[13] c_rl[14]\ndump_modify d format float %.17g\n"
+         "dump a all custom 1 atoms.txt id x y z\ndump_modify a sort id format float %.17g\nrun 0\n";
+}
+
+// The body LAMMPS holds at the end of the deck in `dir`.
+test::EngineBody lammps_body(const std::filesystem::path& dir) {
+  test::EngineBody b;
+  const auto bodies = test::last_snapshot(dir / "bodies.txt");
+  EXPECT_EQ(bodies.size(), 1u) << slurp(dir / "run.log");
+  if (bodies.size() != 1 || bodies[0].size() < 14) return b;
+  const auto& r = bodies[0];
+  b.mass = r[0];
+  b.com = {r[1], r[2], r[3]};
+  b.axes = test::rotation_of(r[4], r[5], r[6], r[7]);
+  b.moments = {r[8], r[9], r[10]};
+  b.omega = {r[11], r[12], r[13]};
+  for (const auto& a : test::last_snapshot(dir / "atoms.txt")) b.spheres.emplace_back(a[1], a[2], a[3]);
+  return b;
+}
+
+TEST(Engines, LiggghtsKeepsOurBodyAcrossRunsAndFallsWithoutSpinning) {
+  REQUIRE_PROGRAM("liggghts");
+  for (const auto& [name, doc] : {std::pair{"asymmetric", asymmetric()}, std::pair{"sesame", sesame()}}) {
+    SCOPED_TRACE(name);
+    const auto dir = exported(doc, ExportTarget::liggghts, std::string("lig_fall_") + name);
+    // Inserted 6 mm above the floor at a random orientation: 0.01 s of free fall, two runs.
+    test::write_text(dir / "in.deck", liggghts_deck(doc, true, 0.01));
+    ASSERT_EQ(run_in(dir, "liggghts -in in.deck"), 0) << slurp(dir / "run.log");
+    const auto rows = test::last_snapshot(dir / "bodies.txt");
+    ASSERT_EQ(rows.size(), 1u);
+    ASSERT_GE(rows[0].size(), 22u);
+    const auto& r = rows[0];
+    test::EngineBody b;
+    b.mass = r[0];
+    b.moments = {r[1], r[2], r[3]};
+    b.com = {r[4], r[5], r[6]};
+    b.omega = {r[10], r[11], r[12]};
+    for (int k = 0; k < 3; ++k) b.axes.col(k) = Eigen::Vector3d(r[13 + 3 * k], r[14 + 3 * k], r[15 + 3 * k]);
+    for (const auto& a : test::last_snapshot(dir / "atoms.txt")) b.spheres.emplace_back(a[1], a[2], a[3]);
+    test::expect_same_body(doc, b, "liggghts");
+    EXPECT_LT(b.omega.norm(), 1e-6) << "spins up in free fall: " << b.omega.transpose();
+  }
+}
+
+TEST(Engines, LammpsCreateAtomsAndDepositKeepOurBodyAcrossRunsAndFallWithoutSpinning) {
   REQUIRE_PROGRAM("lmp");
   for (const auto& [name, doc] : {std::pair{"asymmetric", asymmetric()}, std::pair{"sesame", sesame()}}) {
     SCOPED_TRACE(name);
     const auto dir = exported(doc, ExportTarget::lammps, std::string("lmp_") + name);
-    const auto deck = [](const std::string& rigid) {
-      return "units si\natom_style sphere\natom_modify map array\nboundary f f f\nnewton off\ncomm_modify vel yes\n"
-             "region box block -0.01 0.01 -0.01 0.01 -0.01 0.01\ncreate_box 1 box\n"
-             "fix prop all property/atom mol ghost yes\nmolecule clump clump.mol\n"
-             "create_atoms 0 single 0 0 0 mol clump 12345\npair_style granular\n"
-             "pair_coeff * * hertz/material 1e7 0.5 0.3 tangential linear_history 0.5 0.5 0.5\n"
-             "neigh_modify exclude molecule/intra all\n" + rigid +
-             "\ncompute rl all rigid/local rig mass inertiax inertiay inertiaz x y z\n"
-             "dump d all local 1 bodies.txt c_rl[1] c_rl[2] c_rl[3] c_rl[4] c_rl[5] c_rl[6] c_rl[7]\n"
-             "thermo_style custom step atoms\ntimestep 1e-7\nrun 1\n";
+    const std::string snippet = slurp(dir / "clump.lammps");
+    // The snippet's two paths, as a user pastes them.
+    for (const char* line : {"create_atoms 0 single 0 0 0 mol clump 12345 rotate 0 0 0 1",
+                                    "fix rig all rigid/small molecule infile clump.infile reinit no",
+                                    "fix rig all rigid/small molecule mol clump reinit no"})
+      EXPECT_NE(snippet.find(line), std::string::npos) << line;
+    const std::string deposit = "region ins block -0.004 0.004 -0.004 0.004 -0.004 0.004\n"
+                                "fix dep all deposit 1 0 1 12345 region ins mol clump rigid rig near 0.001";
+    struct Path {
+      std::string label, create, rigid;
     };
-    test::write_text(dir / "in.infile", deck("fix rig all rigid/small molecule infile clump.infile"));
-    ASSERT_EQ(run_in(dir, "lmp -in in.infile"), 0) << slurp(dir / "run.log");
-    auto row = last_row(dir / "bodies.txt");
-    ASSERT_GE(row.size(), 7u) << slurp(dir / "run.log");
-    expect_rel(row[0], doc.clump.mass(), 1e-5, "mass");
-    std::vector<double> got{row[1], row[2], row[3]};
-    std::sort(got.begin(), got.end());
-    for (int k = 0; k < 3; ++k) expect_rel(got[k], doc.clump.density * doc.clump.principal_moments[k], 1e-5, "moment");
-    // The COM sits where the infile puts it: the insertion point minus the template's geometric centre.
-    Eigen::Vector3d g = Eigen::Vector3d::Zero();
-    for (const auto& s : doc.clump.spheres) g += s.centre;
-    g /= static_cast<double>(doc.clump.spheres.size());
-    EXPECT_NEAR(row[4], -g.x(), 1e-9);
-    EXPECT_NEAR(row[6], -g.z(), 1e-9);
+    const Path exact[] = {
+        {"create_atoms + infile", "create_atoms 0 single 0 0 0 mol clump 12345 rotate 0 0 0 1",
+         "fix rig all rigid/small molecule infile clump.infile reinit no"},
+        {"deposit", "", "fix rig all rigid/small molecule mol clump reinit no\n" + deposit},
+    };
+    for (const auto& path : exact) {
+      std::filesystem::remove(dir / "bodies.txt");
+      std::filesystem::remove(dir / "atoms.txt");
+      test::write_text(dir / "in.deck", lammps_deck(path.create, path.rigid));
+      ASSERT_EQ(run_in(dir, "lmp -in in.deck"), 0) << slurp(dir / "run.log");
+      const test::EngineBody b = lammps_body(dir);
+      test::expect_same_body(doc, b, "lammps " + path.label);
+      // 0.01 s of free fall: our per-sphere masses put gravity through the union COM.
+      EXPECT_LT(b.omega.norm(), 1e-6) << path.label << ": spins up in free fall, " << b.omega.transpose();
+    }
 
-    // Without the infile LAMMPS recomputes from the atoms: the per-sphere masses we wrote add up
-    // to the right mass, but the inertia is the sum over spheres, not the union's (the trap the
-    // infile avoids).
+    // The traps the snippet avoids. rigid/small's default `reinit yes` recomputes the deposited
+    // body from its atoms at the next run (overlaps twice); our masses keep its mass and centre.
     std::filesystem::remove(dir / "bodies.txt");
-    test::write_text(dir / "in.plain", deck("fix rig all rigid/small molecule"));
-    ASSERT_EQ(run_in(dir, "lmp -in in.plain"), 0) << slurp(dir / "run.log");
-    row = last_row(dir / "bodies.txt");
-    ASSERT_GE(row.size(), 4u);
-    expect_rel(row[0], doc.clump.mass(), 1e-5, "summed mass (from our per-sphere Masses)");
-    std::vector<double> summed{row[1], row[2], row[3]};
+    test::write_text(dir / "in.reinit", lammps_deck("", "fix rig all rigid/small molecule mol clump\n" + deposit));
+    ASSERT_EQ(run_in(dir, "lmp -in in.reinit"), 0) << slurp(dir / "run.log");
+    test::EngineBody b = lammps_body(dir);
+    EXPECT_NEAR(b.mass / doc.clump.mass(), 1, 1e-9);
+    std::vector<double> summed{b.moments[0], b.moments[1], b.moments[2]};
     std::sort(summed.begin(), summed.end());
-    EXPECT_GT(std::abs(summed[0] / (doc.clump.density * doc.clump.principal_moments[0]) - 1), 0.01);
-
-    // fix deposit with the molecule template: LAMMPS takes the header's mass and inertia.
+    EXPECT_GT(std::abs(summed[0] / (doc.clump.density * doc.clump.principal_moments[0]) - 1), 0.01)
+        << "reinit yes was expected to replace the header's inertia";
+    // Without `rotate 0 0 0 1` create_atoms turns the molecule at random: the infile's COM is then
+    // no longer where the atoms put it.
     std::filesystem::remove(dir / "bodies.txt");
-    std::string dep = deck("fix rig all rigid/small molecule mol clump\n"
-                           "region ins block -0.004 0.004 -0.004 0.004 -0.004 0.004\n"
-                           "fix dep all deposit 1 0 1 12345 region ins mol clump rigid rig near 0.001");
-    const std::string create = "create_atoms 0 single 0 0 0 mol clump 12345\n";
-    dep.replace(dep.find(create), create.size(), "");
-    dep.replace(dep.find("run 1"), 5, "run 2");
-    test::write_text(dir / "in.deposit", dep);
-    ASSERT_EQ(run_in(dir, "lmp -in in.deposit"), 0) << slurp(dir / "run.log");
-    row = last_row(dir / "bodies.txt");
-    ASSERT_GE(row.size(), 4u) << slurp(dir / "run.log");
-    expect_rel(row[0], doc.clump.mass(), 1e-5, "deposit mass");
-    std::vector<double> dg{row[1], row[2], row[3]};
-    std::sort(dg.begin(), dg.end());
-    for (int k = 0; k < 3; ++k) expect_rel(dg[k], doc.clump.density * doc.clump.principal_moments[k], 1e-5, "deposit moment");
+    std::filesystem::remove(dir / "atoms.txt");
+    test::write_text(dir / "in.rotated", lammps_deck("create_atoms 0 single 0 0 0 mol clump 12345",
+                                                     "fix rig all rigid/small molecule infile clump.infile reinit no"));
+    ASSERT_EQ(run_in(dir, "lmp -in in.rotated"), 0) << slurp(dir / "run.log");
+    b = lammps_body(dir);
+    const test::Pose pose = test::pose_of(doc.clump.spheres, b.spheres);
+    EXPECT_GT((b.com - pose.translation).norm(), 1e-7) << "a random rotation was expected to move the atoms";
   }
 }
 
-TEST(Engines, YadeScriptSetsOurMassAndInertia) {
+TEST(Engines, YadeBuildsOurBodyAtTheUnionCentreOfMass) {
   REQUIRE_PROGRAM("yade");
   for (const auto& [name, doc] : {std::pair{"asymmetric", asymmetric()}, std::pair{"sesame", sesame()}}) {
     SCOPED_TRACE(name);
     const auto dir = exported(doc, ExportTarget::yade, std::string("yade_") + name);
-    test::write_text(dir / "run.py",
-                     "exec(open('clump_yade.py').read())\ncid = add_clump()\nO.dt = 1e-8\nO.run(5, True)\n"
-                     "b = O.bodies[cid]\nprint('CLUMPKIT', b.isClump, b.state.mass, b.state.inertia[0], "
-                     "b.state.inertia[1], b.state.inertia[2])\n");
+    // Two clumps at arbitrary points, free fall with a contact engine, two O.run calls.
+    test::write_text(dir / "run.py", R"(exec(open('clump_yade.py').read())
+cid = add_clump(Vector3(0.01, -0.02, 0.03))
+other = add_clump(Vector3(0.05, 0.0, 0.0))
+O.engines = [ForceResetter(), InsertionSortCollider([Bo1_Sphere_Aabb()]),
+             InteractionLoop([Ig2_Sphere_Sphere_ScGeom()], [Ip2_FrictMat_FrictMat_FrictPhys()],
+                             [Law2_ScGeom_FrictPhys_CundallStrack()]),
+             NewtonIntegrator(gravity=(0, 0, -9.81), damping=0)]
+O.dt = 1e-5
+O.run(500, True)
+O.run(500, True)
+b = O.bodies[cid]
+R = b.state.ori.toRotationMatrix()
+print('CLUMPKIT', b.isClump, repr(b.state.mass), *[repr(x) for x in b.state.pos],
+      *[repr(R[i, j]) for i in range(3) for j in range(3)], *[repr(x) for x in b.state.inertia],
+      *[repr(x) for x in b.state.angVel])
+for i in sorted(b.shape.members):
+    print('MEMBER', *[repr(x) for x in O.bodies[i].state.pos])
+print('MATERIALS', len(O.materials))
+)");
     ASSERT_EQ(run_in(dir, "yade -n -x run.py"), 0) << slurp(dir / "run.log");
     const std::string log = slurp(dir / "run.log");
     const auto at = log.find("CLUMPKIT True ");
     ASSERT_NE(at, std::string::npos) << log;
     std::stringstream ss(log.substr(at + 14));
-    double m, i1, i2, i3;
-    ss >> m >> i1 >> i2 >> i3;
-    expect_rel(m, doc.clump.mass(), 1e-9, "mass");
-    expect_rel(i1, doc.clump.density * doc.clump.principal_moments[0], 1e-9, "I1");
-    expect_rel(i2, doc.clump.density * doc.clump.principal_moments[1], 1e-9, "I2");
-    expect_rel(i3, doc.clump.density * doc.clump.principal_moments[2], 1e-9, "I3");
+    test::EngineBody b;
+    ss >> b.mass >> b.com.x() >> b.com.y() >> b.com.z();
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) ss >> b.axes(i, j);
+    ss >> b.moments.x() >> b.moments.y() >> b.moments.z() >> b.omega.x() >> b.omega.y() >> b.omega.z();
+    for (auto p = log.find("MEMBER "); p != std::string::npos; p = log.find("MEMBER ", p + 1)) {
+      std::stringstream ms(log.substr(p + 7));
+      Eigen::Vector3d x;
+      ms >> x.x() >> x.y() >> x.z();
+      b.spheres.push_back(x);
+    }
+    // One material per sphere, shared by both clumps (plus Yade's default).
+    EXPECT_NE(log.find(fmt::format("MATERIALS {}", doc.clump.spheres.size() + 1)), std::string::npos) << log;
+    EXPECT_LT(b.omega.norm(), 1e-9);
+    const ExportResult r = export_clump(doc, ExportTarget::yade, {});
+    const bool axes_warned = std::any_of(r.warnings.begin(), r.warnings.end(),
+                                         [](const std::string& w) { return w.find("principal axes") != std::string::npos; });
+    if (!axes_warned) {
+      test::expect_same_body(doc, b, "yade");
+    } else {
+      // Four spheres cannot carry the axes with positive masses: said, and the centre still exact.
+      EXPECT_EQ(name, std::string("asymmetric"));
+      const test::Pose pose = test::pose_of(doc.clump.spheres, b.spheres);
+      EXPECT_NEAR(b.mass / doc.clump.mass(), 1, 1e-12);
+      EXPECT_LT((b.com - pose.translation).norm(), 1e-12);
+    }
   }
 }
 
@@ -283,4 +379,65 @@ print('VTP OK')
 )");
   ASSERT_EQ(run_in(dir, "/usr/bin/python3 check.py"), 0) << slurp(dir / "run.log");
   EXPECT_NE(slurp(dir / "run.log").find("VTP OK"), std::string::npos);
+}
+
+// PyChrono is not a Debian package: the exported script is run by Python against a stand-in
+// `pychrono` module that records what the script hands to Chrono (ChBodyEasyClusterOfSpheres'
+// positions, radii and density, then SetMass, SetInertiaXX, SetInertiaXY), under Chrono 9's name
+// for the vector (ChVector3d) and then Chrono 8's (ChVectorD).
+TEST(Engines, ChronoScriptHandsOverOurSpheresMassAndInertiaUnderBothVectorNames) {
+  if (std::system("/usr/bin/python3 -c 'pass' >/dev/null 2>&1") != 0) GTEST_SKIP() << "no /usr/bin/python3";
+  const ClumpDocument doc = asymmetric();
+  const auto dir = exported(doc, ExportTarget::chrono, "chrono");
+  for (const std::string vector_name : {"ChVector3d", "ChVectorD"}) {
+    SCOPED_TRACE(vector_name);
+    std::filesystem::create_directories(dir / "stub" / "pychrono");
+    test::write_text(dir / "stub" / "pychrono" / "__init__.py", fmt::format(R"(
+class {0}:
+    def __init__(self, x, y, z): self.v = (x, y, z)
+calls = []
+class ChBodyEasyClusterOfSpheres:
+    def __init__(self, positions, radii, density, visualize, collide, material):
+        calls.append(('cluster', [p.v for p in positions], list(radii), density))
+    def SetMass(self, m): calls.append(('mass', m))
+    def SetInertiaXX(self, v): calls.append(('inertia_xx', v.v))
+    def SetInertiaXY(self, v): calls.append(('inertia_xy', v.v))
+)",
+                                                                         vector_name));
+    test::write_text(dir / "check.py", R"(import json, sys
+sys.path.insert(0, 'stub')
+import pychrono
+exec(open('clump_chrono.py').read())
+make_clump(None)
+for call in pychrono.calls:
+    print('CALL', call[0], json.dumps(call[1:]))
+)");
+    ASSERT_EQ(run_in(dir, "/usr/bin/python3 check.py"), 0) << slurp(dir / "run.log");
+    const std::string log = slurp(dir / "run.log");
+    const auto values = [&](const std::string& call) {
+      std::vector<double> v;
+      const auto at = log.find("CALL " + call + " ");
+      EXPECT_NE(at, std::string::npos) << call << "\n" << log;
+      if (at == std::string::npos) return v;
+      std::string numbers = log.substr(at + 6 + call.size(), log.find('\n', at) - at - 6 - call.size());
+      for (char& ch : numbers)
+        if (ch == '[' || ch == ']' || ch == ',') ch = ' ';
+      std::stringstream ss(numbers);
+      for (double x; ss >> x;) v.push_back(x);
+      return v;
+    };
+    const auto cluster = values("cluster");
+    const std::size_t n = doc.clump.spheres.size();
+    ASSERT_EQ(cluster.size(), 4 * n + 1);
+    for (std::size_t i = 0; i < n; ++i) {
+      for (int k = 0; k < 3; ++k) EXPECT_EQ(cluster[3 * i + static_cast<std::size_t>(k)], doc.clump.spheres[i].centre[k]);
+      EXPECT_EQ(cluster[3 * n + i], doc.clump.spheres[i].radius);
+    }
+    EXPECT_NEAR(cluster[4 * n] / doc.clump.density, 1, 1e-15);
+    EXPECT_NEAR(values("mass").at(0) / doc.clump.mass(), 1, 1e-15);
+    const auto xx = values("inertia_xx");
+    ASSERT_EQ(xx.size(), 3u);
+    for (int k = 0; k < 3; ++k) EXPECT_NEAR(xx[static_cast<std::size_t>(k)] / (doc.clump.density * doc.clump.principal_moments[k]), 1, 1e-15);
+    EXPECT_EQ(values("inertia_xy"), (std::vector<double>{0, 0, 0}));
+  }
 }

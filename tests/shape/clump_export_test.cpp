@@ -97,10 +97,18 @@ TEST(ClumpExport, UnitDensityAndPerUnitMassConventions) {
   const std::string command = pfc.substr(pfc.find("clump template create"));
   EXPECT_NEAR(after(command, " volume ", 1)[0] / 1.352979e-9, 1, 1e-6);
   EXPECT_NEAR(after(command, " inertia ", 1)[0] / 0.144949e-15, 1, 1e-5);
-  // Kratos: principal inertia per unit mass.
+  // Kratos: principal inertia per unit mass, one per line (its reader takes the first value of
+  // each of the three lines after the keyword).
   const ExportResult kr = export_clump(d, ExportTarget::kratos, {});
   const std::string& clu = file(kr, "clump.clu");
-  EXPECT_NEAR(after(clu, "Inertia per unit mass\n", 1)[0] / (0.144949 / 1.352979 * 1e-6), 1, 1e-5);
+  const std::string block = clu.substr(clu.find("Inertia per unit mass\n") + 22);
+  std::stringstream lines(block);
+  std::vector<double> per_line;
+  for (std::string l; std::getline(lines, l) && per_line.size() < 3;) per_line.push_back(std::stod(l));
+  ASSERT_EQ(per_line.size(), 3u);
+  EXPECT_NEAR(per_line[0] / (0.144949 / 1.352979 * 1e-6), 1, 1e-5);
+  EXPECT_NEAR(per_line[1] / (0.506860 / 1.352979 * 1e-6), 1, 1e-5);
+  EXPECT_NEAR(per_line[2] / (0.506860 / 1.352979 * 1e-6), 1, 1e-5);
 }
 
 TEST(ClumpExport, ScaleLaws) {
@@ -110,7 +118,7 @@ TEST(ClumpExport, ScaleLaws) {
   const ExportResult yr = export_clump(reference(), ExportTarget::yade, o);
   const std::string& y = file(yr, "clump_yade.py");
   EXPECT_NEAR(after(y, "state.mass = ", 1)[0] / (1.352979e-9 * s * s * s), 1, 1e-6);  // m ~ s^3
-  const auto I = after(y, "state.inertia = Vector3(", 1);
+  const auto I = after(y, "clump_moments = (", 1);
   EXPECT_NEAR(I[0] / (0.144949e-15 * std::pow(s, 5)), 1, 1e-5);  // I ~ s^5
 }
 

@@ -22,6 +22,14 @@ shape::Mesh unit_tetrahedron(double s) {
   return m;
 }
 
+shape::ClumpDocument asymmetric_clump() {
+  shape::ClumpDocument d;
+  d.clump = shape::canonical_clump({{{0, 0, 0}, 1.0e-3}, {{1.2e-3, 0.2e-3, 0}, 0.7e-3},
+                                    {{-0.9e-3, 0.5e-3, 0.1e-3}, 0.5e-3}, {{0.3e-3, -0.8e-3, 0.3e-3}, 0.45e-3}});
+  d.clump.density = 1500;
+  return d;
+}
+
 shape::Mesh overlapping_cubes() {
   shape::Mesh a = box(1, 1, 1);
   const shape::Mesh b = shape::transformed(box(1, 1, 1), Eigen::Matrix3d::Identity(), Eigen::Vector3d::Constant(0.5));

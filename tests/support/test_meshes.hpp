@@ -1,6 +1,7 @@
 #pragma once
 // Small closed meshes with known mass properties, and scratch directories, for tests.
 #include "clumpkit/error.hpp"
+#include "clumpkit/shape/clump_document.hpp"
 #include "clumpkit/shape/mesh.hpp"
 
 #include <gtest/gtest.h>
@@ -17,6 +18,9 @@ shape::Mesh box(double a, double b, double c);
 shape::Mesh unit_tetrahedron(double s = 1.0);
 // Two unit cubes overlapping by half in each direction, as one (self-intersecting) mesh.
 shape::Mesh overlapping_cubes();
+// Four overlapping spheres of distinct radii, no symmetry (distinct moments), density 1500: the
+// engines' and exporters' test clump.
+shape::ClumpDocument asymmetric_clump();
 // A fresh empty directory under the system temp dir, named after the running test.
 std::filesystem::path scratch_dir();
 // Writes text (or bytes) to a file.

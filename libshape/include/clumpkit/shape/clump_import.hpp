@@ -4,6 +4,7 @@
 #include "clumpkit/shape/units.hpp"
 
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -20,5 +21,14 @@ std::vector<std::string> import_format_names();
 // line for malformed input, non-positive radii, non-finite values, or an empty list.
 std::vector<Sphere> import_spheres(const std::filesystem::path& path, ImportFormat format,
                                    LengthUnit unit = LengthUnit::m);
+
+// The body mass a LAMMPS molecule file states in its header (`M mass`), in kg: the file's length
+// unit names its LAMMPS unit style (m: si, mass in kg; cm: cgs, mass in g). `note` says what was
+// taken or why nothing was (no header line, or a length unit no LAMMPS style has).
+struct StatedMass {
+  std::optional<double> kg;
+  std::string note;
+};
+StatedMass lammps_molecule_mass(const std::filesystem::path& path, LengthUnit unit = LengthUnit::m);
 
 }  // namespace clumpkit::shape
