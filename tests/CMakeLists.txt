@@ -44,3 +44,6 @@ add_dependencies(cli_tests clumpkit)
 
 clumpkit_test(study_tests unit study/statistics_test.cpp study/sphere_count_choice_test.cpp)
 target_link_libraries(study_tests PRIVATE clumpkit::study)
+
+clumpkit_test(bad_input_tests bad_input cli/bad_input_test.cpp)
+add_dependencies(bad_input_tests clumpkit)

@@ -11,6 +11,7 @@
 #include <cmath>
 #include <fstream>
 #include <map>
+#include <sstream>
 #include <string>
 
 namespace clumpkit::shape {
@@ -59,14 +60,68 @@ void check_file(const std::filesystem::path& path, const Assimp::Importer& impor
   }
 }
 
+// The element counts a PLY or OFF header states, checked against the bytes the file has: assimp
+// trusts them (a header claiming 1e8 vertices takes minutes, a short file crashes its
+// triangulation). Each vertex needs at least 12 bytes in binary PLY (three floats) and 6 in text
+// ("0 0 0\n"); each face 13 in binary (a count and three ints, or less with smaller types: 4)
+// and 8 in text ("3 0 1 2\n").
+void check_header_counts(const std::filesystem::path& path, std::uintmax_t size, const std::string& ext) {
+  std::ifstream in(path, std::ios::binary);
+  std::string line;
+  const auto refuse = [&](const std::string& what, double count, double bytes_each) {
+    throw Error(fmt::format("'{}' is corrupt or truncated: its header states {:.0f} {} (at least {:.0f} bytes), "
+                            "but the file has {} bytes; re-export it",
+                            path.string(), count, what, count * bytes_each, size));
+  };
+  if (ext == ".ply") {
+    bool binary = false;
+    double vertices = 0, faces = 0;
+    for (int n = 0; n < 200 && std::getline(in, line); ++n) {
+      std::stringstream ss(line);
+      std::string word, kind;
+      ss >> word;
+      if (word == "format") binary = line.find("binary") != std::string::npos;
+      if (word == "element") {
+        double count = -1;
+        ss >> kind >> count;
+        if (!(count >= 0)) throw Error(fmt::format("'{}': PLY header line '{}' has no element count; the file is corrupt", path.string(), line));
+        if (kind == "vertex") vertices = count;
+        if (kind == "face") faces = count;
+      }
+      if (word == "end_header") break;
+    }
+    const double need = vertices * (binary ? 12 : 6) + faces * (binary ? 4 : 8);
+    if (need > static_cast<double>(size)) refuse(fmt::format("vertices and {:.0f} faces", faces), vertices, need / std::max(vertices, 1.0));
+  } else if (ext == ".off") {
+    std::string word, tokens;  // OFF (or COFF, NOFF, ...), then the counts; '#' starts a comment
+    for (int n = 0; n < 200 && std::getline(in, line); ++n) {
+      if (const auto cut = line.find('#'); cut != std::string::npos) line.resize(cut);
+      tokens.push_back(' ');
+      tokens.append(line);
+    }
+    std::stringstream ss(tokens);
+    double vertices = -1, faces = -1;
+    ss >> word >> vertices >> faces;
+    if (!ss || vertices < 0 || faces < 0)
+      throw Error(fmt::format("'{}': the OFF header has no vertex and face counts after '{}'; the file is corrupt", path.string(), word));
+    const double need = vertices * 6 + faces * 8;
+    if (need > static_cast<double>(size)) refuse(fmt::format("vertices and {:.0f} faces", faces), vertices, need / std::max(vertices, 1.0));
+  }
+}
+
 }  // namespace
 
 Mesh load_mesh(const std::filesystem::path& path, LengthUnit unit, LoadReport* report) {
   Assimp::Importer importer;
   check_file(path, importer);
+  check_header_counts(path, std::filesystem::file_size(path), lower(path.extension().string()));
   importer.SetPropertyBool(AI_CONFIG_PP_PTV_NORMALIZE, false);
-  const aiScene* scene = importer.ReadFile(path.string(), aiProcess_Triangulate | aiProcess_PreTransformVertices);
-  if (!scene && std::string(importer.GetErrorString()).find("No output meshes") != std::string::npos)
+  // ValidateDataStructure runs first: it turns bad indices and short arrays of a broken file into
+  // an error instead of a crash in the steps after it.
+  const aiScene* scene = importer.ReadFile(
+      path.string(), aiProcess_ValidateDataStructure | aiProcess_Triangulate | aiProcess_PreTransformVertices);
+  if (!scene && (std::string(importer.GetErrorString()).find("No output meshes") != std::string::npos ||
+                 std::string(importer.GetErrorString()).find("contains no faces") != std::string::npos))
     throw Error(fmt::format("'{}' holds no triangle faces; a solid needs a closed surface of faces", path.string()));
   if (!scene)
     throw Error(fmt::format("cannot read '{}' as a mesh: {}; check that the file is a valid mesh of its format",
@@ -98,6 +153,10 @@ Mesh load_mesh(const std::filesystem::path& path, LengthUnit unit, LoadReport* r
         ++rep.dropped_primitives;
         continue;
       }
+      for (unsigned k = 0; k < 3; ++k)
+        if (face.mIndices[k] >= am->mNumVertices)
+          throw Error(fmt::format("'{}': face {} refers to vertex {}, but the mesh has {} vertices; the file is "
+                                  "corrupt, re-export it", path.string(), f, face.mIndices[k], am->mNumVertices));
       mesh.faces.push_back({remap[face.mIndices[0]], remap[face.mIndices[1]], remap[face.mIndices[2]]});
     }
   }

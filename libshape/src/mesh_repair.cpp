@@ -14,12 +14,16 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <limits>
 #include <map>
 
 namespace clumpkit::shape {
 namespace {
 
 namespace PMP = CGAL::Polygon_mesh_processing;
+
+constexpr double max_wrap_ratio = 1000;    // diagonal / alpha: about 1e6 wrap triangles
+constexpr double max_offset_ratio = 1e5;   // diagonal / offset
 
 // Merges vertices within `tol` of each other (grid hashing, first vertex kept).
 Mesh welded(const Mesh& mesh, double tol) {
@@ -80,6 +84,43 @@ double largest_hole(const Mesh& mesh) {
   return largest;
 }
 
+// Faces whose corners welding has merged (two indices equal).
+std::size_t collapsed_faces(const Mesh& mesh) {
+  std::size_t n = 0;
+  for (const auto& f : mesh.faces) n += f[0] == f[1] || f[1] == f[2] || f[0] == f[2];
+  return n;
+}
+
+double shortest_edge(const Mesh& mesh) {
+  double e = std::numeric_limits<double>::infinity();
+  for (const auto& f : mesh.faces)
+    for (int k = 0; k < 3; ++k) {
+      const double l = (mesh.vertices[static_cast<std::size_t>(f[k])] - mesh.vertices[static_cast<std::size_t>(f[(k + 1) % 3])]).norm();
+      if (l > 0) e = std::min(e, l);
+    }
+  return e;
+}
+
+// Bounds before any work: finite, non-negative, and a wrap whose size the machine can hold
+// (the wrap's surface has about (diagonal / alpha)^2 triangles).
+void check_repair_options(const RepairOptions& o, double diag) {
+  const auto finite_non_negative = [](double x, const char* what) {
+    if (!std::isfinite(x) || x < 0) throw Error(fmt::format("{} must be a finite distance >= 0 (got {})", what, x));
+  };
+  finite_non_negative(o.weld_tolerance, "the weld distance (--weld)");
+  finite_non_negative(o.alpha, "the alpha-wrap radius (--alpha)");
+  finite_non_negative(o.offset, "the alpha-wrap offset (--offset)");
+  if (o.alpha > 0 && o.alpha < diag / max_wrap_ratio)
+    throw Error(fmt::format("the alpha-wrap radius (--alpha) {:g} m is below the mesh's diagonal / {:.0f} ({:g} m): "
+                            "the wrap would need about {:.0e} triangles; use {:g} m or more (--alpha is in the mesh's units)",
+                            o.alpha, max_wrap_ratio, diag / max_wrap_ratio, std::pow(diag / o.alpha, 2),
+                            diag / max_wrap_ratio));
+  if (o.offset > 0 && o.offset < diag / max_offset_ratio)
+    throw Error(fmt::format("the alpha-wrap offset (--offset) {:g} m is below the mesh's diagonal / {:.0e} ({:g} m), "
+                            "finer than the wrap can resolve; use {:g} m or more (--offset is in the mesh's units)",
+                            o.offset, max_offset_ratio, diag / max_offset_ratio, diag / max_offset_ratio));
+}
+
 }  // namespace
 
 Mesh repair_mesh(const Mesh& input, const RepairOptions& options, RepairReport* report) {
@@ -90,8 +131,14 @@ Mesh repair_mesh(const Mesh& input, const RepairOptions& options, RepairReport* 
   rep.volume_before = rep.before.signed_volume;
   const double diag = bounds(input).diagonal();
   if (!(diag > 0)) throw Error("cannot repair a mesh whose vertices all coincide");
+  check_repair_options(options, diag);
 
   Mesh mesh = welded(input, options.weld_tolerance);
+  if (const auto collapsed = collapsed_faces(mesh); collapsed > 0)
+    throw Error(fmt::format("the weld distance (--weld) {:g} m joins both ends of an edge in {} faces (shortest edge "
+                            "{:g} m): it would collapse the mesh, not close its cracks; use a weld distance below the "
+                            "shortest edge",
+                            options.weld_tolerance, collapsed, shortest_edge(input)));
   if (mesh.vertices.size() != input.vertices.size())
     rep.actions.push_back(fmt::format("welded {} vertices within {:g} m",
                                       input.vertices.size() - mesh.vertices.size(), options.weld_tolerance));
@@ -134,6 +181,12 @@ Mesh repair_mesh(const Mesh& input, const RepairOptions& options, RepairReport* 
     rep.actions.push_back(fmt::format("alpha-wrapped (alpha {:g} m, offset {:g} m) because the mesh stayed {}",
                                       rep.alpha, rep.offset, h.watertight() ? "self-intersecting" : "open"));
     h = mesh_health(mesh);
+    // A wrap of an open sheet is a skin 2 x offset thick around it: a wafer, not the seed's solid.
+    if (std::abs(h.signed_volume) <= 4 * rep.offset * surface_area(input))
+      throw Error(fmt::format("the mesh is an open sheet, not the surface of a solid (the wrap around it has the "
+                              "volume of a {:g} m skin over its {:g} m^2); nothing encloses a volume to repair: "
+                              "export the closed surface of the seed",
+                              2 * rep.offset, surface_area(input)));
   }
   rep.after = h;
   rep.volume_after = h.signed_volume;

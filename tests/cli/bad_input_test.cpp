@@ -1,0 +1,94 @@
+// Hostile but fair input (issue 18): each case is the command that crashed, hung or accepted
+// nonsense, and what it must do now: `error: ...` naming the problem, exit 1, in well under a
+// second, and no output file.
+#include "support/run_command.hpp"
+#include "support/test_meshes.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <cstring>
+
+using namespace clumpkit;
+using test::run_clumpkit;
+
+namespace {
+
+const auto q = test::shell_quote;
+
+// A binary little-endian PLY of the unit tetrahedron, optionally with a bad index or a header
+// that claims more vertices than it holds.
+std::string binary_ply(int bad_index = -1, long claimed_vertices = 4) {
+  const float v[4][3] = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+  std::int32_t f[4][3] = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
+  if (bad_index >= 0) f[3][2] = bad_index;
+  std::string s = "ply\nformat binary_little_endian 1.0\nelement vertex " + std::to_string(claimed_vertices) +
+                  "\nproperty float x\nproperty float y\nproperty float z\nelement face 4\n"
+                  "property list uchar int vertex_indices\nend_header\n";
+  s.append(reinterpret_cast<const char*>(v), sizeof v);
+  for (const auto& face : f) {
+    s.push_back(3);
+    s.append(reinterpret_cast<const char*>(face), sizeof face);
+  }
+  return s;
+}
+
+std::string cube_stl() {
+  const double v[8][3] = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0}, {0, 0, 1}, {1, 0, 1}, {0, 1, 1}, {1, 1, 1}};
+  const int f[12][3] = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4},
+                        {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}};
+  std::string s = "solid c\n";
+  for (const auto& t : f) {
+    s += "facet normal 0 0 0\nouter loop\n";
+    for (int k : t) s += "vertex " + std::to_string(v[k][0]) + " " + std::to_string(v[k][1]) + " " + std::to_string(v[k][2]) + "\n";
+    s += "endloop\nendfacet\n";
+  }
+  return s + "endsolid c\n";
+}
+
+// Exit 1 with `error:` and the expected words on stderr.
+void expect_refused(const std::string& args, const std::string& words) {
+  SCOPED_TRACE(args);
+  const auto r = run_clumpkit(args);
+  EXPECT_EQ(r.status, 1) << r.out << r.err;
+  EXPECT_NE(r.err.find("error:"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(words), std::string::npos) << r.err;
+}
+
+}  // namespace
+
+TEST(BadInput, BrokenMeshFilesAreRefusedNotCrashedOn) {
+  const auto dir = test::scratch_dir();
+  const std::string good = binary_ply();
+  test::write_text(dir / "truncated.ply", good.substr(0, good.size() - 20));
+  test::write_text(dir / "bad_index.ply", binary_ply(99));
+  test::write_text(dir / "claims.ply", binary_ply(-1, 100000000));
+  test::write_text(dir / "truncated.off", "OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0");
+  test::write_text(dir / "short_face.off",
+                   "OFF\n4 4 0\n0.000000000 0.000000000 0.0000000000\n1.0000000000 0.0000000000 0.0000000\n"
+                   "0.00000000 1.000000000 0.00000000\n0.0000000 0.0000000 1.0000000\n3 0 2 1\n3 0 1 3\n3 0");
+  test::write_text(dir / "good.ply", good);
+  ASSERT_EQ(run_clumpkit("mesh info " + q(dir / "good.ply")).status, 0);
+  expect_refused("mesh info " + q(dir / "truncated.ply"), "out of range");
+  expect_refused("mesh info " + q(dir / "bad_index.ply"), "out of range");
+  expect_refused("mesh check " + q(dir / "claims.ply"), "header states 100000000 vertices");
+  expect_refused("mesh info " + q(dir / "truncated.off"), "truncated");
+  expect_refused("mesh info " + q(dir / "short_face.off"), "cannot read");
+}
+
+TEST(BadInput, RepairOptionsThatWouldCollapseOrExhaustTheMachineAreRefused) {
+  const auto dir = test::scratch_dir();
+  test::write_text(dir / "cube.stl", cube_stl());
+  test::write_text(dir / "tri.stl", "solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\n"
+                                    "endloop\nendfacet\nendsolid t\n");
+  const std::string out = " -o " + q(dir / "out.stl");
+  expect_refused("mesh repair " + q(dir / "cube.stl") + " --weld 100" + out, "would collapse the mesh");
+  expect_refused("mesh repair " + q(dir / "cube.stl") + " --weld 2" + out, "would collapse the mesh");
+  expect_refused("mesh repair " + q(dir / "cube.stl") + " --weld -1" + out, "finite distance >= 0");
+  expect_refused("mesh repair " + q(dir / "tri.stl") + " --alpha 1e-9" + out, "triangles");
+  expect_refused("mesh repair " + q(dir / "tri.stl") + " --alpha nan" + out, "finite distance >= 0");
+  expect_refused("mesh repair " + q(dir / "tri.stl") + out, "open sheet");
+  EXPECT_FALSE(std::filesystem::exists(dir / "out.stl"));
+  // A weld below the shortest edge still works.
+  EXPECT_EQ(run_clumpkit("mesh repair " + q(dir / "cube.stl") + " --weld 0.5" + out).status, 0);
+}
