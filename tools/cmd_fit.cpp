@@ -1,5 +1,6 @@
 // clumpkit fit MESH -n N|auto -o CLUMP.json
 #include "cli.hpp"
+#include "clumpkit/bounds.hpp"
 #include "clumpkit/atomic_file.hpp"
 #include "clumpkit/error.hpp"
 #include "clumpkit/shape/clump_document.hpp"
@@ -16,6 +17,7 @@
 #include <cmath>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <unistd.h>
 
 namespace clumpkit::cli {
@@ -25,7 +27,8 @@ using namespace clumpkit::shape;
 
 struct FitArgs {
   std::string mesh, count = "", output, units = "mm", containment = "inside", mass;
-  double min_radius = 0, tolerance = 0, waviness = 0.2, inertia = 0.5, density = 0, target = 0;
+  std::optional<double> min_radius, tolerance, density;  // not given: the documented defaults
+  double waviness = 0.2, inertia = 0.5, target = 0;
   double shear_modulus = 1e7, poisson = 0.3;
   std::uint64_t seed = 1;
   int volume_samples = 40000, surface_samples = 3000;
@@ -35,7 +38,23 @@ struct FitArgs {
 // Sphere counts tried by -n auto before bisecting: about 1.4x apart.
 const int auto_counts[] = {1, 2, 3, 4, 6, 8, 11, 15, 20, 28, 38, 50, 70, 100, 140, 200};
 
+// Every number of the command checked before any work, with the bound of its kind.
+void check_fit_numbers(const FitArgs& a) {
+  if (a.density) checked(*a.density, density_bound, "--density");
+  checked(a.shear_modulus, shear_modulus_bound, "--shear-modulus");
+  checked(a.poisson, poisson_ratio_bound, "--poisson");
+  checked(a.waviness, objective_weight_bound, "--waviness-weight");
+  checked(a.inertia, objective_weight_bound, "--inertia-weight");
+  if (a.min_radius && !(std::isfinite(*a.min_radius) && *a.min_radius > 0))
+    throw Error(fmt::format("--min-radius must be a positive length in mesh units (got {}); leave it out for the "
+                            "default T/4", *a.min_radius));
+  if (a.tolerance && !(std::isfinite(*a.tolerance) && *a.tolerance >= 0))
+    throw Error(fmt::format("--tolerance must be a length >= 0 in mesh units (got {}); leave it out for the default "
+                            "1% of r_eq", *a.tolerance));
+}
+
 void run_fit(const FitArgs& a) {
+  check_fit_numbers(a);
   const LengthUnit unit = parse_length_unit(a.units);
   const double s = metres_per(unit);
   const bool automatic = a.count == "auto";
@@ -63,8 +82,8 @@ void run_fit(const FitArgs& a) {
   if (!warning.empty()) warn(warning);
 
   FitOptions opt;
-  opt.min_radius = a.min_radius * s;
-  opt.containment_tolerance = a.tolerance * s;
+  opt.min_radius = a.min_radius.value_or(0) * s;  // 0: the fitter's default
+  opt.containment_tolerance = a.tolerance.value_or(0) * s;
   opt.waviness_weight = a.waviness;
   opt.inertia_weight = a.inertia;
   opt.containment = a.containment == "free" ? Containment::free : Containment::inside;
@@ -81,7 +100,7 @@ void run_fit(const FitArgs& a) {
   const ClumpFitter fitter(mesh, opt);
   MassSpec spec;
   if (!a.mass.empty()) spec.mass = parse_mass(a.mass);
-  if (a.density > 0) spec.density = a.density;
+  spec.density = a.density;
   const TimeStepMaterial material{a.shear_modulus, a.poisson};
 
   FitResult result;
@@ -159,10 +178,11 @@ double parse_mass(const std::string& text) {
     throw Error(fmt::format("--mass '{}' is not a number; write e.g. 2.7mg, 0.0027g or 2.7e-6kg", text));
   }
   const std::string unit = text.substr(used);
-  const double k = unit == "" || unit == "kg" ? 1.0 : unit == "g" ? 1e-3 : unit == "mg" ? 1e-6 : -1.0;
+  if (unit.empty())
+    throw Error(fmt::format("--mass '{}' has no unit; write it with one: {}mg, {}g or {}kg", text, text, text, text));
+  const double k = unit == "kg" ? 1.0 : unit == "g" ? 1e-3 : unit == "mg" ? 1e-6 : -1.0;
   if (k < 0) throw Error(fmt::format("--mass unit '{}' is unknown; use kg, g or mg", unit));
-  if (!(v > 0 && std::isfinite(v))) throw Error(fmt::format("--mass must be positive (got '{}')", text));
-  return v * k;
+  return checked(v * k, particle_mass_bound, fmt::format("--mass ({})", text));
 }
 
 void add_fit_command(CLI::App& app, Status&) {

@@ -74,8 +74,8 @@ PilingConfig load_piling_config(const std::filesystem::path& path, const PilingC
   }
   if (const auto* t = root["seed"].as_table()) {
     r.only(*t, "seed.", {"shear_modulus", "poisson_ratio", "size_sd", "size_classes"});
-    c.seed_shear_modulus = r.number(*t, "seed.", "shear_modulus", c.seed_shear_modulus, 1e4, 1e12);
-    c.seed_poisson = r.number(*t, "seed.", "poisson_ratio", c.seed_poisson, 0.0, 0.49);
+    c.seed_shear_modulus = r.number(*t, "seed.", "shear_modulus", c.seed_shear_modulus, shear_modulus_bound);
+    c.seed_poisson = r.number(*t, "seed.", "poisson_ratio", c.seed_poisson, poisson_ratio_bound);
     c.size_sd = r.number(*t, "seed.", "size_sd", c.size_sd, 0.0, 0.3);
     c.size_classes = static_cast<int>(r.number(*t, "seed.", "size_classes", c.size_classes, 1, 8));
   }
@@ -85,8 +85,8 @@ PilingConfig load_piling_config(const std::filesystem::path& path, const PilingC
     if (!t) continue;
     const std::string at = std::string(name) + ".";
     r.only(*t, at, {"shear_modulus", "poisson_ratio"});
-    *G = r.number(*t, at, "shear_modulus", *G, 1e4, 1e13);
-    *nu = r.number(*t, at, "poisson_ratio", *nu, 0.0, 0.49);
+    *G = r.number(*t, at, "shear_modulus", *G, shear_modulus_bound);
+    *nu = r.number(*t, at, "poisson_ratio", *nu, poisson_ratio_bound);
   }
   c.seed_seed = interaction(r, root, "seed_seed", c.seed_seed);
   c.seed_glass = interaction(r, root, "seed_glass", c.seed_glass);

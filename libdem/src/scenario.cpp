@@ -39,13 +39,13 @@ Scenario load_scenario(const std::filesystem::path& path) {
       const std::string at = fmt::format("material[{}].", i);
       r.only(t, at, {"name", "youngs_modulus", "shear_modulus", "poisson_ratio", "density"});
       const std::string name = r.text(t, at, "name", std::nullopt);
-      const double nu = r.number(t, at, "poisson_ratio", 0.3, 0.0, 0.5);
+      const double nu = r.number(t, at, "poisson_ratio", 0.3, poisson_ratio_bound);
       double E = 0;
       if (t.contains("youngs_modulus") && t.contains("shear_modulus"))
         r.fail(at + "shear_modulus", "give youngs_modulus or shear_modulus, not both");
-      if (t.contains("shear_modulus")) E = youngs_modulus(r.number(t, at, "shear_modulus", std::nullopt, 1.0, 1e13), nu);
-      else E = r.number(t, at, "youngs_modulus", std::nullopt, 1.0, 1e13);
-      const double rho = r.number(t, at, "density", std::nullopt, 1.0, 1e5);
+      if (t.contains("shear_modulus")) E = youngs_modulus(r.number(t, at, "shear_modulus", std::nullopt, shear_modulus_bound), nu);
+      else E = r.number(t, at, "youngs_modulus", std::nullopt, youngs_modulus_bound);
+      const double rho = r.number(t, at, "density", std::nullopt, density_bound);
       if (material.count(name)) r.fail(at + "name", "'" + name + "' is defined twice");
       material[name] = static_cast<int>(w.materials.size());
       w.materials.push_back({{E, nu}, rho});
@@ -181,7 +181,7 @@ Scenario load_scenario(const std::filesystem::path& path) {
       tpl = body_template(doc.clump);
     } else {
       const double rad = r.number(t, at, "sphere_radius", std::nullopt, 1e-7, 10.0);
-      const double rho = r.number(t, at, "density", w.materials[m].density, 1.0, 1e5);
+      const double rho = r.number(t, at, "density", w.materials[m].density, density_bound);
       tpl.spheres.push_back({Eigen::Vector3d::Zero(), rad});
       tpl.mass = rho * 4.0 / 3.0 * std::numbers::pi * rad * rad * rad;
       tpl.inertia = Eigen::Vector3d::Constant(0.4 * tpl.mass * rad * rad);

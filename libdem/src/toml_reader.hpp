@@ -1,6 +1,7 @@
 #pragma once
 // Reading TOML configs with errors that name the file, the key and what is expected
 // (scenarios and piling configs share it).
+#include "clumpkit/bounds.hpp"
 #include "clumpkit/dem/world.hpp"
 #include "clumpkit/error.hpp"
 
@@ -43,6 +44,12 @@ struct Reader {
     if (!std::isfinite(*v) || *v < lo || *v > hi)
       fail(where + key, fmt::format("{} is out of range [{:g}, {:g}]", *v, lo, hi));
     return *v;
+  }
+
+  // A value of a physical kind, within that kind's bound (clumpkit/bounds.hpp).
+  double number(const toml::table& t, const std::string& where, const std::string& key, std::optional<double> fallback,
+                const Bound& bound) const {
+    return number(t, where, key, fallback, bound.lo, bound.hi);
   }
 
   Eigen::Vector3d vec3(const toml::table& t, const std::string& where, const std::string& key,

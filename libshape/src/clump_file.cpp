@@ -1,6 +1,7 @@
 #include "clumpkit/shape/clump_file.hpp"
 
 #include "clumpkit/atomic_file.hpp"
+#include "clumpkit/bounds.hpp"
 #include "clumpkit/error.hpp"
 #include "clumpkit/shape/json_eigen.hpp"
 
@@ -149,14 +150,17 @@ ClumpDocument document_from_json(const nlohmann::json& j, const std::string& whe
   doc.clump = canonical_clump(body);
   doc.clump.translation = doc.clump.rotation * t + doc.clump.translation;
   doc.clump.rotation = doc.clump.rotation * R;
+  // A number the file must hold, bounded by its kind (clumpkit/bounds.hpp).
+  const auto number = [&](const nlohmann::json& v, const Bound& b, const std::string& key) {
+    if (!v.is_number()) throw Error(fmt::format("{}: {} must be a number", where, key));
+    return checked(v.get<double>(), b, where + ": " + key);
+  };
   double density = 1000;
-  if (j.contains("mass_properties") && j["mass_properties"].contains("density")) {
-    if (!j["mass_properties"]["density"].is_number() || !(j["mass_properties"]["density"].get<double>() > 0))
-      throw Error(where + ": mass_properties.density must be a positive number");
-    density = j["mass_properties"]["density"].get<double>();
-  }
+  if (j.contains("mass_properties") && j["mass_properties"].contains("density"))
+    density = number(j["mass_properties"]["density"], density_bound, "mass_properties.density");
   doc.clump.density = density;
-  if (j.contains("particle_mass") && j["particle_mass"].is_number()) doc.particle_mass = j["particle_mass"].get<double>();
+  if (j.contains("particle_mass") && !j["particle_mass"].is_null())
+    doc.particle_mass = number(j["particle_mass"], particle_mass_bound, "particle_mass");
   if (j.contains("metrics") && j["metrics"].is_object()) {
     try {
       doc.metrics = metrics_from_json(j["metrics"]);
@@ -165,8 +169,11 @@ ClumpDocument document_from_json(const nlohmann::json& j, const std::string& whe
     }
   }
   if (j.contains("time_step") && j["time_step"].contains("material")) {
-    doc.material.shear_modulus = j["time_step"]["material"].value("shear_modulus", doc.material.shear_modulus);
-    doc.material.poisson_ratio = j["time_step"]["material"].value("poisson_ratio", doc.material.poisson_ratio);
+    const auto& m = j["time_step"]["material"];
+    if (m.contains("shear_modulus"))
+      doc.material.shear_modulus = number(m["shear_modulus"], shear_modulus_bound, "time_step.material.shear_modulus");
+    if (m.contains("poisson_ratio"))
+      doc.material.poisson_ratio = number(m["poisson_ratio"], poisson_ratio_bound, "time_step.material.poisson_ratio");
   }
   if (j.contains("notes") && j["notes"].is_array())
     for (const auto& n : j["notes"])
@@ -179,8 +186,19 @@ ClumpDocument document_from_json(const nlohmann::json& j, const std::string& whe
 }  // namespace
 
 ClumpDocument read_clump_file(const std::filesystem::path& path) {
+  std::error_code ec;
+  const auto status = std::filesystem::status(path, ec);
+  if (ec || !std::filesystem::exists(status))
+    throw Error(fmt::format("cannot read '{}': no such file; check the path", path.string()));
+  if (std::filesystem::is_directory(status))
+    throw Error(fmt::format("cannot read '{}': it is a directory, not a clump file", path.string()));
+  if (!std::filesystem::is_regular_file(status))
+    throw Error(fmt::format("cannot read '{}': not a regular file (a device or a pipe); give a clump file", path.string()));
+  constexpr std::uintmax_t max_bytes = 256u << 20;  // 1000 spheres take ~100 kB
+  if (std::filesystem::file_size(path, ec) > max_bytes)
+    throw Error(fmt::format("'{}' is larger than {} MB: not a clump file", path.string(), max_bytes >> 20));
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error(fmt::format("cannot read '{}': no such file; check the path", path.string()));
+  if (!in) throw Error(fmt::format("cannot read '{}': permission denied or unreadable", path.string()));
   std::stringstream ss;
   ss << in.rdbuf();
   nlohmann::json j;
@@ -189,6 +207,8 @@ ClumpDocument read_clump_file(const std::filesystem::path& path) {
   } catch (const nlohmann::json::parse_error& e) {
     throw Error(fmt::format("'{}' is not valid JSON ({}); is it truncated? Re-run `clumpkit fit` to rewrite it",
                             path.string(), e.what()));
+  } catch (const nlohmann::json::exception& e) {  // e.g. a number beyond double range (1e400)
+    throw Error(fmt::format("'{}' cannot be read as JSON: {}; fix the value it names", path.string(), e.what()));
   }
   const std::string where = fmt::format("'{}'", path.string());
   try {

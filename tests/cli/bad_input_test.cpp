@@ -92,3 +92,41 @@ TEST(BadInput, RepairOptionsThatWouldCollapseOrExhaustTheMachineAreRefused) {
   // A weld below the shortest edge still works.
   EXPECT_EQ(run_clumpkit("mesh repair " + q(dir / "cube.stl") + " --weld 0.5" + out).status, 0);
 }
+
+TEST(BadInput, FitNumbersOutOfTheirKindsBoundsAreRefusedBeforeAnyWork) {
+  const auto dir = test::scratch_dir();
+  const std::string fit = "fit " + q(test::source_path("meshes/sesame.stl")) + " -n 2 -o " + q(dir / "f.json") + " ";
+  for (const auto& [option, words] : std::vector<std::pair<std::string, std::string>>{
+           {"--density -5", "--density must be a density"},
+           {"--density 0", "--density must be a density"},
+           {"--density nan", "--density must be a density"},
+           {"--poisson 2", "--poisson must be a Poisson ratio"},
+           {"--poisson 0.5", "--poisson must be a Poisson ratio"},
+           {"--shear-modulus 0", "--shear-modulus must be a shear modulus"},
+           {"--shear-modulus nan", "--shear-modulus must be a shear modulus"},
+           {"--tolerance -1", "--tolerance must be a length >= 0"},
+           {"--tolerance nan", "--tolerance must be a length >= 0"},
+           {"--inertia-weight -1", "--inertia-weight must be a weight"},
+           {"--waviness-weight nan", "--waviness-weight must be a weight"},
+           {"--min-radius 0", "--min-radius must be a positive length"},
+           {"--mass 2.7", "has no unit"},
+           {"--mass -2.7mg", "the mass of one particle"}})
+    expect_refused(fit + option, words);
+  EXPECT_FALSE(std::filesystem::exists(dir / "f.json"));
+}
+
+TEST(BadInput, ClumpFilesWithImpossibleValuesAreTheUsersErrorNamingTheKey) {
+  const auto dir = test::scratch_dir();
+  const std::string head = R"({"format": "clumpkit-clump", "version": 1, "spheres": [[0, 0, 0, 0.001]])";
+  test::write_text(dir / "negative_mass.json", head + R"(, "particle_mass": -1e-6})");
+  test::write_text(dir / "negative_g.json", head + R"(, "time_step": {"material": {"shear_modulus": -5}}})");
+  test::write_text(dir / "overflow.json", head + R"(, "particle_mass": 1e400})");
+  test::write_text(dir / "density.json", head + R"(, "mass_properties": {"density": 0}})");
+  std::filesystem::create_directories(dir / "a_directory");
+  expect_refused("info " + q(dir / "negative_mass.json"), "particle_mass must be the mass of one particle");
+  expect_refused("info " + q(dir / "negative_g.json"), "time_step.material.shear_modulus must be a shear modulus");
+  expect_refused("info " + q(dir / "overflow.json"), "cannot be read as JSON");
+  expect_refused("info " + q(dir / "density.json"), "mass_properties.density must be a density");
+  expect_refused("info " + q(dir / "a_directory"), "it is a directory");
+  expect_refused("info /dev/zero", "not a regular file");
+}

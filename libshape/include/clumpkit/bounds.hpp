@@ -1,0 +1,40 @@
+#pragma once
+// The one place where each kind of physical value is bounded. The CLI, the TOML readers and the
+// clump-file reader check a value with the bound of its kind, under the name the user gave it (a
+// flag or a key), so a bound lives once and every door refuses the same nonsense.
+#include "clumpkit/error.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <string_view>
+
+namespace clumpkit {
+
+struct Bound {
+  double lo, hi;     // closed interval
+  const char* unit;  // as printed after the numbers ("" for none)
+  const char* why;   // what the bound protects, printed with the refusal
+};
+
+// Densities of granular solids, foams to metals.
+inline constexpr Bound density_bound{1.0, 1e5, "kg/m^3", "a density of a solid"};
+// Shear moduli from soft gels (1 kPa) to diamond.
+inline constexpr Bound shear_modulus_bound{1e3, 1e13, "Pa", "a shear modulus of a solid"};
+// Young's moduli: E = 2G(1 + nu) over the shear-modulus and Poisson-ratio bounds.
+inline constexpr Bound youngs_modulus_bound{2e3, 3e13, "Pa", "a Young's modulus of a solid"};
+// Poisson ratios of isotropic solids used in the Hertz and Rayleigh formulas; 0.5 is incompressible.
+inline constexpr Bound poisson_ratio_bound{0.0, 0.49, "", "a Poisson ratio of a compressible solid"};
+// Particle masses: a pollen grain (1e-12 kg) to a boulder (1e4 kg).
+inline constexpr Bound particle_mass_bound{1e-15, 1e4, "kg", "the mass of one particle"};
+// Weights of the fit objective's terms (0 switches a term off).
+inline constexpr Bound objective_weight_bound{0.0, 1e6, "", "a weight of the fit objective"};
+
+// x if it is finite and within b; otherwise clumpkit::Error naming `name`, the bound and the value.
+inline double checked(double x, const Bound& b, std::string_view name) {
+  if (std::isfinite(x) && x >= b.lo && x <= b.hi) return x;
+  const std::string unit = *b.unit ? std::string(" ") + b.unit : "";
+  throw Error(fmt::format("{} must be {} from {:g} to {:g}{} (got {})", name, b.why, b.lo, b.hi, unit, x));
+}
+
+}  // namespace clumpkit
