@@ -17,10 +17,31 @@ namespace clumpkit::dem {
 namespace {
 
 using P = PilingProtocol;
-// Primes above 10000, as LIGGGHTS requires of its seeds: one per size class, then the
-// distribution's and the insertion's.
-constexpr long primes[] = {15485863, 15485867, 32452843, 32452867, 49979687, 49979693, 67867967, 67867979, 86028121, 86028157};
+// Primes above 10000, as LIGGGHTS requires of its seeds: one per size class (their Monte Carlo,
+// skipped by use_density).
+constexpr long primes[] = {15485863, 15485867, 32452843, 32452867, 49979687, 49979693, 67867967, 67867979};
 constexpr int max_classes = 8;
+
+bool is_prime(long n) {
+  if (n < 2) return false;
+  for (long d = 2; d * d <= n; ++d)
+    if (n % d == 0) return false;
+  return true;
+}
+
+// The smallest prime >= n (trial division: n stays below ~1e9 here).
+long prime_at_least(long n) {
+  while (!is_prime(n)) ++n;
+  return n;
+}
+
+// The distribution's and the insertion's seeds from the config's insertion seed: distinct primes
+// above 10000 for every seed, so repeats with other seeds are other piles.
+std::pair<long, long> insertion_primes(std::uint64_t seed) {
+  const long base = 10007 + 1000 * static_cast<long>(seed % 1000000);
+  const long distribution = prime_at_least(base);
+  return {distribution, prime_at_least(distribution + 1)};
+}
 
 bool on_path(const std::string& program) {
   return std::system(fmt::format("command -v '{}' >/dev/null 2>&1", program).c_str()) == 0;
@@ -99,11 +120,12 @@ void write_piling_deck(const PilingConfig& c, const shape::Clump& clump, const L
     d += liggghts_template_fix(fmt::format("pts{}", k + 1), primes[k], clump, scales[k], k + 1);
     dist += fmt::format(" pts{} {:g}", k + 1, 1.0 / classes);
   }
-  d += fmt::format("fix pdd1 all particledistribution/discrete {} {}{}\n", primes[8], classes, dist);
+  const auto [distribution_seed, insertion_seed] = insertion_primes(c.seed);
+  d += fmt::format("fix pdd1 all particledistribution/discrete {} {}{}\n", distribution_seed, classes, dist);
   d += fmt::format("region ins block 0 {:.17g} 0 {:.17g} {:.17g} {:.17g} units box\n", L, W, z + P::insert_gap, plan.insert_top);
   d += fmt::format("fix ins all insert/pack seed {} distributiontemplate pdd1 insert_every once overlapcheck yes orientation random "
                    "all_in yes particles_in_region {} region ins ntry_mc 100000\n",
-                   primes[9], plan.bodies);
+                   insertion_seed, plan.bodies);
   d += "fix integr all multisphere allow_group_and_set yes\n";  // for mass(all) in the rest check
   const long check = std::max(1L, std::lround(0.01 / plan.time_step));  // rest checks every 10 ms
   const double fall = std::sqrt(2 * (plan.insert_top - z) / P::gravity);

@@ -2,6 +2,7 @@
 // seed accounted for, a resumed run identical to an uninterrupted one; and the bad input that
 // must fail before any long work.
 #include "clumpkit/dem/piling.hpp"
+#include "clumpkit/dem/piling_liggghts.hpp"
 #include "clumpkit/dem/piling_readout.hpp"
 #include "clumpkit/shape/clump_file.hpp"
 #include "support/run_command.hpp"
@@ -11,6 +12,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <sstream>
 #include <utility>
 
 using namespace clumpkit;
@@ -115,4 +117,32 @@ TEST(CliPile, RefusesBadInputWithClearErrors) {
                          "--measured-external 46.8 -o " + test::shell_quote(dir / "s"));
   EXPECT_EQ(r.status, 1);
   EXPECT_NE(r.err.find("--counts"), std::string::npos) << r.err;
+}
+
+// The LIGGGHTS deck's insertion follows the config's seed: repeats with other seeds are other
+// piles (a deck with fixed LIGGGHTS seeds gave three identical "repeats").
+TEST(PilingDeck, InsertionSeedsFollowTheConfigSeed) {
+  const shape::Clump clump = shape::read_clump_file(test::source_path("examples/sesame9.json")).clump;
+  const auto dir = test::scratch_dir();
+  const auto deck_line = [&](std::uint64_t seed, const std::string& start) {
+    PilingConfig c = quick_piling_config();
+    c.seed = seed;
+    LiggghtsOptions o;
+    o.dir = dir / std::to_string(seed);
+    write_piling_deck(c, clump, o);
+    const std::string deck = test::read_text(o.dir / "in.piling");
+    const auto at = deck.find(start);
+    EXPECT_NE(at, std::string::npos) << start;
+    return deck.substr(at, deck.find('\n', at) - at);
+  };
+  EXPECT_NE(deck_line(1, "fix ins all insert/pack seed"), deck_line(2, "fix ins all insert/pack seed"));
+  EXPECT_NE(deck_line(2, "fix pdd1 all particledistribution/discrete"),
+            deck_line(3, "fix pdd1 all particledistribution/discrete"));
+  EXPECT_EQ(deck_line(7, "fix ins all insert/pack seed"), deck_line(7, "fix ins all insert/pack seed"));
+  // LIGGGHTS wants primes above 10000.
+  std::stringstream ss(deck_line(5, "fix ins all insert/pack seed").substr(29));
+  long prime = 0;
+  ss >> prime;
+  EXPECT_GT(prime, 10000);
+  for (long d = 2; d * d <= prime; ++d) EXPECT_NE(prime % d, 0) << prime << " is divisible by " << d;
 }
