@@ -72,9 +72,19 @@ void run_fit(const FitArgs& a) {
     throw Error("-n auto needs --target-precision P with 0 < P < 1 (e.g. 0.95)");
   }
   const std::filesystem::path out(a.output);
+  // Outputs of one command never collide with each other or with its input.
+  if (!a.no_preview && std::filesystem::path(out).replace_extension(".svg") == out)
+    throw Error(fmt::format("-o '{}': the clump file would be overwritten by its own .svg preview; give -o a .json "
+                            "name (the preview goes beside it), or add --no-preview", a.output));
+  std::error_code same_ec;
+  if (std::filesystem::exists(out, same_ec) && std::filesystem::equivalent(out, a.mesh, same_ec))
+    throw Error(fmt::format("-o '{}' is the input mesh: writing the clump there would destroy it; choose another "
+                            "output path", a.output));
   const auto dir = out.has_parent_path() ? out.parent_path() : std::filesystem::path(".");
   if (!std::filesystem::is_directory(dir))
-    throw Error(fmt::format("cannot write '{}': directory '{}' does not exist; create it first", a.output, dir.string()));
+    throw Error(std::filesystem::exists(dir)
+                    ? fmt::format("cannot write '{}': '{}' is a file, not a directory", a.output, dir.string())
+                    : fmt::format("cannot write '{}': directory '{}' does not exist; create it first", a.output, dir.string()));
 
   Mesh mesh = load_mesh(a.mesh, unit);
   std::string warning;

@@ -1,6 +1,7 @@
 #pragma once
 // Reading TOML configs with errors that name the file, the key and what is expected
 // (scenarios and piling configs share it).
+#include "clumpkit/atomic_file.hpp"
 #include "clumpkit/bounds.hpp"
 #include "clumpkit/dem/world.hpp"
 #include "clumpkit/error.hpp"
@@ -9,7 +10,13 @@
 #include <fmt/format.h>
 #include <toml++/toml.h>
 
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+#include <string_view>
 #include <optional>
 #include <set>
 #include <string>
@@ -113,10 +120,112 @@ struct Reader {
 };
 
 
-// Parses a TOML file, a parse error becoming a clumpkit::Error with the line.
+// The byte offset of the first byte that is not well-formed UTF-8 text (a control character other
+// than tab, newline and carriage return, or a malformed or overlong sequence), or npos. toml++ 3.x as
+// Debian ships it reaches an assertion or an unreachable branch on some malformed bytes (issue 18):
+// they are refused before it sees them.
+inline std::size_t first_bad_text_byte(std::string_view s) {
+  std::size_t i = 0;
+  while (i < s.size()) {
+    const auto c = static_cast<unsigned char>(s[i]);
+    if (c < 0x80) {
+      if ((c < 0x20 && c != '\t' && c != '\n' && c != '\r') || c == 0x7f) return i;
+      ++i;
+      continue;
+    }
+    std::size_t extra = 0;
+    char32_t cp = 0, least = 0;
+    if (c >= 0xc2 && c <= 0xdf) extra = 1, cp = c & 0x1fu, least = 0x80;
+    else if ((c & 0xf0) == 0xe0) extra = 2, cp = c & 0x0fu, least = 0x800;
+    else if (c >= 0xf0 && c <= 0xf4) extra = 3, cp = c & 0x07u, least = 0x10000;
+    else return i;
+    if (i + extra >= s.size()) return i;
+    for (std::size_t k = 1; k <= extra; ++k) {
+      const auto b = static_cast<unsigned char>(s[i + k]);
+      if ((b & 0xc0) != 0x80) return i;
+      cp = (cp << 6) | (b & 0x3fu);
+    }
+    if (cp < least || cp > 0x10ffff || (cp >= 0xd800 && cp <= 0xdfff)) return i;  // overlong, too large, surrogate
+    i += extra + 1;
+  }
+  return std::string_view::npos;
+}
+
+// Where toml++ 3.x (Debian's) is known to fail on malformed input, checked before it parses: bytes
+// outside strings and comments must be ASCII (it reaches an unreachable branch on e.g. the bytes
+// C3 8C 5B 73 73), and a [table] header must be dotted bare or quoted keys (it asserts in
+// parse_key on e.g. `[{imulation]`). Returns what is wrong and the line, or "".
+inline std::string toml_pre_check(std::string_view s) {
+  static const std::regex header(R"(^\s*\[\[?\s*([A-Za-z0-9_-]+|"[^"]*"|'[^']*')(\s*\.\s*([A-Za-z0-9_-]+|"[^"]*"|'[^']*'))*\s*\]\]?\s*(#.*)?$)");
+  std::size_t line_no = 1;
+  char quote = 0;          // inside a string: its quote character
+  bool multi = false;      // a """ or \'\'\' string
+  bool comment = false;
+  int depth = 0, depth_at_line_start = 0;  // [ ] nesting of values (a multi-line array's rows start with '[')
+  std::size_t line_start = 0;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const char c = s[i];
+    if (c == '\n') {
+      if (!quote || multi) {
+        const std::string_view line = s.substr(line_start, i - line_start);
+        const auto first = line.find_first_not_of(" \t");
+        if (!quote && depth_at_line_start == 0 && first != std::string_view::npos && line[first] == '[' &&
+            !std::regex_match(std::string(line), header))
+          return fmt::format("not valid TOML at line {}: '{}' is not a table header ([name] or [a.b], names of letters, digits, _ and -)",
+                             line_no, line);
+      }
+      ++line_no, line_start = i + 1, comment = false;
+      if (!quote) depth_at_line_start = depth;
+      if (quote && !multi) quote = 0;  // an unterminated one-line string: toml++ reports it
+      continue;
+    }
+    if (comment) continue;
+    if (quote) {
+      if (c == '\\' && quote == '"') ++i;
+      else if (c == quote && (!multi || s.substr(i, 3) == std::string(3, quote))) {
+        if (multi) i += 2;
+        quote = 0, multi = false;
+      }
+      continue;
+    }
+    if (c == '#') comment = true;
+    else if (c == '[') ++depth;
+    else if (c == ']') depth = std::max(0, depth - 1);
+    else if (c == '"' || c == '\'') {
+      quote = c;
+      multi = s.substr(i, 3) == std::string(3, c);
+      if (multi) i += 2;
+    } else if (static_cast<unsigned char>(c) >= 0x80) {
+      return fmt::format("not valid TOML at line {}: a non-ASCII byte (0x{:02x}) outside a string or comment; keys and values are "
+                         "ASCII, text goes in quotes", line_no, static_cast<unsigned char>(c));
+    }
+  }
+  return "";
+}
+
+// Parses a TOML file, a parse error becoming a clumpkit::Error with the line. The file must be a
+// regular file of at most 1 MB of UTF-8 text; it becomes one of the command's protected inputs.
 inline toml::table parse_toml(const std::string& path) {
+  std::error_code ec;
+  const auto status = std::filesystem::status(path, ec);
+  if (ec || !std::filesystem::exists(status)) throw Error(fmt::format("cannot read '{}': no such file; check the path", path));
+  if (!std::filesystem::is_regular_file(status))
+    throw Error(fmt::format("cannot read '{}': it is a directory or a device, not a TOML file", path));
+  if (std::filesystem::file_size(path, ec) > (1u << 20))
+    throw Error(fmt::format("'{}' is larger than 1 MB: not a config file", path));
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string text = ss.str();
+  if (const auto bad = first_bad_text_byte(text); bad != std::string_view::npos) {
+    const auto line = 1 + std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(bad), '\n');
+    throw Error(fmt::format("{}: line {} holds a byte that is not UTF-8 text (0x{:02x}); a config is plain text, "
+                            "save it as UTF-8", path, line, static_cast<unsigned char>(text[bad])));
+  }
+  if (const std::string wrong = toml_pre_check(text); !wrong.empty()) throw Error(fmt::format("{}: {}", path, wrong));
+  protect_input(path);
   try {
-    return toml::parse_file(path);
+    return toml::parse(text, path);
   } catch (const toml::parse_error& e) {
     throw Error(fmt::format("{}: not valid TOML at line {}: {}", path, e.source().begin.line, std::string(e.description())));
   }

@@ -2,28 +2,61 @@
 
 #include "clumpkit/error.hpp"
 
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <mutex>
 #include <string>
-#include <unistd.h>
+#include <utility>
+#include <vector>
 
 namespace clumpkit {
+namespace {
+
+std::mutex inputs_mutex;
+std::vector<std::pair<dev_t, ino_t>> inputs;  // device and inode of each protected input
+
+}  // namespace
+
+void protect_input(const std::filesystem::path& path) {
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0) return;  // the reader reports a missing file itself
+  const std::lock_guard<std::mutex> lock(inputs_mutex);
+  inputs.emplace_back(st.st_dev, st.st_ino);
+}
 
 void write_file_atomically(const std::filesystem::path& path, std::string_view bytes) {
   const std::filesystem::path dir = path.has_parent_path() ? path.parent_path() : std::filesystem::path(".");
   std::error_code ec;
-  if (!std::filesystem::is_directory(dir, ec))
+  if (!std::filesystem::is_directory(dir, ec)) {
+    if (std::filesystem::exists(dir, ec))
+      throw Error("cannot write '" + path.string() + "': '" + dir.string() + "' is a file, not a directory");
     throw Error("cannot write '" + path.string() + "': directory '" + dir.string() +
                 "' does not exist; create it first");
+  }
+  struct stat st {};
+  if (::lstat(path.c_str(), &st) == 0) {
+    if (!S_ISREG(st.st_mode))
+      throw Error("cannot write '" + path.string() + "': it exists and is not a regular file (a directory, device, " +
+                  "pipe or link); choose a file path");
+    const std::lock_guard<std::mutex> lock(inputs_mutex);
+    for (const auto& [dev, ino] : inputs)
+      if (dev == st.st_dev && ino == st.st_ino)
+        throw Error("cannot write '" + path.string() + "': it is an input of this command and writing there would " +
+                    "destroy it; choose another output path");
+  }
   const std::filesystem::path tmp = path.string() + ".tmp." + std::to_string(::getpid());
   std::FILE* f = std::fopen(tmp.c_str(), "wb");
   if (!f)
     throw Error("cannot write '" + path.string() + "': " + std::strerror(errno) +
                 "; choose a writable output location");
   const bool ok = std::fwrite(bytes.data(), 1, bytes.size(), f) == bytes.size();
+  const bool flushed = std::fflush(f) == 0 && ::fsync(::fileno(f)) == 0;
   const bool closed = std::fclose(f) == 0;
-  if (!ok || !closed) {
+  if (!ok || !flushed || !closed) {
     std::filesystem::remove(tmp, ec);
     throw Error("cannot write '" + path.string() + "': write failed (disk full?)");
   }

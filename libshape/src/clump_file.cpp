@@ -199,6 +199,7 @@ ClumpDocument read_clump_file(const std::filesystem::path& path) {
     throw Error(fmt::format("'{}' is larger than {} MB: not a clump file", path.string(), max_bytes >> 20));
   std::ifstream in(path, std::ios::binary);
   if (!in) throw Error(fmt::format("cannot read '{}': permission denied or unreadable", path.string()));
+  protect_input(path);
   std::stringstream ss;
   ss << in.rdbuf();
   nlohmann::json j;

@@ -1,5 +1,6 @@
 #include "clumpkit/shape/clump_import.hpp"
 
+#include "clumpkit/atomic_file.hpp"
 #include "clumpkit/error.hpp"
 
 #include <fmt/format.h>
@@ -15,6 +16,7 @@ namespace {
 std::vector<std::string> lines_of(const std::filesystem::path& path) {
   std::ifstream in(path);
   if (!in) throw Error(fmt::format("cannot read '{}': no such file; check the path", path.string()));
+  protect_input(path);
   std::vector<std::string> lines;
   for (std::string l; std::getline(in, l);) {
     if (!l.empty() && l.back() == '\r') l.pop_back();

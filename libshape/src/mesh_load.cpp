@@ -1,4 +1,5 @@
 // Mesh input through assimp: every format it reads, triangulated, units converted to metres.
+#include "clumpkit/atomic_file.hpp"
 #include "clumpkit/error.hpp"
 #include "clumpkit/shape/mesh_io.hpp"
 
@@ -115,6 +116,7 @@ Mesh load_mesh(const std::filesystem::path& path, LengthUnit unit, LoadReport* r
   Assimp::Importer importer;
   check_file(path, importer);
   check_header_counts(path, std::filesystem::file_size(path), lower(path.extension().string()));
+  protect_input(path);
   importer.SetPropertyBool(AI_CONFIG_PP_PTV_NORMALIZE, false);
   // ValidateDataStructure runs first: it turns bad indices and short arrays of a broken file into
   // an error instead of a crash in the steps after it.

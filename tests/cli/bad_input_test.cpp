@@ -130,3 +130,36 @@ TEST(BadInput, ClumpFilesWithImpossibleValuesAreTheUsersErrorNamingTheKey) {
   expect_refused("info " + q(dir / "a_directory"), "it is a directory");
   expect_refused("info /dev/zero", "not a regular file");
 }
+
+TEST(BadInput, OutputsNeverReplaceTheInputADeviceOrEachOther) {
+  const auto dir = test::scratch_dir();
+  std::filesystem::copy_file(test::source_path("meshes/sesame.stl"), dir / "copy.stl");
+  const std::string before = test::read_text(dir / "copy.stl");
+  const std::string fit = "fit " + q(dir / "copy.stl") + " -n 2 --volume-samples 2000 --surface-samples 300 -q ";
+  expect_refused(fit + "-o " + q(dir / "copy.stl"), "is the input mesh");
+  EXPECT_EQ(test::read_text(dir / "copy.stl"), before);
+  expect_refused(fit + "-o " + q(dir / "p.svg"), "overwritten by its own .svg preview");
+  expect_refused(fit + "-o /dev/full", "not a regular file");
+  EXPECT_FALSE(std::filesystem::is_regular_file("/dev/full"));
+  test::write_text(dir / "regfile", "x");
+  expect_refused(fit + "-o " + q(dir / "regfile" / "o.json"), "is a file, not a directory");
+  // Every writer keeps the command's inputs: import onto its own sphere list.
+  test::write_text(dir / "s.csv", "x,y,z,r\n0,0,0,0.001\n0.001,0,0,0.001\n");
+  expect_refused("import " + q(dir / "s.csv") + " --from csv -o " + q(dir / "s.csv"), "is an input of this command");
+  EXPECT_EQ(test::read_text(dir / "s.csv"), "x,y,z,r\n0,0,0,0.001\n0.001,0,0,0.001\n");
+}
+
+TEST(BadInput, ConfigsThatWouldTripTomlPlusPlusAreRefusedFirst) {
+  const auto dir = test::scratch_dir();
+  const std::string pile = "pile " + q(test::source_path("examples/sesame9.json")) + " -o " + q(dir / "out") + " --config ";
+  // Both found by fuzzing the scenario reader: an assertion in toml++'s parse_key, and an
+  // unreachable branch in is_non_ascii_horizontal_whitespace (sanitizer builds only).
+  test::write_text(dir / "header.toml", "[{imulation]\nseed = 1\n");
+  test::write_text(dir / "bytes.toml", "\xc3\x8c[ss");
+  test::write_text(dir / "control.toml", "[simulation]\nseed = 1\x01\n");
+  expect_refused(pile + q(dir / "header.toml"), "is not a table header");
+  expect_refused(pile + q(dir / "bytes.toml"), "non-ASCII byte");
+  expect_refused(pile + q(dir / "control.toml"), "not UTF-8 text");
+  expect_refused(pile + q(dir), "not a TOML file");
+  EXPECT_FALSE(std::filesystem::exists(dir / "out" / "result.json"));
+}
