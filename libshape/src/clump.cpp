@@ -1,6 +1,9 @@
 #include "clumpkit/shape/clump.hpp"
 
+#include "clumpkit/error.hpp"
 #include "clumpkit/shape/principal_frame.hpp"
+
+#include <fmt/format.h>
 
 #include <algorithm>
 #include <cmath>
@@ -19,7 +22,32 @@ double Clump::max_radius() const {
   return r;
 }
 
+void check_clump_spheres(const std::vector<Sphere>& spheres) {
+  if (spheres.empty()) throw Error("a clump needs at least one sphere");
+  if (spheres.size() > max_clump_spheres)
+    throw Error(fmt::format("a clump of {} spheres is more than the {} clumpkit handles (the union's mass properties "
+                            "and every contact search grow with the count); fit or import fewer",
+                            spheres.size(), max_clump_spheres));
+  double r_max = 0;
+  for (const auto& s : spheres) {
+    if (!s.centre.allFinite() || !std::isfinite(s.radius) || !(s.radius > 0))
+      throw Error("a clump sphere has a non-finite centre or a radius that is not positive");
+    r_max = std::max(r_max, s.radius);
+  }
+  for (std::size_t i = 0; i < spheres.size(); ++i) {
+    if (spheres[i].radius < min_radius_ratio * r_max)
+      throw Error(fmt::format("sphere {} has radius {:g} m, {:.1e} of the largest ({:g} m): below the 1/{:.0f} clumpkit "
+                              "handles (it would set the time step and the surface resolution for nothing); remove it",
+                              i, spheres[i].radius, spheres[i].radius / r_max, r_max, 1 / min_radius_ratio));
+    if ((spheres[i].centre - spheres[0].centre).norm() > max_extent_ratio * r_max)
+      throw Error(fmt::format("sphere {} lies {:g} m from sphere 0, more than {:.0f} x the largest radius: not one "
+                              "particle (split it, or check the units)",
+                              i, (spheres[i].centre - spheres[0].centre).norm(), max_extent_ratio));
+  }
+}
+
 Clump canonical_clump(const std::vector<Sphere>& mesh_spheres) {
+  check_clump_spheres(mesh_spheres);
   const UnionProperties u = union_properties(mesh_spheres);
   const PrincipalFrame frame = principal_frame(u.inertia);
   Clump c;

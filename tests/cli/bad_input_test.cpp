@@ -163,3 +163,17 @@ TEST(BadInput, ConfigsThatWouldTripTomlPlusPlusAreRefusedFirst) {
   expect_refused(pile + q(dir), "not a TOML file");
   EXPECT_FALSE(std::filesystem::exists(dir / "out" / "result.json"));
 }
+
+TEST(BadInput, ClumpsOfSpheresNoEngineCouldUseAreRefusedWhereverTheyEnter) {
+  const auto dir = test::scratch_dir();
+  // A 1e-30 m sphere beside a 1 mm one made `info` report a union larger than its spheres, `export
+  // --to stl` overflow its point count and `run` print -9223372036854775808 steps.
+  test::write_text(dir / "tiny.csv", "x,y,z,r\n0,0,0,1e-30\n0.001,0,0,0.001\n");
+  test::write_text(dir / "far.csv", "x,y,z,r\n0,0,0,0.001\n10,0,0,0.001\n");
+  test::write_text(dir / "tiny.json", R"({"format": "clumpkit-clump", "version": 1, "spheres": [[0, 0, 0, 1e-8], [0.001, 0, 0, 0.001]]})");
+  expect_refused("import " + q(dir / "tiny.csv") + " --from csv -o " + q(dir / "t.json"), "of the largest");
+  expect_refused("import " + q(dir / "far.csv") + " --from csv -o " + q(dir / "f.json"), "not one particle");
+  expect_refused("info " + q(dir / "tiny.json"), "of the largest");
+  expect_refused("export " + q(dir / "tiny.json") + " --to stl -o " + q(dir / "out"), "of the largest");
+  EXPECT_FALSE(std::filesystem::exists(dir / "t.json"));
+}

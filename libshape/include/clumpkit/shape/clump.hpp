@@ -26,7 +26,16 @@ struct Clump {
   double max_radius() const;
 };
 
-// Builds the canonical clump from spheres given in the mesh frame (density left at default).
+// What a clump may be: 1 to max_clump_spheres spheres, finite, each radius at least
+// min_radius_ratio of the largest, no sphere further than max_extent_ratio largest radii from
+// the first. Throws clumpkit::Error naming the sphere and the bound.
+inline constexpr std::size_t max_clump_spheres = 1000;
+inline constexpr double min_radius_ratio = 1e-3;
+inline constexpr double max_extent_ratio = 1000;
+void check_clump_spheres(const std::vector<Sphere>& spheres);
+
+// Builds the canonical clump from spheres given in the mesh frame (density left at default);
+// checks them first (check_clump_spheres).
 Clump canonical_clump(const std::vector<Sphere>& mesh_frame_spheres);
 // The spheres laid back in the mesh frame: x_mesh = R^T (x_body - t).
 std::vector<Sphere> mesh_frame_spheres(const Clump& clump);
