@@ -1,5 +1,6 @@
 // clumpkit mesh info | check | repair | seed
 #include "cli.hpp"
+#include "clumpkit/bounds.hpp"
 #include "clumpkit/error.hpp"
 #include "clumpkit/shape/json_eigen.hpp"
 #include "clumpkit/shape/mesh_health.hpp"
@@ -13,6 +14,7 @@
 #include <cmath>
 #include <iostream>
 #include <memory>
+#include <optional>
 
 namespace clumpkit::cli {
 namespace {
@@ -22,7 +24,7 @@ using namespace clumpkit::shape;
 struct MeshArgs {
   std::string file, units = "mm", output, kind;
   bool json = false;
-  double length = 0, width = 0, thickness = 0;  // mm, 0 = kind default
+  std::optional<double> length, width, thickness;  // mm; not given: the kind's
   double alpha = 0, offset = 0, weld = 0;       // mesh units, 0 = default
   bool no_wrap = false;
   int rings = 0, segments = 0;
@@ -137,10 +139,14 @@ void mesh_repair(const MeshArgs& a) {
 void mesh_seed(const MeshArgs& a) {
   SeedShape s = seed_defaults(parse_seed_kind(a.kind));
   constexpr double mm = 1e-3;
-  if (a.length > 0) s.length = a.length * mm;
-  if (a.width > 0) s.width = a.width * mm;
-  if (a.thickness > 0) s.thickness = a.thickness * mm;
+  if (a.length) s.length = checked(*a.length * mm, seed_dimension_bound, "--length (mm)");
+  if (a.width) s.width = checked(*a.width * mm, seed_dimension_bound, "--width (mm)");
+  if (a.thickness) s.thickness = checked(*a.thickness * mm, seed_dimension_bound, "--thickness (mm)");
   SeedResolution res;
+  if (a.rings != 0 && (a.rings < 4 || a.rings > 2000))
+    throw Error(fmt::format("--rings {} is out of range; use 4 to 2000 stations (default 120)", a.rings));
+  if (a.segments != 0 && (a.segments < 8 || a.segments > 2000))
+    throw Error(fmt::format("--segments {} is out of range; use 8 to 2000 points (default 72)", a.segments));
   if (a.rings > 0) res.rings = a.rings;
   if (a.segments > 0) res.segments = a.segments;
   const Mesh m = make_seed(s, res);

@@ -72,14 +72,40 @@ std::vector<Sphere> columns(const std::vector<std::string>& lines, const std::st
   std::vector<Sphere> out;
   std::vector<double> v;
   std::string clump_id;
+  std::vector<std::size_t> order{0, 1, 2, 3};  // the columns of x, y, z, r
+  bool header_seen = false;
   for (std::size_t i = 0; i < lines.size(); ++i) {
     const std::string l = strip_comment(lines[i]);
     if (blank(l)) continue;
-    const auto f = fields(l, sep);
+    auto f = fields(l, sep);
     const std::string where = fmt::format("{} line {}", name, i + 1);
     if (!numbers(f, 0, 4, v)) {
-      if (header_allowed && out.empty()) continue;  // a header such as x,y,z,r
+      if (header_allowed && out.empty() && !header_seen) {  // a header names the columns, in any order
+        header_seen = true;
+        for (std::size_t k = 0; k < 4; ++k) {
+          const char* want[] = {"x", "y", "z", "r"};
+          std::size_t at = f.size();
+          for (std::size_t c = 0; c < f.size(); ++c) {
+            std::string n = f[c];
+            for (auto& ch : n) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+            if (n == want[k] || (k == 3 && n == "radius")) at = c;
+          }
+          if (at == f.size())
+            throw Error(fmt::format("{}: the header '{}' has no column '{}'; name the columns x, y, z, r (any order)",
+                                    where, l, want[k]));
+          order[k] = at;
+        }
+        continue;
+      }
       throw Error(where + ": expected 4 numbers x y z r" + (sep == ',' ? " separated by commas" : ""));
+    }
+    if (header_seen) {
+      std::vector<std::string> picked;
+      for (std::size_t k : order) {
+        if (k >= f.size()) throw Error(where + ": fewer columns than the header names");
+        picked.push_back(f[k]);
+      }
+      if (!numbers(picked, 0, 4, v)) throw Error(where + ": expected numbers under x, y, z, r");
     }
     if (yade) {
       if (f.size() < 5) throw Error(where + ": a Yade textClumps line has 5 columns, x y z r clumpId");

@@ -177,3 +177,21 @@ TEST(BadInput, ClumpsOfSpheresNoEngineCouldUseAreRefusedWhereverTheyEnter) {
   expect_refused("export " + q(dir / "tiny.json") + " --to stl -o " + q(dir / "out"), "of the largest");
   EXPECT_FALSE(std::filesystem::exists(dir / "t.json"));
 }
+
+TEST(BadInput, SeedDimensionsAndCsvHeadersMeanWhatTheySay) {
+  const auto dir = test::scratch_dir();
+  const std::string seed = "mesh seed ellipsoid -o " + q(dir / "e.stl") + " ";
+  expect_refused(seed + "--length 1e300", "--length (mm) must be a seed dimension");
+  expect_refused(seed + "--length -1", "--length (mm) must be a seed dimension");
+  expect_refused(seed + "--length nan", "--length (mm) must be a seed dimension");
+  expect_refused(seed + "--thickness 0", "--thickness (mm) must be a seed dimension");
+  expect_refused(seed + "--rings 100000000", "--rings 100000000 is out of range");
+  EXPECT_FALSE(std::filesystem::exists(dir / "e.stl"));
+  // A CSV header names the columns in any order (r,x,y,z was read as x,y,z,r).
+  test::write_text(dir / "rxyz.csv", "r,x,y,z\n0.001,0,0,0\n0.0008,0.001,0,0\n");
+  auto r = run_clumpkit("import " + q(dir / "rxyz.csv") + " --from csv -o " + q(dir / "rxyz.json"));
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("radius 0.8 to 1 mm"), std::string::npos) << r.out;
+  test::write_text(dir / "abcd.csv", "a,b,c,d\n0.001,0,0,0\n");
+  expect_refused("import " + q(dir / "abcd.csv") + " --from csv -o " + q(dir / "abcd.json"), "has no column 'x'");
+}

@@ -27,6 +27,8 @@ inline constexpr Bound youngs_modulus_bound{2e3, 3e13, "Pa", "a Young's modulus 
 inline constexpr Bound poisson_ratio_bound{0.0, 0.49, "", "a Poisson ratio of a compressible solid"};
 // Particle masses: a pollen grain (1e-12 kg) to a boulder (1e4 kg).
 inline constexpr Bound particle_mass_bound{1e-15, 1e4, "kg", "the mass of one particle"};
+// Dimensions of a seed or grain: 1 um to 10 m.
+inline constexpr Bound seed_dimension_bound{1e-6, 10.0, "m", "a seed dimension"};
 // Weights of the fit objective's terms (0 switches a term off).
 inline constexpr Bound objective_weight_bound{0.0, 1e6, "", "a weight of the fit objective"};
 
