@@ -6,7 +6,10 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
+#include <cstdint>
 #include <cstring>
+#include <string_view>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -14,7 +17,15 @@
 namespace clumpkit::dem {
 namespace {
 
-constexpr char magic[8] = {'C', 'K', 'D', 'E', 'M', 'C', 'P', '4'};
+constexpr char magic[8] = {'C', 'K', 'D', 'E', 'M', 'C', 'P', '5'};
+constexpr char older_magic[7] = {'C', 'K', 'D', 'E', 'M', 'C', 'P'};
+
+// FNV-1a, 64 bits: the checksum of a checkpoint's bytes and the hash of its owner.
+std::uint64_t fnv1a(std::string_view bytes) {
+  std::uint64_t h = 0xcbf29ce484222325ULL;
+  for (const char c : bytes) h = (h ^ static_cast<unsigned char>(c)) * 0x100000001b3ULL;
+  return h;
+}
 
 struct Out {
   std::string bytes;
@@ -52,9 +63,10 @@ struct In {
 
 }  // namespace
 
-void write_checkpoint(const std::filesystem::path& path, const World& w, const RunCursor& c) {
+void write_checkpoint(const std::filesystem::path& path, const World& w, const RunCursor& c, const std::string& owner) {
   Out o;
   o.bytes.append(magic, sizeof magic);
+  o.put(fnv1a(owner));
   o.put(w.time), o.put(w.dt), o.put(static_cast<int>(w.rolling)), o.put(static_cast<int>(w.forces_ready));
   o.vec(w.gravity);
   o.put(static_cast<std::uint64_t>(w.bodies.size()));
@@ -73,18 +85,31 @@ void write_checkpoint(const std::filesystem::path& path, const World& w, const R
   for (int b : c.batches_done) o.put(b);
   o.put(static_cast<std::uint64_t>(w.spheres.size()));
   for (const auto& s : w.spheres) o.put(s.body), o.vec(s.offset), o.put(s.radius), o.put(s.material);
+  o.put(fnv1a(o.bytes));
   write_file_atomically(path, o.bytes);
 }
 
-void read_checkpoint(const std::filesystem::path& path, World& w, RunCursor& c) {
+void read_checkpoint(const std::filesystem::path& path, World& w, RunCursor& c, const std::string& owner) {
   std::ifstream f(path, std::ios::binary);
   if (!f) throw Error(fmt::format("no checkpoint '{}' to resume from; start the run afresh first", path.string()));
   std::stringstream ss;
   ss << f.rdbuf();
-  const std::string bytes = ss.str();
-  if (bytes.size() < sizeof magic || std::memcmp(bytes.data(), magic, sizeof magic) != 0)
+  std::string bytes = ss.str();
+  if (bytes.size() >= sizeof magic && std::memcmp(bytes.data(), older_magic, sizeof older_magic) == 0 &&
+      std::memcmp(bytes.data(), magic, sizeof magic) != 0)
+    throw Error(fmt::format("checkpoint '{}' was written by an older clumpkit; rerun from the start", path.string()));
+  if (bytes.size() < sizeof magic + 2 * sizeof(std::uint64_t) || std::memcmp(bytes.data(), magic, sizeof magic) != 0)
     throw Error(fmt::format("'{}' is not a clumpkit checkpoint", path.string()));
+  std::uint64_t stored = 0;
+  std::memcpy(&stored, bytes.data() + bytes.size() - sizeof stored, sizeof stored);
+  bytes.resize(bytes.size() - sizeof stored);
+  if (stored != fnv1a(bytes))
+    throw Error(fmt::format("checkpoint '{}' is damaged (its checksum does not match); rerun from the start or from "
+                            "a copy", path.string()));
   In in{bytes, sizeof magic, path.string()};
+  if (in.get<std::uint64_t>() != fnv1a(owner))
+    throw Error(fmt::format("checkpoint '{}' belongs to another run (a different scenario, config or clump); resume "
+                            "with the inputs that wrote it, or start afresh", path.string()));
   w.time = in.get<double>();
   w.dt = in.get<double>();
   w.rolling = static_cast<RollingModel>(in.get<int>());
@@ -114,6 +139,13 @@ void read_checkpoint(const std::filesystem::path& path, World& w, RunCursor& c) 
       throw Error(fmt::format("checkpoint '{}' does not fit the scenario (materials or bodies differ); resume with the "
                               "scenario that wrote it", path.string()));
   }
+  if (in.at != bytes.size())
+    throw Error(fmt::format("checkpoint '{}' has {} bytes after its end; it is corrupt", path.string(), bytes.size() - in.at));
+  const auto finite = [](const Eigen::Vector3d& v) { return v.allFinite(); };
+  bool ok = std::isfinite(w.time) && std::isfinite(w.dt) && w.dt > 0;
+  for (const auto& b : w.bodies) ok = ok && finite(b.x) && finite(b.v) && finite(b.L) && std::isfinite(b.q.w()) &&
+                                       std::isfinite(b.q.x()) && std::isfinite(b.q.y()) && std::isfinite(b.q.z());
+  if (!ok) throw Error(fmt::format("checkpoint '{}' holds a non-finite time, position or velocity; rerun from the start", path.string()));
   for (auto& m : w.meshes) move_wall(m, w.time);
   restore_contact_histories(w, histories);
 }

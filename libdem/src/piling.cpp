@@ -219,12 +219,13 @@ ReposeResult run_piling(const PilingConfig& c, const shape::Clump& clump, const 
   const bool files = !control.dir.empty();
   if (files) std::filesystem::create_directories(control.dir);
   const auto checkpoint = control.dir / "checkpoint.bin";
+  const std::string owner = piling_fingerprint(c, clump);
   RunState state;
   RunCursor cursor;
   if (control.resume) {
     if (!files) throw Error("resuming needs an output directory");
     state = load_state(control.dir);
-    read_checkpoint(checkpoint, w, cursor);
+    read_checkpoint(checkpoint, w, cursor, owner);
     if (state.phase == 1) open_panels(w, c, state.open_time);
   } else {
     Insertion how;
@@ -249,7 +250,7 @@ ReposeResult run_piling(const PilingConfig& c, const shape::Clump& clump, const 
     if (!files) return;
     if (frames) cursor.frame_times = frames->times();
     state.wall_seconds = wall_before + elapsed();
-    write_checkpoint(checkpoint, w, cursor);
+    write_checkpoint(checkpoint, w, cursor, owner);
     save_state(control.dir, state);
   };
   const double fall = std::sqrt(2 * (plan.insert_top - c.divider()) / g);

@@ -29,6 +29,7 @@ Scenario load_scenario(const std::filesystem::path& path) {
   const toml::table root = parse_toml(path.string());
   r.only(root, "", {"simulation", "material", "interaction", "wall", "bodies", "output"});
   Scenario s;
+  s.identity = "scenario " + shape::file_hash(path);
   World& w = s.world;
 
   // Materials by name.
@@ -178,6 +179,7 @@ Scenario load_scenario(const std::filesystem::path& path) {
       auto file = std::filesystem::path(r.text(t, at, "clump", std::nullopt));
       if (file.is_relative()) file = path.parent_path() / file;
       const shape::ClumpDocument doc = shape::read_clump_file(file);
+      s.identity += " clump " + shape::file_hash(file);
       tpl = body_template(doc.clump);
     } else {
       const double rad = r.number(t, at, "sphere_radius", std::nullopt, 1e-7, 10.0);
@@ -235,7 +237,7 @@ RunSummary run_scenario(Scenario& s, const std::filesystem::path& dir,
   cursor.batches_done.assign(s.groups.size(), 1);  // the first batch of every group is placed by load_scenario
   std::string series;
   if (control.resume) {
-    read_checkpoint(checkpoint, w, cursor);
+    read_checkpoint(checkpoint, w, cursor, s.identity);
     std::ifstream old(dir / "series.csv");
     std::stringstream ss;
     ss << old.rdbuf();
@@ -261,7 +263,7 @@ RunSummary run_scenario(Scenario& s, const std::filesystem::path& dir,
   double e_ref = mechanical(), e_scale = std::abs(e_ref) + kinetic_energy(w) + 1e-30;
   const auto save = [&] {
     cursor.frame_times = frames.times();
-    write_checkpoint(checkpoint, w, cursor);
+    write_checkpoint(checkpoint, w, cursor, s.identity);
     write_file_atomically(dir / "series.csv", series);
   };
   while (true) {

@@ -218,7 +218,7 @@ every = 0.01
   World w;
   w.materials = {{{2.6e7, 0.3}, 1000}};
   RunCursor cursor;
-  read_checkpoint(dir / "once" / "checkpoint.bin", w, cursor);
+  read_checkpoint(dir / "once" / "checkpoint.bin", w, cursor, load_scenario(file).identity);
   EXPECT_EQ(w.bodies.size(), 60u);
   EXPECT_TRUE(slurp(dir / "once" / "checkpoint.bin") == slurp(dir / "split" / "checkpoint.bin"))
       << "the resumed run's final state differs from the uninterrupted one";
@@ -226,4 +226,20 @@ every = 0.01
   const auto bad = test::run_clumpkit("run " + test::shell_quote(file) + " -q --resume -o " + test::shell_quote(dir / "none"));
   EXPECT_EQ(bad.status, 1);
   EXPECT_NE(bad.err.find("no checkpoint"), std::string::npos) << bad.err;
+  // A checkpoint with one bit flipped, or one another scenario wrote, is refused (issue 18: one
+  // flip resumed silently, another ran past 30 s; a foreign checkpoint resumed).
+  std::filesystem::create_directories(dir / "flipped");
+  std::string bytes = slurp(dir / "split" / "checkpoint.bin");
+  bytes[bytes.size() / 2] = static_cast<char>(bytes[bytes.size() / 2] ^ 0x10);
+  test::write_text(dir / "flipped" / "checkpoint.bin", bytes);
+  const auto flipped = test::run_clumpkit("run " + test::shell_quote(file) + " -q --resume -o " + test::shell_quote(dir / "flipped"));
+  EXPECT_EQ(flipped.status, 1);
+  EXPECT_NE(flipped.err.find("is damaged"), std::string::npos) << flipped.err;
+  std::string other_text = text;
+  other_text.replace(other_text.find("count = 20"), 10, "count = 21");
+  const auto other = dir / "other.toml";
+  test::write_text(other, other_text);
+  const auto foreign = test::run_clumpkit("run " + test::shell_quote(other) + " -q --resume -o " + test::shell_quote(dir / "split"));
+  EXPECT_EQ(foreign.status, 1);
+  EXPECT_NE(foreign.err.find("belongs to another run"), std::string::npos) << foreign.err;
 }

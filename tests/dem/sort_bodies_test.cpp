@@ -74,10 +74,10 @@ TEST(SortBodies, SortedRunIsBitIdenticalOnOneAndTwoThreadsAndAcrossAResume) {
   for (int s = 0; s < 36000; ++s) step(one), step(two);
   // Resume from a checkpoint taken between two sorts; both runs go on to step 42000.
   const auto dir = clumpkit::test::scratch_dir();
-  write_checkpoint(dir / "cp.bin", two, RunCursor{});
+  write_checkpoint(dir / "cp.bin", two, RunCursor{}, "pour");
   World resumed = pour_world(2);
   RunCursor cursor;
-  read_checkpoint(dir / "cp.bin", resumed, cursor);
+  read_checkpoint(dir / "cp.bin", resumed, cursor, "pour");
   for (int s = 36000; s < 42000; ++s) step(one), step(two), step(resumed);
   ASSERT_GT(contact_count(one), 150u);
   for (std::size_t k = 0; k < one.bodies.size(); ++k) {

@@ -4,6 +4,7 @@
 #include "clumpkit/dem/world.hpp"
 
 #include <filesystem>
+#include <string>
 #include <vector>
 
 namespace clumpkit::dem {
@@ -14,9 +15,13 @@ struct RunCursor {
   std::vector<int> batches_done;     // per insertion group (rain)
 };
 
-void write_checkpoint(const std::filesystem::path& path, const World& w, const RunCursor& cursor);
-// Replaces the world's bodies, spheres and contact history. Throws clumpkit::Error for a
-// missing, truncated or foreign file, naming it.
-void read_checkpoint(const std::filesystem::path& path, World& w, RunCursor& cursor);
+// `owner` names the run the checkpoint belongs to (the scenario's and its clump files' hashes,
+// or the pile's fingerprint); the file ends with a checksum of everything before it.
+void write_checkpoint(const std::filesystem::path& path, const World& w, const RunCursor& cursor,
+                      const std::string& owner);
+// Replaces the world's bodies, spheres and contact history. Throws clumpkit::Error, naming the
+// file, for a missing, truncated, damaged (checksum) or foreign (another owner) checkpoint, or one
+// holding non-finite values.
+void read_checkpoint(const std::filesystem::path& path, World& w, RunCursor& cursor, const std::string& owner);
 
 }  // namespace clumpkit::dem

@@ -32,6 +32,7 @@ struct Scenario {
   double max_overlap = 0.15;     // blow-up limit: overlap / radius
   OutputSettings output;
   std::vector<std::string> notes;  // e.g. bodies that did not fit in their region
+  std::string identity;            // hashes of the scenario file and its clump files (checkpoint owner)
 };
 
 // Throws clumpkit::Error naming the file, the key and what is expected.
