@@ -248,6 +248,13 @@ RunSummary run_scenario(Scenario& s, const std::filesystem::path& dir,
   FrameSeries frames(dir, "frame", cursor.frame_times);
   RunSummary sum;
   const double end = control.until >= 0 ? std::min(control.until, s.duration) : s.duration;
+  // Refused before any work: a run no machine finishes (a huge duration, or a tiny time step).
+  constexpr double max_steps = 1e10;
+  const double steps = (end - w.time) / w.dt;
+  if (!(steps <= max_steps))
+    throw Error(fmt::format("the run would take {:.3g} steps (simulation.duration {:g} s at dt {:.3g} s), more than {:.0e}; "
+                            "shorten the duration or use larger bodies",
+                            steps, end - w.time, w.dt, max_steps));
   if (!w.forces_ready) compute_forces(w);
   // Mechanical energy KE + m g h can only fall without driven walls or new bodies (contacts
   // dissipate or store it); a rise beyond 50 % of the reference is a blow-up.

@@ -195,3 +195,14 @@ TEST(BadInput, SeedDimensionsAndCsvHeadersMeanWhatTheySay) {
   test::write_text(dir / "abcd.csv", "a,b,c,d\n0.001,0,0,0\n");
   expect_refused("import " + q(dir / "abcd.csv") + " --from csv -o " + q(dir / "abcd.json"), "has no column 'x'");
 }
+
+TEST(BadInput, ARunNoMachineFinishesIsRefusedBeforeAnyStep) {
+  const auto dir = test::scratch_dir();
+  std::string text = test::read_text(test::source_path("examples/impact.toml"));
+  const auto at = text.find("duration = ");
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, text.find('\n', at) - at, "duration = 1e6");
+  test::write_text(dir / "huge.toml", text);
+  expect_refused("run " + q(dir / "huge.toml") + " -q -o " + q(dir / "out"), "steps (simulation.duration 1e+06 s");
+  EXPECT_FALSE(std::filesystem::exists(dir / "out" / "checkpoint.bin"));
+}
