@@ -34,6 +34,13 @@ nlohmann::json to_json(const ClumpMetrics& m) {
                           "and mass-matched (rho_eff = m_T/V_C)"}};
 }
 
+// FNV-1a of the spheres as the file writes them: what the metrics were computed for.
+std::string spheres_hash(const nlohmann::json& spheres) {
+  std::uint64_t h = 0xcbf29ce484222325ULL;
+  for (const char c : spheres.dump()) h = (h ^ static_cast<unsigned char>(c)) * 0x100000001b3ULL;
+  return fmt::format("{:016x}", h);
+}
+
 nlohmann::json to_json(const ClumpDocument& doc) {
   const Clump& c = doc.clump;
   nlohmann::json spheres = nlohmann::json::array();
@@ -72,7 +79,10 @@ nlohmann::json to_json(const ClumpDocument& doc) {
                                   {"shear_modulus", doc.material.shear_modulus},
                                   {"poisson_ratio", doc.material.poisson_ratio}}},
                     {"formula", "T_R = pi R sqrt(rho/G) / (0.1631 nu + 0.8766), R the smallest sphere"}};
-  if (doc.metrics) j["metrics"] = to_json(*doc.metrics);
+  if (doc.metrics) {
+    j["metrics"] = to_json(*doc.metrics);
+    j["metrics"]["spheres_hash"] = spheres_hash(spheres);  // a hand edit of the spheres makes them stale
+  }
   j["notes"] = doc.notes;
   j["source_mesh"] = doc.source_mesh;
   j["fit"] = doc.fit;
@@ -166,6 +176,13 @@ ClumpDocument document_from_json(const nlohmann::json& j, const std::string& whe
       doc.metrics = metrics_from_json(j["metrics"]);
     } catch (const nlohmann::json::exception&) {
       throw Error(where + ": the \"metrics\" section is malformed; recompute it with `clumpkit info FILE --against MESH`");
+    }
+    // Metrics of other spheres (the spheres were edited after the fit) are dropped, and that said.
+    const auto& stamp = j["metrics"];
+    if (stamp.contains("spheres_hash") && stamp["spheres_hash"] != spheres_hash(j["spheres"])) {
+      doc.metrics.reset();
+      doc.notes.push_back("the file's metrics belonged to other spheres (edited after the fit) and were dropped; "
+                          "recompute them with `clumpkit info FILE --against MESH`");
     }
   }
   if (j.contains("time_step") && j["time_step"].contains("material")) {

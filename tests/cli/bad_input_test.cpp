@@ -206,3 +206,19 @@ TEST(BadInput, ARunNoMachineFinishesIsRefusedBeforeAnyStep) {
   expect_refused("run " + q(dir / "huge.toml") + " -q -o " + q(dir / "out"), "steps (simulation.duration 1e+06 s");
   EXPECT_FALSE(std::filesystem::exists(dir / "out" / "checkpoint.bin"));
 }
+
+TEST(BadInput, AHandEditedClumpFileDoesNotShowTheOldSpheresMetrics) {
+  const auto dir = test::scratch_dir();
+  auto r = run_clumpkit("fit " + q(test::source_path("meshes/sesame.stl")) + " -n 3 --mass 2.7mg -q --volume-samples 3000 "
+                        "--surface-samples 300 -o " + q(dir / "m3.json"));
+  ASSERT_EQ(r.status, 0) << r.err;
+  r = run_clumpkit("info " + q(dir / "m3.json"));
+  EXPECT_NE(r.out.find("precision"), std::string::npos) << r.out;
+  nlohmann::json j = test::read_json(dir / "m3.json");
+  j["spheres"][0][3] = j["spheres"][0][3].get<double>() * 0.9;
+  test::write_text(dir / "edited.json", j.dump());
+  r = run_clumpkit("info " + q(dir / "edited.json"));
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.out.find("precision"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("belonged to other spheres"), std::string::npos) << r.out;
+}
