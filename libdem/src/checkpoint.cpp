@@ -3,6 +3,7 @@
 #include "clumpkit/atomic_file.hpp"
 #include "clumpkit/dem/step.hpp"
 #include "clumpkit/error.hpp"
+#include "clumpkit/hash.hpp"
 
 #include <fmt/format.h>
 
@@ -20,12 +21,6 @@ namespace {
 constexpr char magic[8] = {'C', 'K', 'D', 'E', 'M', 'C', 'P', '5'};
 constexpr char older_magic[7] = {'C', 'K', 'D', 'E', 'M', 'C', 'P'};
 
-// FNV-1a, 64 bits: the checksum of a checkpoint's bytes and the hash of its owner.
-std::uint64_t fnv1a(std::string_view bytes) {
-  std::uint64_t h = 0xcbf29ce484222325ULL;
-  for (const char c : bytes) h = (h ^ static_cast<unsigned char>(c)) * 0x100000001b3ULL;
-  return h;
-}
 
 struct Out {
   std::string bytes;

@@ -1,5 +1,6 @@
 #include "clumpkit/dem/piling.hpp"
 
+#include "clumpkit/hash.hpp"
 #include "toml_reader.hpp"
 
 #include <fmt/format.h>
@@ -44,9 +45,7 @@ std::string piling_fingerprint(const PilingConfig& c, const shape::Clump& clump)
                    c.converge_window, c.moving_fraction, c.readout_every);
   for (const auto& sp : clump.spheres) t += fmt::format("{:a} {:a} {:a} {:a};", sp.centre.x(), sp.centre.y(), sp.centre.z(), sp.radius);
   t += fmt::format("|{:a}", clump.density);
-  std::uint64_t h = 1469598103934665603ull;  // FNV-1a offset basis
-  for (unsigned char ch : t) h = (h ^ ch) * 1099511628211ull;
-  return fmt::format("{:016x}", h);
+  return hex(fnv1a(t));
 }
 
 PilingConfig piling_preset(const std::string& name, const std::string& what) {

@@ -3,6 +3,7 @@
 #include "clumpkit/atomic_file.hpp"
 #include "clumpkit/bounds.hpp"
 #include "clumpkit/error.hpp"
+#include "clumpkit/hash.hpp"
 #include "clumpkit/shape/json_eigen.hpp"
 
 #include <fmt/format.h>
@@ -35,11 +36,7 @@ nlohmann::json to_json(const ClumpMetrics& m) {
 }
 
 // FNV-1a of the spheres as the file writes them: what the metrics were computed for.
-std::string spheres_hash(const nlohmann::json& spheres) {
-  std::uint64_t h = 0xcbf29ce484222325ULL;
-  for (const char c : spheres.dump()) h = (h ^ static_cast<unsigned char>(c)) * 0x100000001b3ULL;
-  return fmt::format("{:016x}", h);
-}
+std::string spheres_hash(const nlohmann::json& spheres) { return hex(fnv1a(spheres.dump())); }
 
 nlohmann::json to_json(const ClumpDocument& doc) {
   const Clump& c = doc.clump;
@@ -239,16 +236,13 @@ ClumpDocument read_clump_file(const std::filesystem::path& path) {
 
 std::string file_hash(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
-  std::uint64_t h = 0xcbf29ce484222325ULL;  // FNV-1a offset basis
+  std::uint64_t h = fnv1a_basis;
   char buf[65536];
   while (in.read(buf, sizeof buf) || in.gcount() > 0) {
-    for (std::streamsize i = 0; i < in.gcount(); ++i) {
-      h ^= static_cast<unsigned char>(buf[i]);
-      h *= 0x100000001b3ULL;  // FNV prime
-    }
+    h = fnv1a({buf, static_cast<std::size_t>(in.gcount())}, h);
     if (!in) break;
   }
-  return fmt::format("{:016x}", h);
+  return hex(h);
 }
 
 }  // namespace clumpkit::shape
