@@ -225,6 +225,38 @@ Scenario load_scenario(const std::filesystem::path& path) {
   return s;
 }
 
+namespace {
+
+// The time series of an interrupted run, up to the checkpoint's time: rows written after it (a
+// kill between the series and checkpoint renames) are dropped, as the resumed run writes them
+// again. A missing series, or one with another header, cannot be continued.
+std::string resumed_series(const std::filesystem::path& path, const std::string& header, double until) {
+  std::ifstream in(path);
+  if (!in)
+    throw Error(fmt::format("cannot resume: '{}' is missing, so the run's time series cannot be continued; rerun from "
+                            "the start", path.string()));
+  std::string line, out;
+  if (!std::getline(in, line) || line + "\n" != header)
+    throw Error(fmt::format("cannot resume: '{}' does not start with this scenario's header; rerun from the start",
+                            path.string()));
+  out = header;
+  while (std::getline(in, line)) {
+    if (line.empty()) continue;
+    double t = 0;
+    try {
+      t = std::stod(line);
+    } catch (const std::exception&) {
+      throw Error(fmt::format("cannot resume: '{}' has a row that does not start with a time; rerun from the start",
+                              path.string()));
+    }
+    if (t > until) break;
+    out += line + "\n";
+  }
+  return out;
+}
+
+}  // namespace
+
 RunSummary run_scenario(Scenario& s, const std::filesystem::path& dir,
                         const std::function<void(const RunProgress&)>& progress, const RunControl& control) {
   World& w = s.world;
@@ -238,10 +270,7 @@ RunSummary run_scenario(Scenario& s, const std::filesystem::path& dir,
   std::string series;
   if (control.resume) {
     read_checkpoint(checkpoint, w, cursor, s.identity);
-    std::ifstream old(dir / "series.csv");
-    std::stringstream ss;
-    ss << old.rdbuf();
-    series = ss.str();
+    series = resumed_series(dir / "series.csv", time_series_header(w), w.time + 0.5 * w.dt);
   } else {
     series = time_series_header(w);
   }
@@ -270,8 +299,10 @@ RunSummary run_scenario(Scenario& s, const std::filesystem::path& dir,
   double e_ref = mechanical(), e_scale = std::abs(e_ref) + kinetic_energy(w) + 1e-30;
   const auto save = [&] {
     cursor.frame_times = frames.times();
-    write_checkpoint(checkpoint, w, cursor, s.identity);
+    // The series first: a kill between the two renames leaves rows past the checkpoint, which a
+    // resume drops, never a checkpoint past the series.
     write_file_atomically(dir / "series.csv", series);
+    write_checkpoint(checkpoint, w, cursor, s.identity);
   };
   while (true) {
     if (w.time >= cursor.next_output - 0.5 * w.dt) {

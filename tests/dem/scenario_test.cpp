@@ -226,6 +226,20 @@ every = 0.01
   const auto bad = test::run_clumpkit("run " + test::shell_quote(file) + " -q --resume -o " + test::shell_quote(dir / "none"));
   EXPECT_EQ(bad.status, 1);
   EXPECT_NE(bad.err.find("no checkpoint"), std::string::npos) << bad.err;
+  // A kill between the series and checkpoint renames leaves a row past the checkpoint: the
+  // resume drops it and the series ends as the uninterrupted one; a deleted series is refused.
+  part = test::run_clumpkit("run " + test::shell_quote(file) + " -q --until 0.023 -o " + test::shell_quote(dir / "killed"));
+  ASSERT_EQ(part.status, 0) << part.err;
+  std::string rows = slurp(dir / "killed" / "series.csv");
+  const std::string last = rows.substr(rows.rfind('\n', rows.size() - 2) + 1);
+  test::write_text(dir / "killed" / "series.csv", rows + "0.0299" + last.substr(last.find(',')));
+  part = test::run_clumpkit("run " + test::shell_quote(file) + " -q --resume -o " + test::shell_quote(dir / "killed"));
+  ASSERT_EQ(part.status, 0) << part.err;
+  EXPECT_EQ(slurp(dir / "once" / "series.csv"), slurp(dir / "killed" / "series.csv"));
+  std::filesystem::remove(dir / "killed" / "series.csv");
+  part = test::run_clumpkit("run " + test::shell_quote(file) + " -q --resume -o " + test::shell_quote(dir / "killed"));
+  EXPECT_EQ(part.status, 1);
+  EXPECT_NE(part.err.find("series.csv' is missing"), std::string::npos) << part.err;
   // A checkpoint with one bit flipped, or one another scenario wrote, is refused (issue 18: one
   // flip resumed silently, another ran past 30 s; a foreign checkpoint resumed).
   std::filesystem::create_directories(dir / "flipped");
