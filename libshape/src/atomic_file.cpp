@@ -2,6 +2,7 @@
 
 #include "clumpkit/error.hpp"
 
+#include <signal.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -18,6 +19,21 @@ namespace {
 
 std::mutex inputs_mutex;
 std::vector<std::pair<dev_t, ino_t>> inputs;  // device and inode of each protected input
+
+// Removes `name.tmp.PID` files beside `path` left by a write whose process no longer exists (a
+// killed run): they are never the output, and would otherwise stay.
+void remove_stale_temporaries(const std::filesystem::path& dir, const std::string& name) {
+  std::error_code ec;
+  const std::string prefix = name + ".tmp.";
+  for (std::filesystem::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string file = it->path().filename().string();
+    if (file.rfind(prefix, 0) != 0) continue;
+    const std::string pid_text = file.substr(prefix.size());
+    if (pid_text.empty() || pid_text.find_first_not_of("0123456789") != std::string::npos) continue;
+    const long pid = std::stol(pid_text);
+    if (pid > 0 && ::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH) std::filesystem::remove(it->path(), ec);
+  }
+}
 
 }  // namespace
 
@@ -48,6 +64,7 @@ void write_file_atomically(const std::filesystem::path& path, std::string_view b
         throw Error("cannot write '" + path.string() + "': it is an input of this command and writing there would " +
                     "destroy it; choose another output path");
   }
+  remove_stale_temporaries(dir, path.filename().string());
   const std::filesystem::path tmp = path.string() + ".tmp." + std::to_string(::getpid());
   std::FILE* f = std::fopen(tmp.c_str(), "wb");
   if (!f)

@@ -222,3 +222,14 @@ TEST(BadInput, AHandEditedClumpFileDoesNotShowTheOldSpheresMetrics) {
   EXPECT_EQ(r.out.find("precision"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("belonged to other spheres"), std::string::npos) << r.out;
 }
+
+TEST(BadInput, AKilledWritesTemporaryFileIsRemovedByTheNextWrite) {
+  const auto dir = test::scratch_dir();
+  // PID 2^22 + 1 is above Linux's pid_max limit (4194304): no such process can exist.
+  test::write_text(dir / "s.json.tmp.4194305", "half a file");
+  test::write_text(dir / "s.csv", "x,y,z,r\n0,0,0,0.001\n0.001,0,0,0.001\n");
+  const auto r = run_clumpkit("import " + q(dir / "s.csv") + " --from csv -o " + q(dir / "s.json"));
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "s.json.tmp.4194305"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "s.json"));
+}
