@@ -213,3 +213,19 @@ TEST(ExportReaders, PfcTemplateCommandParsesToOurUnitDensityValues) {
     EXPECT_NEAR(std::stod(t[in + 1 + static_cast<std::size_t>(k)]) / d.clump.principal_moments[k], 1, 1e-12);
   for (int k = 3; k < 6; ++k) EXPECT_EQ(std::stod(t[in + 1 + static_cast<std::size_t>(k)]), 0);
 }
+
+// EDEM Creator's multi-sphere table, as pasted: tab-separated X, Y, Z, physical radius, contact
+// radius in mm, one row a sphere; EDEM requires the spheres centred on the COM and along the
+// principal axes, and computes mass and inertia itself.
+TEST(ExportReaders, EdemTableIsCentredOnTheUnionComAlongItsAxes) {
+  const ClumpDocument d = asymmetric();
+  std::vector<Sphere> spheres;
+  for (const auto& l : lines_of(file(export_clump(d, ExportTarget::edem, {}), "clump_edem.txt"))) {
+    if (l.empty() || l[0] == '#') continue;
+    const auto v = split(l, '\t');
+    ASSERT_EQ(v.size(), 5u) << l;
+    EXPECT_EQ(v[3], v[4]) << "physical and contact radius";
+    spheres.push_back({{std::stod(v[0]) * 1e-3, std::stod(v[1]) * 1e-3, std::stod(v[2]) * 1e-3}, std::stod(v[3]) * 1e-3});
+  }
+  expect_body_frame(d, spheres, 1e-6, "edem (9 digits, mm)");
+}
