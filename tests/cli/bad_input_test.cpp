@@ -233,3 +233,16 @@ TEST(BadInput, AKilledWritesTemporaryFileIsRemovedByTheNextWrite) {
   EXPECT_FALSE(std::filesystem::exists(dir / "s.json.tmp.4194305"));
   EXPECT_TRUE(std::filesystem::exists(dir / "s.json"));
 }
+
+TEST(BadInput, TheUnionSurfaceOfAClumpWithATinySphereStaysWithinItsResolution) {
+  // A 1e-6 m sphere beside 1e-3 m ones asked the STL exporter for 1.6 GB; the resolution now
+  // stops at a third of the largest sphere, and the export says so.
+  const auto dir = test::scratch_dir();
+  test::write_text(dir / "small.csv", "x,y,z,r\n0,0,0,1e-6\n0.001,0,0,0.001\n0.0015,0,0,0.0008\n");
+  auto r = run_clumpkit("import " + q(dir / "small.csv") + " --from csv -o " + q(dir / "small.json"));
+  ASSERT_EQ(r.status, 0) << r.err;
+  r = run_clumpkit("export " + q(dir / "small.json") + " --to stl -o " + q(dir / "out"));
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.err.find("smaller than a third of the largest"), std::string::npos) << r.err;
+  EXPECT_LT(std::filesystem::file_size(dir / "out" / "small_union.stl"), 20'000'000u);
+}

@@ -96,11 +96,20 @@ Mesh outer_shell(const Mesh& m) {
 ExportResult stl(const Scaled& c) {
   // The union's surface: points on every sphere that no other sphere covers (Fibonacci
   // lattice, about 2000 per sphere), wrapped by CGAL's alpha wrap (watertight, manifold).
+  // The resolution follows the smallest sphere, but not below a third of the largest: a far smaller
+  // sphere would ask for (r_max / r_min)^2 times the points (a 1e-6 m sphere beside 1e-3 m ones
+  // took 1.6 GB); such spheres are drawn at that resolution, and the export says so.
   std::vector<cgal::Point> points;
-  double r_min = 1e300;
-  for (const auto& s : c.spheres) r_min = std::min(r_min, s.radius);
+  double r_min = 1e300, r_max = 0;
+  for (const auto& s : c.spheres) r_min = std::min(r_min, s.radius), r_max = std::max(r_max, s.radius);
+  const double r_ref = std::max(r_min, r_max / 3);
+  ExportResult r;
+  if (r_ref > r_min)
+    r.warnings.push_back(fmt::format("stl: spheres smaller than a third of the largest ({:g} m) are drawn at that "
+                                     "resolution: the surface is smoother than the union there",
+                                     r_ref));
   for (const auto& s : c.spheres) {
-    const int n = std::max(200, static_cast<int>(2000 * (s.radius / r_min) * (s.radius / r_min)));
+    const int n = std::max(200, static_cast<int>(2000 * (s.radius / r_ref) * (s.radius / r_ref)));
     for (int k = 0; k < n; ++k) {
       const double z = 1 - (2.0 * k + 1) / n, rho = std::sqrt(1 - z * z);
       const double phi = k * std::numbers::pi * (3 - std::sqrt(5.0));  // golden angle
@@ -115,13 +124,12 @@ ExportResult stl(const Scaled& c) {
     }
   }
   cgal::SurfaceMesh wrap;
-  CGAL::alpha_wrap_3(points, 0.15 * r_min, 0.005 * r_min, wrap);
+  CGAL::alpha_wrap_3(points, 0.15 * r_ref, 0.005 * r_ref, wrap);
   const Mesh mesh = outer_shell(cgal::from_surface_mesh(wrap));
   std::string bytes = encode_mesh(mesh, ".stl", LengthUnit::m);
   // The binary header names the units; say what the surface is, in its 80 characters.
   const std::string label = fmt::format("clumpkit union of {} spheres, units: m, body frame", c.count());
   std::copy(label.begin(), label.begin() + std::min<std::size_t>(label.size(), 80), bytes.begin());
-  ExportResult r;
   r.files = {{c.name + "_union.stl", bytes}};
   return r;
 }
