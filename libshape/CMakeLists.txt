@@ -1,5 +1,6 @@
 add_library(clumpkit_shape
   src/atomic_file.cpp
+  src/input_file.cpp
   src/units.cpp
   src/mesh.cpp
   src/mesh_load.cpp

@@ -1,13 +1,13 @@
 // Final states of any engine for the read-out: clumpkit VTP frames and LIGGGHTS/LAMMPS dumps.
 #include "clumpkit/dem/piling_readout.hpp"
 #include "clumpkit/error.hpp"
+#include "clumpkit/input_file.hpp"
 #include "clumpkit/shape/sphere_union.hpp"
 
 #include <fmt/format.h>
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <map>
 #include <numbers>
 #include <sstream>
@@ -16,18 +16,6 @@ namespace clumpkit::dem {
 namespace {
 
 constexpr std::uintmax_t max_state_bytes = std::uintmax_t{4} << 30;  // 4 GiB: larger is not a pile's final state
-
-std::string read_text(const std::filesystem::path& p) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(p, ec)) throw Error(fmt::format("cannot read '{}': not a regular file; check the path", p.string()));
-  if (std::filesystem::file_size(p, ec) > max_state_bytes)
-    throw Error(fmt::format("'{}' is larger than 4 GiB; a final state is a single snapshot", p.string()));
-  std::ifstream in(p, std::ios::binary);
-  if (!in) throw Error(fmt::format("cannot read '{}'; check the permissions", p.string()));
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 // The numbers inside <DataArray ... Name="name" ...> ... </DataArray> (name empty: the first
 // DataArray inside <Points>).
@@ -129,7 +117,7 @@ std::vector<SeedSphere> read_dump(const std::string& text, const std::filesystem
 }  // namespace
 
 std::vector<SeedSphere> read_final_state(const std::filesystem::path& path) {
-  const std::string text = read_text(path);
+  const std::string text = read_input_file(path, max_state_bytes, "final state (VTP frame or dump)");
   std::vector<SeedSphere> s;
   if (text.find("<VTKFile") != std::string::npos) s = read_vtp(text, path);
   else if (text.find("ITEM:") != std::string::npos) s = read_dump(text, path);

@@ -1,10 +1,10 @@
 #pragma once
 // Reading TOML configs with errors that name the file, the key and what is expected
 // (scenarios and piling configs share it).
-#include "clumpkit/atomic_file.hpp"
 #include "clumpkit/bounds.hpp"
 #include "clumpkit/dem/world.hpp"
 #include "clumpkit/error.hpp"
+#include "clumpkit/input_file.hpp"
 
 #include <Eigen/Dense>
 #include <fmt/format.h>
@@ -13,9 +13,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <regex>
-#include <sstream>
 #include <string_view>
 #include <optional>
 #include <set>
@@ -206,24 +204,13 @@ inline std::string toml_pre_check(std::string_view s) {
 // Parses a TOML file, a parse error becoming a clumpkit::Error with the line. The file must be a
 // regular file of at most 1 MB of UTF-8 text; it becomes one of the command's protected inputs.
 inline toml::table parse_toml(const std::string& path) {
-  std::error_code ec;
-  const auto status = std::filesystem::status(path, ec);
-  if (ec || !std::filesystem::exists(status)) throw Error(fmt::format("cannot read '{}': no such file; check the path", path));
-  if (!std::filesystem::is_regular_file(status))
-    throw Error(fmt::format("cannot read '{}': it is a directory or a device, not a TOML file", path));
-  if (std::filesystem::file_size(path, ec) > (1u << 20))
-    throw Error(fmt::format("'{}' is larger than 1 MB: not a config file", path));
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  const std::string text = ss.str();
+  const std::string text = read_input_file(path, 1u << 20, "TOML file");
   if (const auto bad = first_bad_text_byte(text); bad != std::string_view::npos) {
     const auto line = 1 + std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(bad), '\n');
     throw Error(fmt::format("{}: line {} holds a byte that is not UTF-8 text (0x{:02x}); a config is plain text, "
                             "save it as UTF-8", path, line, static_cast<unsigned char>(text[bad])));
   }
   if (const std::string wrong = toml_pre_check(text); !wrong.empty()) throw Error(fmt::format("{}: {}", path, wrong));
-  protect_input(path);
   try {
     return toml::parse(text, path);
   } catch (const toml::parse_error& e) {

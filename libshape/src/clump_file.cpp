@@ -4,6 +4,7 @@
 #include "clumpkit/bounds.hpp"
 #include "clumpkit/error.hpp"
 #include "clumpkit/hash.hpp"
+#include "clumpkit/input_file.hpp"
 #include "clumpkit/shape/json_eigen.hpp"
 
 #include <fmt/format.h>
@@ -200,25 +201,11 @@ ClumpDocument document_from_json(const nlohmann::json& j, const std::string& whe
 }  // namespace
 
 ClumpDocument read_clump_file(const std::filesystem::path& path) {
-  std::error_code ec;
-  const auto status = std::filesystem::status(path, ec);
-  if (ec || !std::filesystem::exists(status))
-    throw Error(fmt::format("cannot read '{}': no such file; check the path", path.string()));
-  if (std::filesystem::is_directory(status))
-    throw Error(fmt::format("cannot read '{}': it is a directory, not a clump file", path.string()));
-  if (!std::filesystem::is_regular_file(status))
-    throw Error(fmt::format("cannot read '{}': not a regular file (a device or a pipe); give a clump file", path.string()));
   constexpr std::uintmax_t max_bytes = 256u << 20;  // 1000 spheres take ~100 kB
-  if (std::filesystem::file_size(path, ec) > max_bytes)
-    throw Error(fmt::format("'{}' is larger than {} MB: not a clump file", path.string(), max_bytes >> 20));
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error(fmt::format("cannot read '{}': permission denied or unreadable", path.string()));
-  protect_input(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
+  const std::string text = read_input_file(path, max_bytes, "clump file");
   nlohmann::json j;
   try {
-    j = nlohmann::json::parse(ss.str());
+    j = nlohmann::json::parse(text);
   } catch (const nlohmann::json::parse_error& e) {
     throw Error(fmt::format("'{}' is not valid JSON ({}); is it truncated? Re-run `clumpkit fit` to rewrite it",
                             path.string(), e.what()));
