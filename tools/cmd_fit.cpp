@@ -80,11 +80,8 @@ void run_fit(const FitArgs& a) {
   if (std::filesystem::exists(out, same_ec) && std::filesystem::equivalent(out, a.mesh, same_ec))
     throw Error(fmt::format("-o '{}' is the input mesh: writing the clump there would destroy it; choose another "
                             "output path", a.output));
-  const auto dir = out.has_parent_path() ? out.parent_path() : std::filesystem::path(".");
-  if (!std::filesystem::is_directory(dir))
-    throw Error(std::filesystem::exists(dir)
-                    ? fmt::format("cannot write '{}': '{}' is a file, not a directory", a.output, dir.string())
-                    : fmt::format("cannot write '{}': directory '{}' does not exist; create it first", a.output, dir.string()));
+  check_output_path(out);  // before the fit's minutes, not after them
+  if (!a.no_preview) check_output_path(std::filesystem::path(out).replace_extension(".svg"));
 
   Mesh mesh = load_mesh(a.mesh, unit);
   std::string warning;

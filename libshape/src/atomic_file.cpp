@@ -44,7 +44,7 @@ void protect_input(const std::filesystem::path& path) {
   inputs.emplace_back(st.st_dev, st.st_ino);
 }
 
-void write_file_atomically(const std::filesystem::path& path, std::string_view bytes) {
+void check_output_path(const std::filesystem::path& path) {
   const std::filesystem::path dir = path.has_parent_path() ? path.parent_path() : std::filesystem::path(".");
   std::error_code ec;
   if (!std::filesystem::is_directory(dir, ec)) {
@@ -64,6 +64,12 @@ void write_file_atomically(const std::filesystem::path& path, std::string_view b
         throw Error("cannot write '" + path.string() + "': it is an input of this command and writing there would " +
                     "destroy it; choose another output path");
   }
+}
+
+void write_file_atomically(const std::filesystem::path& path, std::string_view bytes) {
+  check_output_path(path);
+  const std::filesystem::path dir = path.has_parent_path() ? path.parent_path() : std::filesystem::path(".");
+  std::error_code ec;
   remove_stale_temporaries(dir, path.filename().string());
   const std::filesystem::path tmp = path.string() + ".tmp." + std::to_string(::getpid());
   std::FILE* f = std::fopen(tmp.c_str(), "wb");

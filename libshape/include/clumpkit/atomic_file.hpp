@@ -12,6 +12,10 @@ namespace clumpkit {
 // file (a device, a pipe, a directory). Never leaves a partial file.
 void write_file_atomically(const std::filesystem::path& path, std::string_view bytes);
 
+// The checks write_file_atomically makes before it writes, on their own: a command calls it for
+// each of its outputs before long work, so a bad output path fails at once, not at the end.
+void check_output_path(const std::filesystem::path& path);
+
 // Marks a file this process reads as input: write_file_atomically will refuse to replace it. The
 // readers of meshes, clump files, sphere lists and configs call it.
 void protect_input(const std::filesystem::path& path);
