@@ -69,14 +69,9 @@ void check_file(const std::filesystem::path& path, const Assimp::Importer& impor
 void check_header_counts(const std::filesystem::path& path, std::uintmax_t size, const std::string& ext) {
   std::ifstream in(path, std::ios::binary);
   std::string line;
-  const auto refuse = [&](const std::string& what, double count, double bytes_each) {
-    throw Error(fmt::format("'{}' is corrupt or truncated: its header states {:.0f} {} (at least {:.0f} bytes), "
-                            "but the file has {} bytes; re-export it",
-                            path.string(), count, what, count * bytes_each, size));
-  };
+  double vertices = 0, faces = 0, need = 0;  // the header's counts, and the fewest bytes they take
   if (ext == ".ply") {
     bool binary = false;
-    double vertices = 0, faces = 0;
     for (int n = 0; n < 200 && std::getline(in, line); ++n) {
       std::stringstream ss(line);
       std::string word, kind;
@@ -91,8 +86,7 @@ void check_header_counts(const std::filesystem::path& path, std::uintmax_t size,
       }
       if (word == "end_header") break;
     }
-    const double need = vertices * (binary ? 12 : 6) + faces * (binary ? 4 : 8);
-    if (need > static_cast<double>(size)) refuse(fmt::format("vertices and {:.0f} faces", faces), vertices, need / std::max(vertices, 1.0));
+    need = vertices * (binary ? 12 : 6) + faces * (binary ? 4 : 8);
   } else if (ext == ".off") {
     std::string word, tokens;  // OFF (or COFF, NOFF, ...), then the counts; '#' starts a comment
     for (int n = 0; n < 200 && std::getline(in, line); ++n) {
@@ -101,13 +95,16 @@ void check_header_counts(const std::filesystem::path& path, std::uintmax_t size,
       tokens.append(line);
     }
     std::stringstream ss(tokens);
-    double vertices = -1, faces = -1;
+    vertices = faces = -1;
     ss >> word >> vertices >> faces;
     if (!ss || vertices < 0 || faces < 0)
       throw Error(fmt::format("'{}': the OFF header has no vertex and face counts after '{}'; the file is corrupt", path.string(), word));
-    const double need = vertices * 6 + faces * 8;
-    if (need > static_cast<double>(size)) refuse(fmt::format("vertices and {:.0f} faces", faces), vertices, need / std::max(vertices, 1.0));
+    need = vertices * 6 + faces * 8;
   }
+  if (need > static_cast<double>(size))
+    throw Error(fmt::format("'{}' is corrupt or truncated: its header states {:.0f} vertices and {:.0f} faces (at least "
+                            "{:.0f} bytes), but the file has {} bytes; re-export it",
+                            path.string(), vertices, faces, need, size));
 }
 
 }  // namespace
