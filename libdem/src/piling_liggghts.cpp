@@ -127,7 +127,7 @@ void write_piling_deck(const PilingConfig& c, const shape::Clump& clump, const L
                    "all_in yes particles_in_region {} region ins ntry_mc 100000\n",
                    insertion_seed, plan.bodies);
   d += "fix integr all multisphere allow_group_and_set yes\n";  // for mass(all) in the rest check
-  const long check = std::max(1L, std::lround(0.01 / plan.time_step));  // rest checks every 10 ms
+  const long check = std::max(1L, std::lround(P::deck_rest_check_every / plan.time_step));
   const double fall = std::sqrt(2 * (plan.insert_top - z) / P::gravity);
   const long max_steps = std::lround(c.max_time / plan.time_step);
   d += fmt::format("timestep {:.9g}\nvariable vrms equal sqrt(2*ke/(mass(all)+1e-30))\nvariable st equal step\n"

@@ -38,6 +38,7 @@ struct PilingProtocol {
   static constexpr double overlap_limit = 0.2;       // blow-up: an overlap beyond this fraction of a radius
   static constexpr int insertion_tries = 20000;      // random trials per seed
   static constexpr double rest_check_every = 1e-3;   // s of simulated time between the rest checks (native)
+  static constexpr double deck_rest_check_every = 1e-2;  // s between the LIGGGHTS deck's checks (each a `run` of its own)
 };
 
 struct PilingConfig {
