@@ -29,29 +29,28 @@ struct Conditions {
   Eigen::VectorXd b;
 };
 
-Conditions conditions(const std::vector<Sphere>& spheres, double mass, const Eigen::Matrix3d& inertia, int rows) {
+// All ten rows; a level of MassMatch keeps the first 1, 4, 7 or 10 of them.
+Conditions conditions(const std::vector<Sphere>& spheres, double mass, const Eigen::Matrix3d& inertia) {
   const double length = std::sqrt(std::max(inertia.trace() / mass, 1e-300));  // radius of gyration scale
   const double moment = mass * length * length;
   const auto n = static_cast<Eigen::Index>(spheres.size());
-  Conditions c{Eigen::MatrixXd::Zero(rows, n), Eigen::VectorXd::Zero(rows)};
+  Conditions c{Eigen::MatrixXd::Zero(10, n), Eigen::VectorXd::Zero(10)};
   const int off[3][2] = {{0, 1}, {0, 2}, {1, 2}};
   for (Eigen::Index i = 0; i < n; ++i) {
     const Eigen::Vector3d x = spheres[static_cast<std::size_t>(i)].centre;
     const double r = spheres[static_cast<std::size_t>(i)].radius;
     c.a(0, i) = 1 / mass;
-    if (rows > 1)
-      for (int k = 0; k < 3; ++k) c.a(1 + k, i) = x(k) / (mass * length);
-    if (rows > 4)
-      for (int k = 0; k < 3; ++k) c.a(4 + k, i) = -x(off[k][0]) * x(off[k][1]) / moment;  // I_ab = -sum m x_a x_b
-    if (rows > 7)
-      for (int k = 0; k < 3; ++k)  // I_aa = sum m (2/5 r^2 + |x|^2 - x_a^2)
-        c.a(7 + k, i) = (0.4 * r * r + x.squaredNorm() - x(k) * x(k)) / moment;
+    for (int k = 0; k < 3; ++k) {
+      c.a(1 + k, i) = x(k) / (mass * length);
+      c.a(4 + k, i) = -x(off[k][0]) * x(off[k][1]) / moment;                // I_ab = -sum m x_a x_b
+      c.a(7 + k, i) = (0.4 * r * r + x.squaredNorm() - x(k) * x(k)) / moment;  // I_aa = sum m (2/5 r^2 + |x|^2 - x_a^2)
+    }
   }
   c.b(0) = 1;
-  if (rows > 4)
-    for (int k = 0; k < 3; ++k) c.b(4 + k) = inertia(off[k][0], off[k][1]) / moment;
-  if (rows > 7)
-    for (int k = 0; k < 3; ++k) c.b(7 + k) = inertia(k, k) / moment;
+  for (int k = 0; k < 3; ++k) {
+    c.b(4 + k) = inertia(off[k][0], off[k][1]) / moment;
+    c.b(7 + k) = inertia(k, k) / moment;
+  }
   return c;
 }
 
@@ -154,9 +153,10 @@ SphereMasses equivalent_sphere_masses(const std::vector<Sphere>& spheres, double
   double sum = 0;
   for (const auto& s : spheres) sum += std::pow(s.radius, 3);
   for (Eigen::Index i = 0; i < n; ++i) w(i) = mass * std::pow(spheres[static_cast<std::size_t>(i)].radius, 3) / sum;
+  const Conditions all = conditions(spheres, mass, inertia);
   const std::pair<MassMatch, int> levels[] = {{MassMatch::inertia, 10}, {MassMatch::axes, 7}, {MassMatch::centre, 4}};
   for (const auto& [match, rows] : levels) {
-    std::vector<double> m = solve(conditions(spheres, mass, inertia, rows), w);
+    std::vector<double> m = solve({all.a.topRows(rows), all.b.head(rows)}, w);
     if (!m.empty()) return {std::move(m), match};
   }
   return {{w.data(), w.data() + n}, MassMatch::mass};
