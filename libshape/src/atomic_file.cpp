@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <cstring>
 #include <mutex>
+#include <set>
 #include <string>
 #include <utility>
 #include <vector>
@@ -20,16 +21,23 @@ namespace {
 std::mutex inputs_mutex;
 std::vector<std::pair<dev_t, ino_t>> inputs;  // device and inode of each protected input
 
-// Removes `name.tmp.PID` files beside `path` left by a write whose process no longer exists (a
-// killed run): they are never the output, and would otherwise stay.
-void remove_stale_temporaries(const std::filesystem::path& dir, const std::string& name) {
+// Removes the `NAME.tmp.PID` files in `dir` left by writes whose process no longer exists (a
+// killed run): they are never an output, and would otherwise stay. Each directory is swept once
+// per process, at its first write, not at every frame written into it.
+void remove_stale_temporaries(const std::filesystem::path& dir) {
+  static std::mutex swept_mutex;
+  static std::set<std::string> swept;
+  {
+    const std::lock_guard<std::mutex> lock(swept_mutex);
+    if (!swept.insert(std::filesystem::absolute(dir).lexically_normal().string()).second) return;
+  }
   std::error_code ec;
-  const std::string prefix = name + ".tmp.";
   for (std::filesystem::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
     const std::string file = it->path().filename().string();
-    if (file.rfind(prefix, 0) != 0) continue;
-    const std::string pid_text = file.substr(prefix.size());
-    if (pid_text.empty() || pid_text.find_first_not_of("0123456789") != std::string::npos) continue;
+    const auto at = file.rfind(".tmp.");
+    if (at == std::string::npos) continue;
+    const std::string pid_text = file.substr(at + 5);
+    if (pid_text.empty() || pid_text.size() > 9 || pid_text.find_first_not_of("0123456789") != std::string::npos) continue;
     const long pid = std::stol(pid_text);
     if (pid > 0 && ::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH) std::filesystem::remove(it->path(), ec);
   }
@@ -70,7 +78,7 @@ void write_file_atomically(const std::filesystem::path& path, std::string_view b
   check_output_path(path);
   const std::filesystem::path dir = path.has_parent_path() ? path.parent_path() : std::filesystem::path(".");
   std::error_code ec;
-  remove_stale_temporaries(dir, path.filename().string());
+  remove_stale_temporaries(dir);
   const std::filesystem::path tmp = path.string() + ".tmp." + std::to_string(::getpid());
   std::FILE* f = std::fopen(tmp.c_str(), "wb");
   if (!f)
