@@ -255,6 +255,28 @@ std::string resumed_series(const std::filesystem::path& path, const std::string&
   return out;
 }
 
+// Refused before any work: a body that starts behind a plane wall, or into it by more than the
+// overlap a run allows, would be thrown out by the first contact force (the blow-up message
+// would then blame the time step).
+void check_bodies_clear_of_planes(const World& w, double max_overlap) {
+  for (std::size_t k = 0; k < w.spheres.size(); ++k) {
+    const Sphere& sp = w.spheres[k];
+    const Body& b = w.bodies[static_cast<std::size_t>(sp.body)];
+    const Eigen::Vector3d c = b.x + b.q * sp.offset;
+    for (std::size_t p = 0; p < w.planes.size(); ++p) {
+      const Plane& pl = w.planes[p];
+      const double d = pl.normal.normalized().dot(c - pl.point);  // signed distance, + on the bodies' side
+      if (sp.radius - d > max_overlap * sp.radius)
+        throw Error(fmt::format(
+            "body {} starts {} plane wall {} (point ({:g}, {:g}, {:g}) m, normal ({:g}, {:g}, {:g})): its sphere's centre is "
+            "{:.3g} m {} the plane, radius {:.3g} m; bodies live on the side the normal points to: move the body or the "
+            "wall, or turn the normal",
+            sp.body, d < 0 ? "behind" : "into", p, pl.point.x(), pl.point.y(), pl.point.z(), pl.normal.x(),
+            pl.normal.y(), pl.normal.z(), std::abs(d), d < 0 ? "behind" : "in front of", sp.radius));
+    }
+  }
+}
+
 }  // namespace
 
 RunSummary run_scenario(Scenario& s, const std::filesystem::path& dir,
@@ -277,6 +299,7 @@ RunSummary run_scenario(Scenario& s, const std::filesystem::path& dir,
   FrameSeries frames(dir, "frame", cursor.frame_times);
   RunSummary sum;
   const double end = control.until >= 0 ? std::min(control.until, s.duration) : s.duration;
+  if (!control.resume) check_bodies_clear_of_planes(w, s.max_overlap);
   // Refused before any work: a run no machine finishes (a huge duration, or a tiny time step).
   constexpr double max_steps = 1e10;
   const double steps = (end - w.time) / w.dt;

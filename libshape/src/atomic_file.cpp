@@ -13,13 +13,12 @@
 #include <set>
 #include <string>
 #include <utility>
-#include <vector>
 
 namespace clumpkit {
 namespace {
 
 std::mutex inputs_mutex;
-std::vector<std::pair<dev_t, ino_t>> inputs;  // device and inode of each protected input
+std::set<std::pair<dev_t, ino_t>> inputs;  // device and inode of each protected input
 
 // Removes the `NAME.tmp.PID` files in `dir` left by writes whose process no longer exists (a
 // killed run): they are never an output, and would otherwise stay. Each directory is swept once
@@ -49,7 +48,7 @@ void protect_input(const std::filesystem::path& path) {
   struct stat st {};
   if (::stat(path.c_str(), &st) != 0) return;  // the reader reports a missing file itself
   const std::lock_guard<std::mutex> lock(inputs_mutex);
-  inputs.emplace_back(st.st_dev, st.st_ino);
+  inputs.emplace(st.st_dev, st.st_ino);  // a file read again is held once
 }
 
 void check_output_path(const std::filesystem::path& path) {
@@ -67,10 +66,9 @@ void check_output_path(const std::filesystem::path& path) {
       throw Error("cannot write '" + path.string() + "': it exists and is not a regular file (a directory, device, " +
                   "pipe or link); choose a file path");
     const std::lock_guard<std::mutex> lock(inputs_mutex);
-    for (const auto& [dev, ino] : inputs)
-      if (dev == st.st_dev && ino == st.st_ino)
-        throw Error("cannot write '" + path.string() + "': it is an input of this command and writing there would " +
-                    "destroy it; choose another output path");
+    if (inputs.contains({st.st_dev, st.st_ino}))
+      throw Error("cannot write '" + path.string() + "': it is an input of this command and writing there would " +
+                  "destroy it; choose another output path");
   }
 }
 

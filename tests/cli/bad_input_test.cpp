@@ -207,6 +207,17 @@ TEST(BadInput, ARunNoMachineFinishesIsRefusedBeforeAnyStep) {
   EXPECT_FALSE(std::filesystem::exists(dir / "out" / "checkpoint.bin"));
 }
 
+TEST(BadInput, ABodyBehindAPlaneWallIsNamedNotBlamedOnTheTimeStep) {
+  const auto dir = test::scratch_dir();
+  std::string text = test::read_text(test::source_path("examples/impact.toml"));
+  const auto at = text.find("normal = [0, 0, 1]");
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, 18, "normal = [0, 0, -1]");  // the plate now faces down, away from the bead above it
+  test::write_text(dir / "behind.toml", text);
+  expect_refused("run " + q(dir / "behind.toml") + " -q -o " + q(dir / "out"), "body 0 starts behind plane wall 0");
+  EXPECT_FALSE(std::filesystem::exists(dir / "out" / "checkpoint.bin"));
+}
+
 TEST(BadInput, AHandEditedClumpFileDoesNotShowTheOldSpheresMetrics) {
   const auto dir = test::scratch_dir();
   auto r = run_clumpkit("fit " + q(test::source_path("meshes/sesame.stl")) + " -n 3 --mass 2.7mg -q --volume-samples 3000 "
