@@ -10,8 +10,22 @@ endif()
 
 option(CLUMPKIT_BUILD_TESTS "Build the test suites" ON)
 option(CLUMPKIT_BUILD_BENCH "Build the benchmarks" ON)
+# The sanitizer build (scripts/sanitize: build-san/, clang): every target instrumented, the fast
+# tests run under it, and the libFuzzer harnesses of fuzz/ built beside them.
+set(CLUMPKIT_SANITIZE "" CACHE STRING "Sanitizers for every target, e.g. address,undefined")
+option(CLUMPKIT_FUZZ "Build the libFuzzer harnesses in fuzz/ (clang only)" OFF)
 
 add_compile_options(-Wall -Wextra)
+if(CLUMPKIT_SANITIZE)
+  add_compile_options(-fsanitize=${CLUMPKIT_SANITIZE} -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=${CLUMPKIT_SANITIZE})
+endif()
+if(CLUMPKIT_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "CLUMPKIT_FUZZ needs clang (libFuzzer): configure with -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)  # coverage for libFuzzer in every library
+endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(CGAL REQUIRED)
@@ -35,4 +49,7 @@ if(CLUMPKIT_BUILD_TESTS)
 endif()
 if(CLUMPKIT_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(CLUMPKIT_FUZZ)
+  add_subdirectory(fuzz)
 endif()

@@ -1,9 +1,11 @@
 # The README's two commands, plus `make bench`. Each installs what is missing, configures and builds.
 BUILD ?= build
+SAN_BUILD ?= build-san
+FUZZ_SECONDS ?= 600
 JOBS  ?= $(shell nproc)
 CLUMPKIT = $(BUILD)/tools/clumpkit
 
-.PHONY: all deps configure build run test bench clean
+.PHONY: all deps configure build run test test-fast sanitize fuzz bench clean
 
 all: build
 
@@ -19,8 +21,20 @@ build: configure
 run: build
 	@bash scripts/run-sesame $(CLUMPKIT)
 
-test: build
+# What CI runs: every test of the Release build, then the sanitizer build's fast tests and 30 s
+# of each fuzz harness (scripts/sanitize, scripts/fuzz; SAN_BUILD folder).
+test: test-fast sanitize
+	@bash scripts/fuzz $(SAN_BUILD) 30
+
+test-fast: build
 	@cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
+
+sanitize: deps
+	@bash scripts/sanitize $(SAN_BUILD) $(JOBS)
+
+# Long fuzz runs: FUZZ_SECONDS (600) per harness on its corpus; what they find is in $(SAN_BUILD)/fuzz-artifacts.
+fuzz: sanitize
+	@bash scripts/fuzz $(SAN_BUILD) $(FUZZ_SECONDS)
 
 bench: build
 	@bash bench/run-all $(BUILD)

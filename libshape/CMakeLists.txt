@@ -1,6 +1,7 @@
 add_library(clumpkit_shape
   src/atomic_file.cpp
   src/input_file.cpp
+  src/progress.cpp
   src/units.cpp
   src/mesh.cpp
   src/mesh_load.cpp
@@ -42,4 +43,4 @@ else()
 endif()
 target_link_libraries(clumpkit_shape
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
-  PRIVATE CGAL::CGAL assimp::assimp ${CLUMPKIT_NLOPT} fmt::fmt)
+  PRIVATE CGAL::CGAL assimp::assimp ${CLUMPKIT_NLOPT} fmt::fmt OpenMP::OpenMP_CXX)

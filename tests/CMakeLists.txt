@@ -22,6 +22,7 @@ clumpkit_test(shape_mesh_tests unit
   shape/mesh_repair_test.cpp
   shape/seed_shapes_test.cpp
   shape/sphere_union_test.cpp)
+target_link_libraries(shape_mesh_tests PRIVATE OpenMP::OpenMP_CXX)
 
 clumpkit_test(shape_fit_tests unit
   shape/fit_clump_test.cpp

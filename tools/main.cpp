@@ -1,10 +1,13 @@
 // clumpkit: particle-shape modelling for DEM. Each subcommand lives in its own cmd_*.cpp.
 #include "cli.hpp"
 #include "clumpkit/error.hpp"
+#include "clumpkit/progress.hpp"
 
+#include <chrono>
 #include <cstdio>
 #include <exception>
 #include <iostream>
+#include <string>
 
 namespace clumpkit::cli {
 
@@ -16,12 +19,43 @@ CLI::Option* add_units_option(CLI::App& cmd, std::string& units) {
 
 void warn(const std::string& message) { std::cerr << "warning: " << message << "\n"; }
 
+namespace {
+
+// Long work shows itself on stderr: a task that has run for 2 s prints how far it is and the
+// time it still needs, then every 10 s, then that it finished.
+void print_progress(std::string_view task, double fraction) {
+  using clock = std::chrono::steady_clock;
+  static std::string current;
+  static clock::time_point start, last;
+  static bool shown = false;
+  const auto now = clock::now();
+  if (task != current) {
+    current = task;
+    start = now;
+    shown = false;
+  }
+  const double elapsed = std::chrono::duration<double>(now - start).count();
+  if (fraction >= 1) {
+    if (shown) std::cerr << current << ": done in " << static_cast<long>(elapsed + 0.5) << " s\n";
+    current.clear();
+    return;
+  }
+  if (elapsed < 2 || (shown && now - last < std::chrono::seconds(10)) || fraction <= 0) return;
+  std::cerr << current << ": " << static_cast<int>(100 * fraction) << " %, about "
+            << static_cast<long>(elapsed * (1 - fraction) / fraction + 0.5) << " s to go\n";
+  shown = true;
+  last = now;
+}
+
+}  // namespace
+
 }  // namespace clumpkit::cli
 
 int main(int argc, char** argv) {
   CLI::App app{"clumpkit: multi-sphere clumps for DEM, from a seed mesh to the DEM codes"};
   app.set_version_flag("--version", std::string("clumpkit ") + CLUMPKIT_VERSION);
   app.require_subcommand(1);
+  clumpkit::set_progress_sink(clumpkit::cli::print_progress);
   clumpkit::cli::Status status;
   clumpkit::cli::add_mesh_command(app, status);
   clumpkit::cli::add_fit_command(app, status);

@@ -1,11 +1,14 @@
 #include "clumpkit/shape/sphere_union.hpp"
 
 #include "clumpkit/error.hpp"
+#include "clumpkit/progress.hpp"
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cmath>
 #include <numbers>
+#include <string>
 
 namespace clumpkit::shape {
 namespace {
@@ -17,6 +20,8 @@ constexpr double pi = std::numbers::pi;
 struct SliceMoments {
   double a = 0, sx = 0, sy = 0, sxx = 0, syy = 0, sxy = 0, area_density = 0;
 };
+
+std::string fmt_union_task(std::size_t spheres) { return "union of " + std::to_string(spheres) + " spheres"; }
 
 struct Disk {
   double x, y, rho, r;  // centre, slice radius, sphere radius
@@ -63,14 +68,22 @@ void add_arc(SliceMoments& m, const Disk& d, double t0, double t1) {
 }
 
 // Moments of the union of disks: each disk contributes its arcs not covered by another disk.
-SliceMoments union_of_disks(const std::vector<Disk>& disks) {
+// The disks are sorted by x, so each meets only those within rho_i + rho_max along x (a clump of
+// hundreds of spheres cuts slices of hundreds of disks, each touching a few).
+SliceMoments union_of_disks(std::vector<Disk>& disks) {
   SliceMoments m;
+  std::sort(disks.begin(), disks.end(), [](const Disk& a, const Disk& b) { return a.x < b.x; });
+  double rho_max = 0;
+  for (const Disk& d : disks) rho_max = std::max(rho_max, d.rho);
   std::vector<std::pair<double, double>> covered;
   for (std::size_t i = 0; i < disks.size(); ++i) {
     const Disk& di = disks[i];
     covered.clear();
     bool hidden = false;
-    for (std::size_t j = 0; j < disks.size() && !hidden; ++j) {
+    const double reach = di.rho + rho_max;
+    std::size_t first = i;
+    while (first > 0 && disks[first - 1].x > di.x - reach) --first;
+    for (std::size_t j = first; j < disks.size() && disks[j].x < di.x + reach && !hidden; ++j) {
       if (j == i) continue;
       const Disk& dj = disks[j];
       const double dx = dj.x - di.x, dy = dj.y - di.y, d = std::hypot(dx, dy);
@@ -172,28 +185,62 @@ std::vector<double> breakpoints(const std::vector<Sphere>& spheres) {
   return z;
 }
 
+void add(Moments3& M, const Moments3& m) {
+  M.v += m.v;
+  M.area += m.area;
+  M.first += m.first;
+  M.second += m.second;
+}
+
 // Each event interval is split at its midpoint and each half mapped by z = z_end -+ L u^2
 // (u in [0, 1]) towards its end, which turns the square-root behaviour at an event into a
 // smooth integrand while keeping polynomial slices polynomial (degree 2k -> 4k+1 with dz).
-Moments3 integrate(const std::vector<Sphere>& spheres, const std::vector<double>& zs,
-                   const std::vector<std::pair<double, double>>& rule) {
-  Moments3 M;
-  std::vector<Disk> disks;
-  std::vector<Sphere> active;
-  for (std::size_t k = 0; k + 1 < zs.size(); ++k) {
-    const double z0 = zs[k], z1 = zs[k + 1], half = 0.5 * (z1 - z0);
-    if (half <= 0) continue;
-    active.clear();
-    for (const auto& s : spheres)
-      if (s.centre.z() - s.radius < z1 && s.centre.z() + s.radius > z0) active.push_back(s);
-    for (const double end : {z0, z1}) {
-      const double dir = end == z0 ? 1.0 : -1.0;
-      for (const auto& [x, w] : rule) {
-        const double u = 0.5 * (x + 1);  // u in [0, 1], du = dx / 2
-        const double z = end + dir * half * u * u;
-        accumulate(M, slice(active, z, disks), z, w * 0.5 * 2 * half * u);
+// Both rules in one pass over the intervals. The intervals are independent: a large union is
+// integrated on every core (each interval's moments kept apart and summed in order afterwards,
+// so the result does not depend on the thread count) and reports its progress.
+std::pair<Moments3, Moments3> integrate(const std::vector<Sphere>& spheres, const std::vector<double>& zs,
+                                        const std::vector<std::pair<double, double>>& coarse_rule,
+                                        const std::vector<std::pair<double, double>>& fine_rule) {
+  const std::size_t n = zs.size() > 1 ? zs.size() - 1 : 0;
+  std::vector<Moments3> coarse(n), fine(n);
+  // Work ~ intervals x spheres; above ~1e6 (a few hundred spheres) it pays to share it out and to show it.
+  const bool large = static_cast<double>(n) * static_cast<double>(spheres.size()) > 1e6;
+  std::atomic<std::size_t> done{0};
+  std::atomic<int> reported{0};
+#pragma omp parallel if (large)
+  {
+    std::vector<Disk> disks;
+    std::vector<Sphere> active;
+#pragma omp for schedule(dynamic, 16)
+    for (std::size_t k = 0; k < n; ++k) {
+      const double z0 = zs[k], z1 = zs[k + 1], half = 0.5 * (z1 - z0);
+      if (half > 0) {
+        active.clear();
+        for (const auto& s : spheres)
+          if (s.centre.z() - s.radius < z1 && s.centre.z() + s.radius > z0) active.push_back(s);
+        for (const double end : {z0, z1}) {
+          const double dir = end == z0 ? 1.0 : -1.0;
+          for (auto [rule, M] : {std::pair{&coarse_rule, &coarse[k]}, std::pair{&fine_rule, &fine[k]}})
+            for (const auto& [x, w] : *rule) {
+              const double u = 0.5 * (x + 1);  // u in [0, 1], du = dx / 2
+              const double z = end + dir * half * u * u;
+              accumulate(*M, slice(active, z, disks), z, w * 0.5 * 2 * half * u);
+            }
+        }
+      }
+      if (large) {
+        const int percent = static_cast<int>(100 * (done.fetch_add(1) + 1) / n);
+        int last = reported.load();
+        while (percent > last && !reported.compare_exchange_weak(last, percent)) {
+        }
+        if (percent > last) report_progress(fmt_union_task(spheres.size()), percent / 100.0);
       }
     }
+  }
+  std::pair<Moments3, Moments3> M;
+  for (std::size_t k = 0; k < n; ++k) {
+    add(M.first, coarse[k]);
+    add(M.second, fine[k]);
   }
   return M;
 }
@@ -229,8 +276,9 @@ UnionProperties union_properties(const std::vector<Sphere>& spheres) {
   const Eigen::Vector3d o = spheres.front().centre;
   for (auto& s : local) s.centre -= o;
   const auto zs = breakpoints(local);
-  const UnionProperties coarse = finish(integrate(local, zs, coarse_rule));
-  UnionProperties fine = finish(integrate(local, zs, fine_rule));
+  const auto [coarse_moments, fine_moments] = integrate(local, zs, coarse_rule, fine_rule);
+  const UnionProperties coarse = finish(coarse_moments);
+  UnionProperties fine = finish(fine_moments);
   const double dv = std::abs(fine.volume - coarse.volume) / fine.volume;
   const double di = (fine.inertia - coarse.inertia).norm() / fine.inertia.norm();
   const double r_eq = std::cbrt(3 * fine.volume / (4 * pi));

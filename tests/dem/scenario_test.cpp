@@ -88,9 +88,9 @@ TEST(Scenario, UnknownKeysAndBadValuesNameTheKey) {
       {base + "[simulation2]\n", "unknown key"},
       {"[simulation\n", "not valid TOML"},
   };
-  for (const auto& [text, message] : cases) {
-    SCOPED_TRACE(message);
-    test::expect_error([&] { load_scenario(write(text)); }, message);
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.second);
+    test::expect_error([&] { load_scenario(write(c.first)); }, c.second);
   }
 }
 

@@ -1,9 +1,12 @@
 #include "clumpkit/error.hpp"
+#include "clumpkit/progress.hpp"
 #include "clumpkit/shape/sphere_union.hpp"
 
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <omp.h>
+
 #include <cmath>
 #include <numbers>
 #include <random>
@@ -127,4 +130,37 @@ TEST(SphereUnion, RejectsBadSpheres) {
   EXPECT_THROW(union_properties({}), Error);
   EXPECT_THROW(union_properties({{{0, 0, 0}, -1}}), Error);
   EXPECT_THROW(union_properties({{{0, NAN, 0}, 1}}), Error);
+}
+
+// A chain of 900 equal spheres along z, each overlapping the next: large enough to be shared
+// out over the threads and to report progress. V = N V_s - (N - 1) V_lens, with the lens of two
+// spheres of radius r at distance d: pi (4r + d)(2r - d)^2 / 12. The same bits on one and on two
+// threads (each interval's moments are summed in order).
+TEST(SphereUnion, LargeUnionIsThreadIndependentReportsProgressAndMatchesTheLensFormula) {
+  const int n = 900;
+  const double r = 1.0, d = 1.5;
+  std::vector<Sphere> chain;
+  for (int i = 0; i < n; ++i) chain.push_back({Eigen::Vector3d(0, 0, d * i), r});
+  double last_fraction = 0;
+  int reports = 0;
+  set_progress_sink([&](std::string_view task, double fraction) {
+    EXPECT_EQ(task, "union of 900 spheres");
+    EXPECT_GE(fraction, last_fraction);
+    last_fraction = fraction;
+    ++reports;
+  });
+  omp_set_num_threads(1);
+  const UnionProperties one = union_properties(chain);
+  EXPECT_EQ(last_fraction, 1.0);
+  EXPECT_GT(reports, 10);
+  omp_set_num_threads(2);
+  last_fraction = 0;
+  const UnionProperties two = union_properties(chain);
+  set_progress_sink({});
+  EXPECT_EQ(one.volume, two.volume);
+  EXPECT_EQ(one.centroid, two.centroid);
+  EXPECT_EQ(one.inertia, two.inertia);
+  const double pi = std::numbers::pi;
+  const double lens = pi * (4 * r + d) * (2 * r - d) * (2 * r - d) / 12;
+  EXPECT_NEAR(one.volume, n * 4.0 / 3 * pi * r * r * r - (n - 1) * lens, 1e-9 * one.volume);
 }

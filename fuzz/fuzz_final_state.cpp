@@ -1,0 +1,20 @@
+// libFuzzer harness: the final-state reader of `clumpkit repose` (a clumpkit VTP frame or a
+// LIGGGHTS/LAMMPS text dump), and the read-out of what it read in the study preset's box.
+// A clumpkit::Error is the reader refusing the file; anything else is a defect.
+#include "fuzz_input.hpp"
+
+#include "clumpkit/dem/piling.hpp"
+#include "clumpkit/dem/piling_readout.hpp"
+#include "clumpkit/error.hpp"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  const auto path = clumpkit::fuzz::write_input(data, size, "final.dump");
+  try {
+    const auto state = clumpkit::dem::read_final_state(path);
+    const clumpkit::dem::PilingConfig config;
+    clumpkit::dem::ReposeResult result;
+    clumpkit::dem::read_out(config, state, clumpkit::dem::state_equivalent_diameter(state), result);
+  } catch (const clumpkit::Error&) {
+  }
+  return 0;
+}
