@@ -2,14 +2,9 @@
 // read). A clumpkit::Error is the reader refusing the file; anything else is a defect.
 #include "fuzz_input.hpp"
 
-#include "clumpkit/error.hpp"
 #include "clumpkit/shape/clump_file.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  const auto path = clumpkit::fuzz::write_input(data, size, "clump.json");
-  try {
-    clumpkit::shape::read_clump_file(path);
-  } catch (const clumpkit::Error&) {
-  }
-  return 0;
+  return clumpkit::fuzz::read_as_file(data, size, "clump.json",
+                                      [](const auto& path) { clumpkit::shape::read_clump_file(path); });
 }

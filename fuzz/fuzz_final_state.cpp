@@ -5,16 +5,12 @@
 
 #include "clumpkit/dem/piling.hpp"
 #include "clumpkit/dem/piling_readout.hpp"
-#include "clumpkit/error.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  const auto path = clumpkit::fuzz::write_input(data, size, "final.dump");
-  try {
+  return clumpkit::fuzz::read_as_file(data, size, "final.dump", [](const auto& path) {
     const auto state = clumpkit::dem::read_final_state(path);
     const clumpkit::dem::PilingConfig config;
     clumpkit::dem::ReposeResult result;
     clumpkit::dem::read_out(config, state, clumpkit::dem::state_equivalent_diameter(state), result);
-  } catch (const clumpkit::Error&) {
-  }
-  return 0;
+  });
 }

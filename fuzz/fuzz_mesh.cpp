@@ -4,16 +4,11 @@
 // loader refusing the file; anything else (or a crash inside assimp) is a defect.
 #include "fuzz_input.hpp"
 
-#include "clumpkit/error.hpp"
 #include "clumpkit/shape/mesh_io.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   if (size == 0) return 0;
   const char* extensions[] = {"stl", "ply", "off", "obj"};
-  const auto path = clumpkit::fuzz::write_input(data + 1, size - 1, std::string("mesh.") + extensions[data[0] % 4]);
-  try {
-    clumpkit::shape::load_mesh(path);
-  } catch (const clumpkit::Error&) {
-  }
-  return 0;
+  return clumpkit::fuzz::read_as_file(data + 1, size - 1, std::string("mesh.") + extensions[data[0] % 4],
+                                      [](const auto& path) { clumpkit::shape::load_mesh(path); });
 }

@@ -4,13 +4,8 @@
 #include "fuzz_input.hpp"
 
 #include "clumpkit/dem/piling.hpp"
-#include "clumpkit/error.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  const auto path = clumpkit::fuzz::write_input(data, size, "pile.toml");
-  try {
-    clumpkit::dem::load_piling_config(path);
-  } catch (const clumpkit::Error&) {
-  }
-  return 0;
+  return clumpkit::fuzz::read_as_file(data, size, "pile.toml",
+                                      [](const auto& path) { clumpkit::dem::load_piling_config(path); });
 }

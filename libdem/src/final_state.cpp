@@ -50,6 +50,13 @@ std::vector<double> vtp_array(const std::string& text, const std::string& name, 
   return v;
 }
 
+// A body id: a whole number a double holds exactly (a larger one, or 1e300, cannot be cast).
+long body_id(double v, const std::filesystem::path& p) {
+  if (!(std::abs(v) <= 9007199254740992.0 && v == std::floor(v)))
+    throw Error(fmt::format("'{}': body id {:g} is not a whole number within +-2^53", p.string(), v));
+  return static_cast<long>(v);
+}
+
 std::vector<SeedSphere> read_vtp(const std::string& text, const std::filesystem::path& p) {
   const auto xyz = vtp_array(text, "", p), radius = vtp_array(text, "radius", p), body = vtp_array(text, "body_id", p);
   const std::size_t n = radius.size();
@@ -61,7 +68,7 @@ std::vector<SeedSphere> read_vtp(const std::string& text, const std::filesystem:
   std::vector<SeedSphere> out(n);
   for (std::size_t i = 0; i < n; ++i) {
     out[i].xyzr = {xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2], radius[i]};
-    out[i].body = static_cast<long>(body[i]);
+    out[i].body = body_id(body[i], p);
     if (!vel.empty()) out[i].speed = Eigen::Vector3d(vel[3 * i], vel[3 * i + 1], vel[3 * i + 2]).norm();
   }
   return out;
@@ -82,7 +89,9 @@ std::vector<SeedSphere> read_dump(const std::string& text, const std::filesystem
         col.clear();
         std::stringstream h(line.substr(11));
         int k = 0;
-        for (std::string name; h >> name; ++k) col[name] = k;
+        for (std::string name; h >> name; ++k)
+          if (!col.emplace(name, k).second)  // found by fuzzing: a repeated name left a column past the row's end
+            throw Error(fmt::format("'{}' line {}: the ATOMS header names column '{}' twice", p.string(), line_no, name));
         for (const char* need : {"x", "y", "z", "radius"})
           if (!col.count(need))
             throw Error(fmt::format("'{}' line {}: the dump has no '{}' column; dump at least id mol x y z radius (and vx vy vz)",
@@ -103,7 +112,7 @@ std::vector<SeedSphere> read_dump(const std::string& text, const std::filesystem
     long body = out.size();  // no body column: each sphere its own seed
     for (const char* name : {"mol", "id_multisphere", "body", "clump"})
       if (col.count(name)) {
-        body = static_cast<long>(v[col[name]]);
+        body = body_id(v[col[name]], p);
         break;
       }
     s.body = body;

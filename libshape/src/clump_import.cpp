@@ -119,6 +119,13 @@ std::vector<Sphere> columns(const std::vector<std::string>& lines, const std::st
   return out;
 }
 
+// A LAMMPS atom id: a whole number from 1 (found by fuzzing: 399999999999 overflowed the int).
+int atom_id(double v, const std::string& where) {
+  if (!(v >= 1 && v <= 1e9 && v == std::floor(v)))
+    throw Error(fmt::format("{}: atom id {:g} is not a whole number from 1 to 1e9", where, v));
+  return static_cast<int>(v);
+}
+
 // LAMMPS molecule file: header lines, then sections "Coords" and "Diameters" (keyword line,
 // a skipped line, N rows "id values").
 std::vector<Sphere> lammps_molecule(const std::vector<std::string>& lines, const std::string& name, double scale) {
@@ -137,10 +144,10 @@ std::vector<Sphere> lammps_molecule(const std::vector<std::string>& lines, const
     const std::string where = fmt::format("{} line {}", name, i + 1);
     if (section == "Coords") {
       if (!numbers(f, 0, 4, v)) throw Error(where + ": a Coords row is: id x y z");
-      coords[static_cast<int>(v[0])] = Eigen::Vector3d(v[1], v[2], v[3]);
+      coords[atom_id(v[0], where)] = Eigen::Vector3d(v[1], v[2], v[3]);
     } else if (section == "Diameters") {
       if (!numbers(f, 0, 2, v)) throw Error(where + ": a Diameters row is: id diameter");
-      diameters[static_cast<int>(v[0])] = v[1];
+      diameters[atom_id(v[0], where)] = v[1];
     }
   }
   if (coords.empty()) throw Error(name + ": no Coords section; is it a LAMMPS molecule file?");

@@ -71,7 +71,7 @@ void check_header_counts(const std::filesystem::path& path, std::uintmax_t size,
   std::string line;
   double vertices = 0, faces = 0, need = 0;  // the header's counts, and the fewest bytes they take
   if (ext == ".ply") {
-    bool binary = false;
+    bool binary = false, ended = false;
     for (int n = 0; n < 200 && std::getline(in, line); ++n) {
       std::stringstream ss(line);
       std::string word, kind;
@@ -84,8 +84,16 @@ void check_header_counts(const std::filesystem::path& path, std::uintmax_t size,
         if (kind == "vertex") vertices = count;
         if (kind == "face") faces = count;
       }
-      if (word == "end_header") break;
+      if (word == "end_header") {
+        ended = true;
+        break;
+      }
     }
+    // Found by fuzzing (fuzz/corpus/mesh/ply-no-end-header.ply): without its end_header line,
+    // assimp's PLY reader reads on at the end of the file for ever.
+    if (!ended)
+      throw Error(fmt::format("'{}': the PLY header has no end_header line within its first 200 lines; the file is "
+                              "corrupt or not a PLY file", path.string()));
     need = vertices * (binary ? 12 : 6) + faces * (binary ? 4 : 8);
   } else if (ext == ".off") {
     std::string word, tokens;  // OFF (or COFF, NOFF, ...), then the counts; '#' starts a comment
@@ -117,8 +125,27 @@ Mesh load_mesh(const std::filesystem::path& path, LengthUnit unit, LoadReport* r
   importer.SetPropertyBool(AI_CONFIG_PP_PTV_NORMALIZE, false);
   // ValidateDataStructure runs first: it turns bad indices and short arrays of a broken file into
   // an error instead of a crash in the steps after it.
-  const aiScene* scene = importer.ReadFile(
-      path.string(), aiProcess_ValidateDataStructure | aiProcess_Triangulate | aiProcess_PreTransformVertices);
+  const aiScene* scene = importer.ReadFile(path.string(), aiProcess_ValidateDataStructure);
+  if (scene) {
+    // A reader can flag a mesh as holding polygons it does not hold (a malformed ASCII PLY, found
+    // by fuzzing: fuzz/corpus/mesh/assimp-ply-flags.ply, whose broken last face has no vertices);
+    // Triangulate then aborts on an assertion.
+    // The flags are set from the faces themselves before the other steps run.
+    for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
+      aiMesh* am = scene->mMeshes[m];
+      unsigned types = 0;
+      for (unsigned f = 0; f < am->mNumFaces; ++f) {
+        const unsigned n = am->mFaces[f].mNumIndices;
+        if (n == 0)
+          throw Error(fmt::format("'{}': face {} has no vertices; the file is corrupt or truncated, re-export it",
+                                  path.string(), f));
+        types |= n == 1 ? aiPrimitiveType_POINT : n == 2 ? aiPrimitiveType_LINE : n == 3 ? aiPrimitiveType_TRIANGLE
+                                                                                        : aiPrimitiveType_POLYGON;
+      }
+      am->mPrimitiveTypes = types;
+    }
+    scene = importer.ApplyPostProcessing(aiProcess_Triangulate | aiProcess_PreTransformVertices);
+  }
   if (!scene && (std::string(importer.GetErrorString()).find("No output meshes") != std::string::npos ||
                  std::string(importer.GetErrorString()).find("contains no faces") != std::string::npos))
     throw Error(fmt::format("'{}' holds no triangle faces; a solid needs a closed surface of faces", path.string()));

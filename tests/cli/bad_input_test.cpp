@@ -257,3 +257,29 @@ TEST(BadInput, TheUnionSurfaceOfAClumpWithATinySphereStaysWithinItsResolution) {
   EXPECT_NE(r.err.find("smaller than a third of the largest"), std::string::npos) << r.err;
   EXPECT_LT(std::filesystem::file_size(dir / "out" / "small_union.stl"), 20'000'000u);
 }
+
+// What the fuzz harnesses found (fuzz/corpus/*: the inputs as found; the first byte of a mesh or
+// import input picks the format in its harness, so it is dropped here).
+TEST(BadInput, WhatFuzzingFoundIsRefusedWithTheReason) {
+  const auto dir = test::scratch_dir();
+  const auto without_first_byte = [&](const std::string& corpus_file, const std::string& name) {
+    const std::string bytes = test::read_text(test::source_path("fuzz/corpus/" + corpus_file));
+    test::write_text(dir / name, bytes.substr(1));
+    return dir / name;
+  };
+  // assimp's PLY reader read on at the end of a file without end_header for ever.
+  expect_refused("mesh info " + q(without_first_byte("mesh/ply-no-end-header.ply", "a.ply")), "no end_header line");
+  // A broken face with no vertices made assimp's triangulation abort on an assertion.
+  expect_refused("mesh info " + q(without_first_byte("mesh/assimp-ply-flags.ply", "b.ply")), "has no vertices");
+  // A LAMMPS atom id of 399999999999 overflowed an int.
+  expect_refused("import --from lammps " + q(without_first_byte("import/lammps-huge-atom-id.mol", "c.mol")) + " -o " +
+                     q(dir / "c.json"),
+                 "is not a whole number from 1 to 1e9");
+  EXPECT_FALSE(std::filesystem::exists(dir / "c.json"));
+  // A dump naming a column twice was read past the end of its rows.
+  test::write_text(dir / "d.dump", "ITEM: TIMESTEP\n0\nITEM: ATOMS id mol x y z radius x\n1 1 0.1 0.01 0.002 0.0005 0.1\n");
+  expect_refused("repose " + q(dir / "d.dump"), "names column 'x' twice");
+  // A body id beyond what a double holds exactly.
+  test::write_text(dir / "e.dump", "ITEM: TIMESTEP\n0\nITEM: ATOMS id mol x y z radius\n1 1e300 0.1 0.01 0.002 0.0005\n");
+  expect_refused("repose " + q(dir / "e.dump"), "body id 1e+300 is not a whole number");
+}
