@@ -34,7 +34,7 @@ sanitize: deps
 
 # Long fuzz runs: FUZZ_SECONDS (600) per harness on its corpus; what they find is in $(SAN_BUILD)/fuzz-artifacts.
 fuzz: sanitize
-	@bash scripts/fuzz $(SAN_BUILD) $(FUZZ_SECONDS)
+	@FUZZ_SEED=0 bash scripts/fuzz $(SAN_BUILD) $(FUZZ_SECONDS)
 
 bench: build
 	@bash bench/run-all $(BUILD)
