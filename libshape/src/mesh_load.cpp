@@ -12,6 +12,7 @@
 #include <cmath>
 #include <fstream>
 #include <map>
+#include <set>
 #include <sstream>
 #include <string>
 
@@ -61,6 +62,32 @@ void check_file(const std::filesystem::path& path, const Assimp::Importer& impor
   }
 }
 
+// One line of a PLY header: "ply" first, then format, comment, obj_info, element NAME COUNT,
+// property TYPE NAME, property list TYPE TYPE NAME, end_header; printable ASCII only.
+bool ply_header_line_ok(std::string line, int n) {
+  if (!line.empty() && line.back() == '\r') line.pop_back();
+  for (const char c : line)
+    if (c < 32 || c > 126) return false;
+  std::stringstream ss(line);
+  std::vector<std::string> w;
+  for (std::string t; ss >> t;) w.push_back(t);
+  if (n == 0) return w.size() == 1 && w[0] == "ply";
+  if (w.empty()) return false;
+  static const std::set<std::string> types = {"char", "uchar", "short", "ushort", "int", "uint", "float", "double",
+                                              "int8", "uint8", "int16", "uint16", "int32", "uint32", "float32", "float64"};
+  const auto count = [](const std::string& t) { return !t.empty() && t.find_first_not_of("0123456789") == std::string::npos; };
+  if (w[0] == "comment" || w[0] == "obj_info") return true;
+  if (w[0] == "end_header") return w.size() == 1;
+  if (w[0] == "format")
+    return w.size() == 3 && (w[1] == "ascii" || w[1] == "binary_little_endian" || w[1] == "binary_big_endian") &&
+           w[2] == "1.0";
+  if (w[0] == "element") return w.size() == 3 && count(w[2]);
+  if (w[0] == "property")
+    return (w.size() == 3 && types.count(w[1])) ||
+           (w.size() == 5 && w[1] == "list" && types.count(w[2]) && types.count(w[3]));
+  return false;
+}
+
 // The element counts a PLY or OFF header states, checked against the bytes the file has: assimp
 // trusts them (a header claiming 1e8 vertices takes minutes, a short file crashes its
 // triangulation). Each vertex needs at least 12 bytes in binary PLY (three floats) and 6 in text
@@ -76,6 +103,11 @@ void check_header_counts(const std::filesystem::path& path, std::uintmax_t size,
       std::stringstream ss(line);
       std::string word, kind;
       ss >> word;
+      // The header's grammar is checked before assimp reads the file: found by fuzzing
+      // (fuzz/corpus/mesh/ply-garbled-header.ply), a garbled header line corrupts assimp's heap.
+      if (!ply_header_line_ok(line, n))
+        throw Error(fmt::format("'{}': PLY header line {} ('{}') is not a PLY header line; the file is corrupt",
+                                path.string(), n + 1, line.substr(0, 60)));
       if (word == "format") binary = line.find("binary") != std::string::npos;
       if (word == "element") {
         double count = -1;

@@ -267,8 +267,13 @@ TEST(BadInput, WhatFuzzingFoundIsRefusedWithTheReason) {
     test::write_text(dir / name, bytes.substr(1));
     return dir / name;
   };
-  // assimp's PLY reader read on at the end of a file without end_header for ever.
-  expect_refused("mesh info " + q(without_first_byte("mesh/ply-no-end-header.ply", "a.ply")), "no end_header line");
+  // assimp's PLY reader read on at the end of a file without end_header for ever (the corpus
+  // input also has a garbled line, now refused first; this header has none).
+  test::write_text(dir / "a.ply", "ply\nformat ascii 1.0\nelement vertex 0\n");
+  expect_refused("mesh info " + q(dir / "a.ply"), "no end_header line");
+  expect_refused("mesh info " + q(without_first_byte("mesh/ply-no-end-header.ply", "a2.ply")), "is not a PLY header line");
+  // A garbled header line corrupted assimp's heap (ASan's own check failed in its quarantine).
+  expect_refused("mesh info " + q(without_first_byte("mesh/ply-garbled-header.ply", "a3.ply")), "is not a PLY header line");
   // A broken face with no vertices made assimp's triangulation abort on an assertion.
   expect_refused("mesh info " + q(without_first_byte("mesh/assimp-ply-flags.ply", "b.ply")), "has no vertices");
   // A LAMMPS atom id of 399999999999 overflowed an int.
