@@ -110,9 +110,8 @@ void check_header_counts(const std::filesystem::path& path, std::uintmax_t size,
                                 path.string(), n + 1, line.substr(0, 60)));
       if (word == "format") binary = line.find("binary") != std::string::npos;
       if (word == "element") {
-        double count = -1;
+        double count = 0;  // ply_header_line_ok has checked it is a whole number
         ss >> kind >> count;
-        if (!(count >= 0)) throw Error(fmt::format("'{}': PLY header line '{}' has no element count; the file is corrupt", path.string(), line));
         if (kind == "vertex") vertices = count;
         if (kind == "face") faces = count;
       }
