@@ -11,6 +11,7 @@ add_library(clumpkit_shape
   src/cgal_mesh.cpp
   src/mesh_health.cpp
   src/mesh_repair.cpp
+  src/mesh_split.cpp
   src/seed_shapes.cpp
   src/json_eigen.cpp
   src/sphere_union.cpp
@@ -20,6 +21,7 @@ add_library(clumpkit_shape
   src/surface_samples.cpp
   src/fit/fit_objective.cpp
   src/fit/fit_clump.cpp
+  src/fit/fit_auto.cpp
   src/clump_file.cpp
   src/clump_document.cpp
   src/preview_svg.cpp

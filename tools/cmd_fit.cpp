@@ -4,6 +4,7 @@
 #include "clumpkit/atomic_file.hpp"
 #include "clumpkit/error.hpp"
 #include "clumpkit/shape/clump_document.hpp"
+#include "clumpkit/shape/fit_auto.hpp"
 #include "clumpkit/shape/fit_clump.hpp"
 #include "clumpkit/shape/json_eigen.hpp"
 #include "clumpkit/shape/mesh_health.hpp"
@@ -32,11 +33,8 @@ struct FitArgs {
   double shear_modulus = 1e7, poisson = 0.3;
   std::uint64_t seed = 1;
   int volume_samples = 40000, surface_samples = 3000;
-  bool no_preview = false, quiet = false;
+  bool no_preview = false, quiet = false, allow_components = false;
 };
-
-// Sphere counts tried by -n auto before bisecting: about 1.4x apart.
-const int auto_counts[] = {1, 2, 3, 4, 6, 8, 11, 15, 20, 28, 38, 50, 70, 100, 140, 200};
 
 // Every number of the command checked before any work, with the bound of its kind.
 void check_fit_numbers(const FitArgs& a) {
@@ -47,7 +45,7 @@ void check_fit_numbers(const FitArgs& a) {
   checked(a.inertia, objective_weight_bound, "--inertia-weight");
   if (a.min_radius && !(std::isfinite(*a.min_radius) && *a.min_radius > 0))
     throw Error(fmt::format("--min-radius must be a positive length in mesh units (got {}); leave it out for the "
-                            "default T/4", *a.min_radius));
+                            "default (T/4, lowered for N when N spheres of T/4 do not fit)", *a.min_radius));
   if (a.tolerance && !(std::isfinite(*a.tolerance) && *a.tolerance >= 0))
     throw Error(fmt::format("--tolerance must be a length >= 0 in mesh units (got {}); leave it out for the default "
                             "1% of r_eq", *a.tolerance));
@@ -97,6 +95,7 @@ void run_fit(const FitArgs& a) {
   opt.seed = a.seed;
   opt.volume_samples = a.volume_samples;
   opt.surface_samples = a.surface_samples;
+  opt.allow_components = a.allow_components;
   const bool tty = !a.quiet && ::isatty(STDERR_FILENO);
   if (tty)
     opt.progress = [](const FitProgress& p) {
@@ -111,37 +110,37 @@ void run_fit(const FitArgs& a) {
   const TimeStepMaterial material{a.shear_modulus, a.poisson};
 
   FitResult result;
-  ClumpDocument doc;
-  const auto fit_n = [&](int count) {
-    result = fitter.fit(count);
-    doc = make_clump_document(mesh, result.spheres, spec, material);
-    if (!a.quiet)
-      std::cerr << fmt::format("{}  N={:<3} precision {:.4f}  ({:.2f} s)\n", tty ? "\r" : "", count,
-                               doc.metrics->precision, result.seconds);
-    return doc.metrics->precision;
-  };
+  std::optional<AutoFit> search;
   if (automatic) {
-    int fail = 0, pass = 0;
-    for (int c : auto_counts) {
-      if (fit_n(c) >= a.target) {
-        pass = c;
-        break;
-      }
-      fail = c;
-    }
-    if (pass == 0)
-      throw Error(fmt::format("precision {} not reached with up to {} spheres (reached {:.4f}); lower "
-                              "--target-precision, use --containment free or a smaller --min-radius",
-                              a.target, fail, doc.metrics->precision));
-    while (pass - fail > 1) {  // bisect for the smallest count that reaches the target
-      const int mid = (pass + fail) / 2;
-      (fit_n(mid) >= a.target ? pass : fail) = mid;
-    }
-    if (static_cast<int>(result.spheres.size()) != pass) fit_n(pass);
-    n = pass;
+    AutoFitOptions ao;
+    if (!a.quiet)
+      ao.on_fit = [tty](int count, double precision) {
+        std::cerr << fmt::format("{}  N={:<3} {}\n", tty ? "\r" : "", count,
+                                 precision > 0 ? fmt::format("precision {:.4f}", precision) : std::string("does not fit"));
+      };
+    search = fit_to_precision(fitter, a.target, ao);
+    result = search->fit;
+    n = search->spheres;
+    if (!search->reached)
+      warn(fmt::format("precision {} not reached: {}; writing the best fit found, N = {} (precision {:.4f}); for more, "
+                       "use --containment free{}",
+                       a.target, search->stopped, n, search->precision,
+                       a.min_radius ? " or a smaller --min-radius" : ""));
   } else {
-    fit_n(n);
+    result = fitter.fit(n);
   }
+  ClumpDocument doc = make_clump_document(mesh, result.spheres, spec, material);
+  if (!a.quiet && !automatic)
+    std::cerr << fmt::format("{}  N={:<3} precision {:.4f}  ({:.2f} s)\n", tty ? "\r" : "", n, doc.metrics->precision,
+                             result.seconds);
+  if (result.min_radius < result.default_min_radius)
+    doc.notes.push_back(fmt::format("minimum radius {:.4g} {}: the default T/4 ({:.4g} {}) leaves room for fewer than "
+                                    "{} spheres, so it was lowered for this N (it sets the DEM time step)",
+                                    result.min_radius / s, a.units, result.default_min_radius / s, a.units, n));
+  if (result.centres_moved > 0)
+    doc.notes.push_back(fmt::format("{} sphere centres moved inward so that spheres of the minimum radius stay inside "
+                                    "the tolerance",
+                                    result.centres_moved));
 
   const MeshProperties props = mesh_properties(mesh);
   doc.source_mesh = {{"path", a.mesh},
@@ -152,6 +151,8 @@ void run_fit(const FitArgs& a) {
              {"settings",
               {{"n", a.count},
                {"target_precision", a.target},
+               {"target_reached", search ? nlohmann::json(search->reached) : nlohmann::json(nullptr)},
+               {"allow_components", a.allow_components},
                {"min_radius", result.min_radius},
                {"containment", a.containment},
                {"containment_tolerance", result.containment_tolerance},
@@ -161,6 +162,8 @@ void run_fit(const FitArgs& a) {
                {"volume_samples", a.volume_samples},
                {"surface_samples", a.surface_samples}}},
              {"algorithm", result.algorithm},
+             {"max_protrusion", result.max_protrusion},
+             {"centres_moved", result.centres_moved},
              {"history", fit_history_json(result)}};
   write_clump_file(out, doc);
   std::string preview;
@@ -170,6 +173,11 @@ void run_fit(const FitArgs& a) {
                                                      fmt::format("{}: {} spheres, precision {:.3f}", a.mesh, n,
                                                                  doc.metrics->precision)));
   }
+  fmt::print("minimum radius        {:.4g} {}{}\n", result.min_radius / s, a.units,
+             a.min_radius ? " (--min-radius)"
+             : result.min_radius < result.default_min_radius
+                 ? fmt::format(" (T/4 = {:.4g} {} lowered so that {} spheres fit)", result.default_min_radius / s, a.units, n)
+                 : std::string(" (T/4)"));
   print_clump_summary(doc, unit);
   fmt::print("wrote {}{}\n", a.output, preview.empty() ? "" : " and " + preview);
 }
@@ -200,7 +208,9 @@ void add_fit_command(CLI::App& app, Status&) {
   cmd->add_option("-o,--output", a->output, "clump file to write (JSON, SI units); a preview .svg goes beside it")
       ->required();
   add_units_option(*cmd, a->units);
-  cmd->add_option("--min-radius", a->min_radius, "smallest sphere radius, mesh units (default T/4; sets the DEM time step)");
+  cmd->add_option("--min-radius", a->min_radius,
+                  "smallest sphere radius, mesh units (default T/4, lowered for N when N such spheres do not fit; sets "
+                  "the DEM time step)");
   cmd->add_option("--containment", a->containment, "inside: no sphere sticks out past the tolerance; free: no limit")
       ->check(CLI::IsMember({"inside", "free"}))
       ->default_val("inside");
@@ -215,6 +225,8 @@ void add_fit_command(CLI::App& app, Status&) {
   cmd->add_option("--seed", a->seed, "random seed (same input and seed give the same clump)")->default_val(1);
   cmd->add_option("--volume-samples", a->volume_samples, "volume samples of the objective")->default_val(40000);
   cmd->add_option("--surface-samples", a->surface_samples, "surface samples of the objective")->default_val(3000);
+  cmd->add_flag("--allow-components", a->allow_components,
+                "fit a mesh of several separate solids as one rigid body (default: refused; see `mesh split`)");
   cmd->add_flag("--no-preview", a->no_preview, "do not write the .svg preview");
   cmd->add_flag("-q,--quiet", a->quiet, "no progress output");
   cmd->callback([a] { run_fit(*a); });

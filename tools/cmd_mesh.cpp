@@ -1,5 +1,6 @@
 // clumpkit mesh info | check | repair | seed
 #include "cli.hpp"
+#include "clumpkit/atomic_file.hpp"
 #include "clumpkit/bounds.hpp"
 #include "clumpkit/error.hpp"
 #include "clumpkit/shape/json_eigen.hpp"
@@ -7,11 +8,13 @@
 #include "clumpkit/shape/mesh_io.hpp"
 #include "clumpkit/shape/mesh_properties.hpp"
 #include "clumpkit/shape/mesh_repair.hpp"
+#include "clumpkit/shape/mesh_split.hpp"
 #include "clumpkit/shape/seed_shapes.hpp"
 
 #include <fmt/format.h>
 
 #include <cmath>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <optional>
@@ -26,7 +29,7 @@ struct MeshArgs {
   bool json = false;
   std::optional<double> length, width, thickness;  // mm; not given: the kind's
   double alpha = 0, offset = 0, weld = 0;       // mesh units, 0 = default
-  bool no_wrap = false;
+  bool no_wrap = false, force = false;
   int rings = 0, segments = 0;
 };
 
@@ -62,7 +65,11 @@ void mesh_info(const MeshArgs& a) {
     warn(a.file + ": the faces point inward; properties are given for the outward-oriented mesh");
     flip_orientation(m);
   }
-  const MeshProperties p = mesh_properties(m);
+  // An open mesh encloses no volume of its own: its holes are closed by flat fans for the
+  // volume, centroid and inertia (as `mesh repair` measures it), the area is the surface's.
+  const bool open = !h.watertight();
+  MeshProperties p = mesh_properties(open ? closed_by_fans(m) : m);
+  if (open) p.area = surface_area(m);
   if (a.json) {
     nlohmann::json j = to_json(p);
     j["units"] = "SI (m, m^2, m^3; inertia in kg m^2 at density 1 kg/m^3)";
@@ -70,13 +77,15 @@ void mesh_info(const MeshArgs& a) {
     j["file_units"] = a.units;
     j["health"] = to_json(h);
     j["watertight"] = h.watertight();
+    if (open) j["volume_note"] = "open mesh: volume, centroid and inertia with each hole closed by a flat fan";
     std::cout << j.dump(2) << "\n";
     return;
   }
   const double k = 1.0 / metres_per(parse_length_unit(a.units));
   const std::string u = a.units;
   fmt::print("mesh {}  (coordinates read as {}; {} vertices, {} faces)\n", a.file, u, m.vertices.size(), m.faces.size());
-  fmt::print("volume                {:.6g} {}^3\n", p.volume * k * k * k, u);
+  fmt::print("volume                {:.6g} {}^3{}\n", p.volume * k * k * k, u,
+             open ? "   (open mesh: each hole closed by a flat fan)" : "");
   fmt::print("surface area          {:.6g} {}^2\n", p.area * k * k, u);
   fmt::print("centroid              ({:.6g}, {:.6g}, {:.6g}) {}\n", p.centroid.x() * k, p.centroid.y() * k,
              p.centroid.z() * k, u);
@@ -101,8 +110,12 @@ void mesh_check(const MeshArgs& a, Status& status) {
   const Mesh m = load_with_warnings(a);
   const MeshHealth h = mesh_health(m);
   if (h.closed_solid()) {
-    fmt::print("{}: valid closed solid ({} faces, {} component{})\n", a.file, h.faces, h.components,
-               h.components == 1 ? "" : "s");
+    const std::size_t solids = h.components == 1 ? 1 : split_solids(m).size();
+    fmt::print("{}: valid closed solid ({} faces, {} component{}, {} separate solid{})\n", a.file, h.faces,
+               h.components, h.components == 1 ? "" : "s", solids, solids == 1 ? "" : "s");
+    if (solids > 1)
+      fmt::print("  note: {} separate solids are {} particles, not one clump; `clumpkit mesh split` writes each\n",
+                 solids, solids);
     return;
   }
   fmt::print("{}: not a valid closed solid\n", a.file);
@@ -118,6 +131,7 @@ void mesh_repair(const MeshArgs& a) {
   opt.offset = a.offset * s;
   opt.weld_tolerance = a.weld * s;
   opt.allow_wrap = !a.no_wrap;
+  opt.force = a.force;
   RepairReport rep;
   const Mesh out = repair_mesh(m, opt, &rep);
   if (!rep.after.closed_solid()) {
@@ -130,10 +144,34 @@ void mesh_repair(const MeshArgs& a) {
   const double k3 = std::pow(1.0 / s, 3);
   for (const auto& act : rep.actions) fmt::print("  - {}\n", act);
   if (rep.actions.empty()) fmt::print("  - nothing to repair: the mesh is already a closed solid\n");
-  const double v0 = std::abs(rep.volume_before), v1 = rep.volume_after;
+  const double v0 = std::abs(rep.volume_before), v1 = rep.volume_after, k2 = std::pow(1.0 / s, 2);
   fmt::print("volume {:.6g} -> {:.6g} {}^3 ({:+.3f} %){}\n", v0 * k3, v1 * k3, a.units,
-             v0 > 0 ? 100.0 * (v1 - v0) / v0 : 0.0, rep.before.watertight() ? "" : " (input open: its volume is that of the surface as if closed)");
+             v0 > 0 ? 100.0 * (v1 - v0) / v0 : 0.0,
+             rep.before.watertight() ? "" : " (input open: its volume with each hole closed by a flat fan)");
+  fmt::print("area   {:.6g} -> {:.6g} {}^2 ({:+.3f} %)\n", rep.area_before * k2, rep.area_after * k2, a.units,
+             rep.area_before > 0 ? 100.0 * (rep.area_after / rep.area_before - 1) : 0.0);
   fmt::print("wrote {} ({} faces, closed solid)\n", a.output, out.faces.size());
+}
+
+// PREFIX-1.EXT, PREFIX-2.EXT, ...: one file per solid, largest first.
+void mesh_split(const MeshArgs& a) {
+  Mesh m = load_with_warnings(a);
+  std::string warning;
+  require_closed_solid(m, fmt::format("'{}'", a.file), &warning);
+  if (!warning.empty()) warn(warning);
+  const std::vector<Mesh> solids = split_solids(m);
+  const std::filesystem::path out(a.output);
+  const auto name = [&](std::size_t i) {
+    return (out.parent_path() / fmt::format("{}-{}{}", out.stem().string(), i + 1, out.extension().string())).string();
+  };
+  for (std::size_t i = 0; i < solids.size(); ++i) check_output_path(name(i));
+  const double k3 = std::pow(1.0 / metres_per(parse_length_unit(a.units)), 3);
+  for (std::size_t i = 0; i < solids.size(); ++i) {
+    save_mesh(solids[i], name(i), parse_length_unit(a.units));
+    fmt::print("wrote {} ({} faces, volume {:.6g} {}^3)\n", name(i), solids[i].faces.size(),
+               mesh_properties(solids[i]).volume * k3, a.units);
+  }
+  if (solids.size() == 1) fmt::print("the mesh is one solid: nothing to split\n");
 }
 
 void mesh_seed(const MeshArgs& a) {
@@ -183,7 +221,16 @@ void add_mesh_command(CLI::App& app, Status& status) {
   repair->add_option("--alpha", args->alpha, "alpha-wrap radius (mesh units; default the larger of bounding diagonal/100 and 1.5x the widest hole)");
   repair->add_option("--offset", args->offset, "alpha-wrap offset (mesh units; default bounding diagonal/3000)");
   repair->add_flag("--no-wrap", args->no_wrap, "never alpha-wrap; fail if exact fixes are not enough");
+  repair->add_flag("--force", args->force,
+                   "write the result even when it changes the volume by more than 10 % or the area by more than 25 %");
   repair->callback([args] { mesh_repair(*args); });
+
+  CLI::App* split = mesh->add_subcommand("split", "write each separate solid of a mesh to a file of its own");
+  split->add_option("FILE", args->file, "closed mesh")->required();
+  split->add_option("-o,--output", args->output, "PREFIX.EXT: writes PREFIX-1.EXT, PREFIX-2.EXT, ... largest first")
+      ->required();
+  add_units_option(*split, args->units);
+  split->callback([args] { mesh_split(*args); });
 
   CLI::App* seed = mesh->add_subcommand("seed", "write a parametric, watertight seed mesh (units: mm)");
   seed->add_option("KIND", args->kind, "sesame, ellipsoid, soybean, maize, rice or wheat")->required();

@@ -2,6 +2,7 @@
 
 #include "clumpkit/error.hpp"
 #include "clumpkit/shape/principal_frame.hpp"
+#include "disjoint_sets.hpp"
 
 #include <fmt/format.h>
 
@@ -9,6 +10,17 @@
 #include <cmath>
 
 namespace clumpkit::shape {
+
+int sphere_groups(const std::vector<Sphere>& spheres) {
+  DisjointSets sets(spheres.size());
+  for (std::size_t i = 0; i < spheres.size(); ++i)
+    for (std::size_t j = i + 1; j < spheres.size(); ++j)
+      if ((spheres[i].centre - spheres[j].centre).norm() <= spheres[i].radius + spheres[j].radius)
+        sets.join(static_cast<int>(i), static_cast<int>(j));
+  int groups = 0;
+  for (std::size_t i = 0; i < spheres.size(); ++i) groups += sets.find(static_cast<int>(i)) == static_cast<int>(i);
+  return groups;
+}
 
 double Clump::min_radius() const {
   double r = spheres.empty() ? 0 : spheres[0].radius;

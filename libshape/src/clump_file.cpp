@@ -27,12 +27,14 @@ nlohmann::json to_json(const ClumpMetrics& m) {
           {"com_offset", m.com_offset},
           {"surface_deviation_rms", m.surface_deviation_rms},
           {"surface_deviation_max", m.surface_deviation_max},
+          {"max_protrusion", m.max_protrusion},
+          {"sphere_groups", m.sphere_groups},
           {"area_ratio", m.area_ratio},
           {"sphericity", {{"clump", m.sphericity_clump}, {"mesh", m.sphericity_mesh}}},
           {"min_radius", m.min_radius},
           {"line_spacing", m.line_spacing},
           {"definitions", "shared clump-metrics.md: precision 1-|C xor T|/|T|; ratios clump/mesh; com_offset and "
-                          "surface deviations over r_eq; inertia ratios per principal moment, raw at equal density "
+                          "surface deviations and max_protrusion (max_i r_i - d(c_i), d the signed distance to the mesh) over r_eq; sphere_groups: connected groups of overlapping spheres; inertia ratios per principal moment, raw at equal density "
                           "and mass-matched (rho_eff = m_T/V_C)"}};
 }
 
@@ -106,6 +108,8 @@ ClumpMetrics metrics_from_json(const nlohmann::json& j) {
   m.com_offset = j.value("com_offset", 0.0);
   m.surface_deviation_rms = j.value("surface_deviation_rms", 0.0);
   m.surface_deviation_max = j.value("surface_deviation_max", 0.0);
+  m.max_protrusion = j.value("max_protrusion", 0.0);
+  m.sphere_groups = j.value("sphere_groups", 0);
   m.area_ratio = j.value("area_ratio", 0.0);
   m.min_radius = j.value("min_radius", 0.0);
   m.line_spacing = j.value("line_spacing", 0.0);

@@ -4,6 +4,7 @@
 #include "disjoint_sets.hpp"
 #include "clumpkit/error.hpp"
 #include "clumpkit/shape/mesh_properties.hpp"
+#include "clumpkit/shape/mesh_split.hpp"
 
 #include <CGAL/Polygon_mesh_processing/orientation.h>
 #include <CGAL/Polygon_mesh_processing/repair.h>
@@ -121,6 +122,31 @@ void check_repair_options(const RepairOptions& o, double diag) {
                             o.offset, max_offset_ratio, diag / max_offset_ratio, diag / max_offset_ratio));
 }
 
+// Refuses a result whose volume or area moved past the limits: the repair changed the shape,
+// not just its defects.
+void check_change(const RepairReport& rep, const RepairOptions& o) {
+  if (o.force) return;
+  const double v0 = std::abs(rep.volume_before);
+  const double dv = v0 > 0 ? rep.volume_after / v0 - 1 : 0;
+  const double da = rep.area_before > 0 ? rep.area_after / rep.area_before - 1 : 0;
+  const bool volume_moved = rep.before.consistently_oriented() && std::abs(dv) > o.max_volume_change;
+  if (!volume_moved && std::abs(da) <= o.max_area_change) return;
+  std::string cause;
+  if (rep.wrapped && dv < 0 && da > 0)
+    cause = fmt::format("the wrap (alpha {:g} m) went in through the holes and wrapped both sides of the surface, a thin "
+                        "double-sided shell: use a larger --alpha (wider than the holes)", rep.alpha);
+  else if (rep.wrapped && dv > 0)
+    cause = fmt::format("the wrap (alpha {:g} m) bridged the shape's concavities: use a smaller --alpha", rep.alpha);
+  else
+    cause = "if the input's volume counts overlapping parts twice (a self-intersecting mesh) or its area counts duplicate "
+            "faces, the change is the repair's: check the result";
+  throw Error(fmt::format("the repair changed the shape, not only its defects: volume {:g} -> {:g} m^3 ({:+.1f} %, limit "
+                          "{:.0f} %), area {:g} -> {:g} m^2 ({:+.1f} %, limit {:.0f} %); {}; nothing written (--force "
+                          "writes it anyway)",
+                          v0, rep.volume_after, 100 * dv, 100 * o.max_volume_change, rep.area_before,
+                          rep.area_after, 100 * da, 100 * o.max_area_change, cause));
+}
+
 }  // namespace
 
 Mesh repair_mesh(const Mesh& input, const RepairOptions& options, RepairReport* report) {
@@ -128,7 +154,8 @@ Mesh repair_mesh(const Mesh& input, const RepairOptions& options, RepairReport* 
   RepairReport& rep = report ? *report : local;
   rep = RepairReport{};
   rep.before = mesh_health(input);
-  rep.volume_before = rep.before.signed_volume;
+  rep.volume_before = enclosed_volume(input);
+  rep.area_before = surface_area(input);
   const double diag = bounds(input).diagonal();
   if (!(diag > 0)) throw Error("cannot repair a mesh whose vertices all coincide");
   check_repair_options(options, diag);
@@ -189,7 +216,9 @@ Mesh repair_mesh(const Mesh& input, const RepairOptions& options, RepairReport* 
                               2 * rep.offset, surface_area(input)));
   }
   rep.after = h;
-  rep.volume_after = h.signed_volume;
+  rep.volume_after = h.watertight() ? h.signed_volume : enclosed_volume(mesh);
+  rep.area_after = surface_area(mesh);
+  if (h.closed_solid()) check_change(rep, options);  // an open result is refused by the caller
   return mesh;
 }
 

@@ -150,3 +150,57 @@ TEST(CliMesh, InvertedMeshWarnsInInfo) {
   EXPECT_NE(r.err.find("warning:"), std::string::npos);
   EXPECT_NE(r.out.find("volume                1 m^3"), std::string::npos) << r.out;
 }
+
+// Issue 15, bug 3: a mesh of two solids passes `mesh check` as a closed solid but is two
+// particles; `mesh split` writes each, `fit` refuses it unless --allow-components.
+TEST(CliMesh, TwoSolidsAreSaidSplitAndRefusedByFit) {
+  const auto dir = test::scratch_dir();
+  shape::save_mesh(test::joined(test::ball(1), test::ball(0.8, {3.5, 0, 0})), dir / "two.stl");
+  auto r = run_clumpkit("mesh check " + q(dir / "two.stl"));
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("2 separate solids"), std::string::npos) << r.out;
+  r = run_clumpkit("mesh split " + q(dir / "two.stl") + " -o " + q(dir / "piece.stl"));
+  ASSERT_EQ(r.status, 0) << r.err;
+  for (const char* piece : {"piece-1.stl", "piece-2.stl"}) {
+    EXPECT_EQ(run_clumpkit("mesh check " + q(dir / piece)).status, 0) << piece;
+  }
+  EXPECT_GT(shape::load_mesh(dir / "piece-1.stl").faces.size(), 0u);
+  EXPECT_FALSE(std::filesystem::exists(dir / "piece-3.stl"));
+  r = run_clumpkit("fit " + q(dir / "two.stl") + " -n 6 -q --no-preview -o " + q(dir / "c.json"));
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("2 separate solids"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("mesh split"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "c.json"));
+  r = run_clumpkit("fit " + q(dir / "two.stl") +
+                   " -n 6 -q --no-preview --allow-components --volume-samples 15000 --surface-samples 1500 -o " +
+                   q(dir / "c.json"));
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("2 separate groups"), std::string::npos) << r.out;
+}
+
+// Issue 15, bug 5: a repair that changes the shape is refused with the numbers; --force writes it.
+TEST(CliMesh, RepairThatChangesTheShapeIsRefusedUnlessForced) {
+  const auto dir = test::scratch_dir();
+  shape::save_mesh(test::overlapping_cubes(), dir / "cubes.stl");
+  auto r = run_clumpkit("mesh repair " + q(dir / "cubes.stl") + " --alpha 1000 -o " + q(dir / "out.stl"));
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("changed the shape"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "out.stl"));
+  r = run_clumpkit("mesh repair " + q(dir / "cubes.stl") + " --alpha 1000 --force -o " + q(dir / "out.stl"));
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("area "), std::string::npos) << r.out;
+}
+
+// Issue 15, bug 5: `mesh info` and `mesh repair` give one volume for one open mesh.
+TEST(CliMesh, InfoAndRepairAgreeOnAnOpenMeshVolume) {
+  const auto dir = test::scratch_dir();
+  shape::Mesh m = shape::transformed(test::box(1, 2, 3), Eigen::Matrix3d::Identity(), Eigen::Vector3d(5, 7, -3));
+  m.faces.pop_back();
+  shape::save_mesh(m, dir / "open.stl");
+  auto r = run_clumpkit("mesh info " + q(dir / "open.stl") + " --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NEAR(nlohmann::json::parse(r.out)["volume"].get<double>(), 6, 1e-9);  // SI: the box is 1 x 2 x 3 m
+  r = run_clumpkit("mesh repair " + q(dir / "open.stl") + " -o " + q(dir / "closed.stl"));
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("volume 6e+09 -> "), std::string::npos) << r.out;
+}

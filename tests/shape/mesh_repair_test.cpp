@@ -1,3 +1,4 @@
+#include "clumpkit/error.hpp"
 #include "clumpkit/shape/mesh_properties.hpp"
 #include "clumpkit/shape/mesh_repair.hpp"
 #include "clumpkit/shape/seed_shapes.hpp"
@@ -78,4 +79,31 @@ TEST(MeshRepair, NoWrapLeavesOpenMeshOpen) {
   repair_mesh(m, opt, &rep);
   EXPECT_FALSE(rep.after.closed_solid());
   EXPECT_FALSE(rep.wrapped);
+}
+
+// Issue 15, bug 5: a repair that changes the shape is refused with the numbers, unless forced.
+TEST(MeshRepair, AWrapThatFillsConcavitiesIsRefusedUnlessForced) {
+  RepairOptions opt;
+  opt.alpha = 1.0;  // as wide as the cubes: the wrap bridges the notches of the union
+  try {
+    repair_mesh(test::overlapping_cubes(), opt);
+    ADD_FAILURE() << "a wrap that bridged the concavities was accepted";
+  } catch (const Error& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("volume 2 ->"), std::string::npos) << what;
+    EXPECT_NE(what.find("limit 10 %"), std::string::npos) << what;
+    EXPECT_NE(what.find("smaller --alpha"), std::string::npos) << what;
+  }
+  opt.force = true;
+  RepairReport rep;
+  repair_mesh(test::overlapping_cubes(), opt, &rep);
+  EXPECT_GT(rep.volume_after, 1.1 * 2);  // what was refused: more than 10 % over the input's volume
+}
+
+TEST(MeshRepair, OpenMeshVolumeIsTheFanClosedVolumeWhereverItLies) {
+  Mesh m = transformed(test::box(1, 2, 3), Eigen::Matrix3d::Identity(), Eigen::Vector3d(40, -20, 9));
+  m.faces.pop_back();
+  RepairReport rep;
+  repair_mesh(m, {}, &rep);
+  EXPECT_NEAR(rep.volume_before, 6, 1e-9);  // the plain signed sum would be off by the missing face's cone
 }

@@ -1,5 +1,7 @@
 #include "support/test_meshes.hpp"
 
+#include "clumpkit/shape/seed_shapes.hpp"
+
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -30,13 +32,29 @@ shape::ClumpDocument asymmetric_clump() {
   return d;
 }
 
+shape::Mesh joined(const shape::Mesh& a, const shape::Mesh& b) {
+  shape::Mesh out = a;
+  const int off = static_cast<int>(out.vertices.size());
+  out.vertices.insert(out.vertices.end(), b.vertices.begin(), b.vertices.end());
+  for (auto f : b.faces) out.faces.push_back({f[0] + off, f[1] + off, f[2] + off});
+  return out;
+}
+
 shape::Mesh overlapping_cubes() {
-  shape::Mesh a = box(1, 1, 1);
-  const shape::Mesh b = shape::transformed(box(1, 1, 1), Eigen::Matrix3d::Identity(), Eigen::Vector3d::Constant(0.5));
-  const int off = static_cast<int>(a.vertices.size());
-  a.vertices.insert(a.vertices.end(), b.vertices.begin(), b.vertices.end());
-  for (auto f : b.faces) a.faces.push_back({f[0] + off, f[1] + off, f[2] + off});
-  return a;
+  return joined(box(1, 1, 1),
+                shape::transformed(box(1, 1, 1), Eigen::Matrix3d::Identity(), Eigen::Vector3d::Constant(0.5)));
+}
+
+shape::Mesh ball(double r, const Eigen::Vector3d& c) {
+  shape::SeedShape s;
+  s.length = s.width = s.thickness = 2 * r;
+  return shape::transformed(shape::make_seed(s, {40, 32}), Eigen::Matrix3d::Identity(), c);
+}
+
+shape::Mesh hollow_ball(double R, double r) {
+  shape::Mesh cavity = ball(r);
+  shape::flip_orientation(cavity);
+  return joined(ball(R), cavity);
 }
 
 std::filesystem::path scratch_dir() {

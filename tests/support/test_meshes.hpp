@@ -18,6 +18,13 @@ shape::Mesh box(double a, double b, double c);
 shape::Mesh unit_tetrahedron(double s = 1.0);
 // Two unit cubes overlapping by half in each direction, as one (self-intersecting) mesh.
 shape::Mesh overlapping_cubes();
+// Both meshes as one (no shared vertices): two shells.
+shape::Mesh joined(const shape::Mesh& a, const shape::Mesh& b);
+// A ball of radius r at c (make_seed's ellipsoid with L = W = T), outward oriented.
+shape::Mesh ball(double r, const Eigen::Vector3d& c = Eigen::Vector3d::Zero());
+// A ball of radius R with a concentric spherical cavity of radius r (the inner shell inward):
+// one solid of two shells.
+shape::Mesh hollow_ball(double R, double r);
 // Four overlapping spheres of distinct radii, no symmetry (distinct moments), density 1500: the
 // engines' and exporters' test clump.
 shape::ClumpDocument asymmetric_clump();

@@ -5,7 +5,9 @@
 #include "../surface_samples.hpp"
 #include "clumpkit/error.hpp"
 #include "clumpkit/shape/mesh_health.hpp"
+#include "clumpkit/shape/clump.hpp"
 #include "clumpkit/shape/mesh_properties.hpp"
+#include "clumpkit/shape/mesh_split.hpp"
 #include "fit_objective.hpp"
 
 #include <fmt/format.h>
@@ -125,6 +127,15 @@ struct ClumpFitter::Impl {
   std::vector<Eigen::Vector3d> inside_points;  // volume samples inside the mesh
   double sample_spacing = 0;
   double max_inscribed = 0;
+  bool radius_given = false;       // options.min_radius set by the caller
+  double default_min_radius = 0;   // T/4
+  double floor_radius = 0;         // no candidate ball is smaller
+
+  // Candidate balls of at least radius r.
+  std::size_t candidates_from(double r) const {
+    return static_cast<std::size_t>(std::count_if(candidates.begin(), candidates.end(),
+                                                  [r](const Candidate& c) { return c.radius >= r; }));
+  }
 };
 
 ClumpFitter::ClumpFitter(const Mesh& mesh, const FitOptions& options) : impl_(std::make_unique<Impl>()) {
@@ -137,11 +148,17 @@ ClumpFitter::ClumpFitter(const Mesh& mesh, const FitOptions& options) : impl_(st
     for (const auto& p : health.problems()) list += "\n  - " + p;
     throw Error("the mesh to fit is not a closed solid (fix it with `clumpkit mesh repair`):" + list);
   }
+  if (!options.allow_components)
+    if (const std::size_t solids = split_solids(I.mesh).size(); solids > 1)
+      throw Error(fmt::format("the mesh is {} separate solids, and a clump is one rigid body: split it with `clumpkit "
+                              "mesh split` and fit each piece, or fit them as one rigid body with --allow-components",
+                              solids));
   I.props = mesh_properties(I.mesh);
   const double T = I.props.dimensions.thickness, r_eq = I.props.equivalent_diameter / 2;
-  if (I.options.min_radius <= 0) I.options.min_radius = 0.25 * T;
+  I.radius_given = I.options.min_radius > 0;
+  I.default_min_radius = 0.25 * T;
   if (I.options.containment_tolerance <= 0) I.options.containment_tolerance = 0.01 * r_eq;
-  if (I.options.min_radius > 0.5 * T)
+  if (I.radius_given && I.options.min_radius > 0.5 * T)
     throw Error(fmt::format("minimum radius {:.4g} mm is more than half the mesh thickness (T = {:.4g} mm): no such "
                             "sphere fits; use --min-radius below {:.4g} mm",
                             I.options.min_radius / mm, T / mm, 0.5 * T / mm));
@@ -168,6 +185,8 @@ ClumpFitter::ClumpFitter(const Mesh& mesh, const FitOptions& options) : impl_(st
   d.target_gyration = it / vt;
   fit::build_sample_grid(d, r_eq / 3);
   I.sample_spacing = std::cbrt(d.cell_volume);
+  // The smallest ball the samples resolve: two sample spacings.
+  I.floor_radius = I.radius_given ? I.options.min_radius : std::min(I.default_min_radius, 2 * I.sample_spacing);
 
   // Candidate balls: inside samples with their inscribed radius, thinned to about 3000.
   std::vector<std::size_t> inside;
@@ -180,12 +199,17 @@ ClumpFitter::ClumpFitter(const Mesh& mesh, const FitOptions& options) : impl_(st
     const Eigen::Vector3d c = d.points[inside[k]];
     const double r = I.oracle->signed_distance(c) + I.options.containment_tolerance;
     I.max_inscribed = std::max(I.max_inscribed, r);
-    if (r >= I.options.min_radius) I.candidates.push_back({c, r});
+    if (r >= I.floor_radius) I.candidates.push_back({c, r});
   }
   if (I.candidates.empty())
-    throw Error(fmt::format("no sphere of radius {:.4g} mm fits inside the mesh (largest inscribed radius found: "
-                            "{:.4g} mm); lower --min-radius",
-                            I.options.min_radius / mm, I.max_inscribed / mm));
+    throw Error(I.radius_given
+                    ? fmt::format("no sphere of radius {:.4g} mm fits inside the mesh (largest inscribed radius found: "
+                                  "{:.4g} mm); lower --min-radius",
+                                  I.options.min_radius / mm, I.max_inscribed / mm)
+                    : fmt::format("no sphere of radius {:.4g} mm (two volume-sample spacings) fits inside the mesh "
+                                  "(largest inscribed radius found: {:.4g} mm): the mesh is thin for its samples; "
+                                  "raise --volume-samples",
+                                  I.floor_radius / mm, I.max_inscribed / mm));
   // Coverage bitsets over a subset of the inside samples.
   const std::size_t cstride = std::max<std::size_t>(1, inside.size() / 8000);
   std::vector<Eigen::Vector3d> cov;
@@ -203,12 +227,22 @@ ClumpFitter::ClumpFitter(const Mesh& mesh, const FitOptions& options) : impl_(st
 ClumpFitter::~ClumpFitter() = default;
 
 const FitOptions& ClumpFitter::options() const { return impl_->options; }
+const Mesh& ClumpFitter::mesh() const { return impl_->mesh; }
+
+double ClumpFitter::min_radius_for(int spheres) const {
+  const Impl& I = *impl_;
+  if (I.radius_given) return I.options.min_radius;
+  const std::size_t n = static_cast<std::size_t>(std::max(spheres, 1));
+  double r = I.default_min_radius;
+  while (I.candidates_from(r) < n && r > I.floor_radius) r = std::max(I.floor_radius, 0.8 * r);
+  return r;
+}
 
 namespace {
 
 // Greedy: n times, the candidate ball that covers the most not-yet-covered samples.
 std::vector<double> greedy_start(const std::vector<Candidate>& candidates,
-                                 const std::vector<std::vector<std::uint64_t>>& covers, int n) {
+                                 const std::vector<std::vector<std::uint64_t>>& covers, int n, double min_radius) {
   std::vector<std::uint64_t> covered(covers.front().size(), 0);
   std::vector<char> used(candidates.size(), 0);
   std::vector<double> x;
@@ -216,7 +250,7 @@ std::vector<double> greedy_start(const std::vector<Candidate>& candidates,
     std::size_t best = 0;
     long best_gain = -1;
     for (std::size_t c = 0; c < candidates.size(); ++c) {
-      if (used[c]) continue;
+      if (used[c] || candidates[c].radius < min_radius) continue;
       long gain = 0;
       for (std::size_t w = 0; w < covered.size(); ++w) gain += std::popcount(covers[c][w] & ~covered[w]);
       if (gain > best_gain || (gain == best_gain && candidates[c].radius > candidates[best].radius)) {
@@ -230,6 +264,27 @@ std::vector<double> greedy_start(const std::vector<Candidate>& candidates,
     x.insert(x.end(), {c.centre.x(), c.centre.y(), c.centre.z(), c.radius});
   }
   return x;
+}
+
+// Moves c inward until a ball of radius r_min at c sticks out by at most tol (signed distance
+// sd(c) >= r_min - tol): steps along the distance gradient, else the nearest candidate centre
+// that holds r_min. Returns whether c moved.
+bool move_inward(const MeshOracle& oracle, const std::vector<Candidate>& candidates, double r_min, double tol,
+                 Eigen::Vector3d& c) {
+  Eigen::Vector3d g;
+  double sd = oracle.signed_distance(c, &g);
+  if (sd + tol >= r_min) return false;
+  const Eigen::Vector3d start = c;
+  for (int step = 0; step < 20 && sd + tol < r_min; ++step) {
+    c += (r_min - tol - sd + 1e-3 * tol) * g;
+    sd = oracle.signed_distance(c, &g);
+  }
+  if (sd + tol >= r_min) return true;
+  double best = 1e300;
+  for (const Candidate& k : candidates)
+    if (k.radius >= r_min)
+      if (const double d = (k.centre - start).squaredNorm(); d < best) best = d, c = k.centre;
+  return true;
 }
 
 }  // namespace
@@ -297,12 +352,21 @@ FitResult ClumpFitter::fit(int n) const {
   const Impl& I = *impl_;
   if (n < 1 || n > max_spheres)
     throw Error(fmt::format("sphere count {} is out of range; use 1 to {}", n, max_spheres));
-  if (static_cast<std::size_t>(n) > I.candidates.size())
-    throw Error(fmt::format("{} spheres do not fit: only {} candidate positions inside the mesh; use fewer spheres "
-                            "or a smaller --min-radius", n, I.candidates.size()));
+  const double r_min = min_radius_for(n);
+  if (const std::size_t room = I.candidates_from(r_min); static_cast<std::size_t>(n) > room)
+    throw Error(I.radius_given
+                    ? fmt::format("{} spheres do not fit: only {} candidate positions inside the mesh hold a sphere of "
+                                  "--min-radius {:.4g} mm; use fewer spheres or a smaller --min-radius (leave it out "
+                                  "to have it chosen for N)",
+                                  n, room, r_min / mm)
+                    : fmt::format("{} spheres do not fit: only {} candidate positions inside the mesh even at the "
+                                  "smallest radius the samples resolve ({:.4g} mm); use fewer spheres or raise "
+                                  "--volume-samples",
+                                  n, room, r_min / mm));
   const auto t0 = Clock::now();
   FitResult result;
-  result.min_radius = I.options.min_radius;
+  result.min_radius = r_min;
+  result.default_min_radius = I.radius_given ? r_min : I.default_min_radius;
   result.containment_tolerance = I.options.containment_tolerance;
 
   // Bounds: centres in the mesh box, radii between the minimum and the largest inscribed.
@@ -311,8 +375,8 @@ FitResult ClumpFitter::fit(int n) const {
   std::vector<double> lower(dim), upper(dim);
   for (int i = 0; i < n; ++i) {
     for (int k = 0; k < 3; ++k) lower[4 * i + k] = b.lo[k], upper[4 * i + k] = b.hi[k];
-    lower[4 * i + 3] = I.options.min_radius;
-    upper[4 * i + 3] = std::max(I.options.min_radius * 1.0001, 1.05 * I.max_inscribed);
+    lower[4 * i + 3] = r_min;
+    upper[4 * i + 3] = std::max(r_min * 1.0001, 1.05 * I.max_inscribed);
   }
   const auto clamped = [&](std::vector<double> x) {
     for (std::size_t k = 0; k < dim; ++k) x[k] = std::clamp(x[k], lower[k], upper[k]);
@@ -320,7 +384,7 @@ FitResult ClumpFitter::fit(int n) const {
   };
 
   // Two starts: the greedy cover, and k-means centres with their inscribed radii.
-  std::vector<std::vector<double>> starts{clamped(greedy_start(I.candidates, I.covers, n))};
+  std::vector<std::vector<double>> starts{clamped(greedy_start(I.candidates, I.covers, n, r_min))};
   {
     Random rng(I.options.seed + static_cast<std::uint64_t>(n));
     std::vector<double> x;
@@ -386,6 +450,7 @@ FitResult ClumpFitter::fit(int n) const {
       std::size_t pick = 0;
       long gain_best = -1;
       for (std::size_t c = 0; c < I.candidates.size(); ++c) {
+        if (I.candidates[c].radius < r_min) continue;
         long gain = 0;
         for (std::size_t w = 0; w < words; ++w) gain += std::popcount(I.covers[c][w] & ~covered[w]);
         if (gain > gain_best) gain_best = gain, pick = c;
@@ -409,12 +474,17 @@ FitResult ClumpFitter::fit(int n) const {
   for (int i = 0; i < n; ++i)
     result.spheres.push_back({{best_x[4 * i], best_x[4 * i + 1], best_x[4 * i + 2]}, best_x[4 * i + 3]});
 
-  // Enforce containment exactly: shrink a sphere that still sticks out past the tolerance.
+  // Enforce containment exactly: shrink a sphere that still sticks out past the tolerance; one
+  // that would have to shrink below the minimum radius moves inward first.
   if (I.options.containment == Containment::inside)
     for (auto& s : result.spheres) {
-      const double limit = I.oracle->signed_distance(s.centre) + I.options.containment_tolerance;
-      s.radius = std::max(I.options.min_radius, std::min(s.radius, limit));
+      const double tol = I.options.containment_tolerance;
+      if (move_inward(*I.oracle, I.candidates, r_min, tol, s.centre)) ++result.centres_moved;
+      s.radius = std::min(s.radius, I.oracle->signed_distance(s.centre) + tol);
     }
+  for (const auto& s : result.spheres)
+    result.max_protrusion = std::max(result.max_protrusion, s.radius - I.oracle->signed_distance(s.centre));
+  result.sphere_groups = sphere_groups(result.spheres);
   result.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
   const double h = I.sample_spacing;
   result.algorithm = fmt::format(

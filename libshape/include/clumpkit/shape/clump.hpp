@@ -34,6 +34,10 @@ inline constexpr double min_radius_ratio = 1e-3;
 inline constexpr double max_extent_ratio = 1000;
 void check_clump_spheres(const std::vector<Sphere>& spheres);
 
+// Connected groups of the spheres, two spheres joined when they overlap or touch
+// (|c_i - c_j| <= r_i + r_j): 1 for a clump that is one rigid piece.
+int sphere_groups(const std::vector<Sphere>& spheres);
+
 // Builds the canonical clump from spheres given in the mesh frame (density left at default);
 // checks them first (check_clump_spheres).
 Clump canonical_clump(const std::vector<Sphere>& mesh_frame_spheres);

@@ -27,6 +27,8 @@ struct ClumpMetrics {
   double com_offset = 0;           // |x_C - x_T| / r_eq
   double surface_deviation_rms = 0;  // RMS of d(p) / r_eq over the mesh surface
   double surface_deviation_max = 0;  // max |d(p)| / r_eq (one-sided Hausdorff)
+  double max_protrusion = 0;       // max_i (r_i - signed distance of c_i) / r_eq: how far the worst sphere sticks out (<= 0: all inside)
+  int sphere_groups = 0;           // connected groups of overlapping spheres (1: one rigid piece)
   double area_ratio = 0;           // A_C / A_T
   double sphericity_clump = 0, sphericity_mesh = 0;
   double min_radius = 0;           // m

@@ -33,7 +33,7 @@ struct FitProgress {
 };
 
 struct FitOptions {
-  double min_radius = 0;              // m; 0: a quarter of the mesh thickness T
+  double min_radius = 0;              // m; 0: chosen per N: T/4, lowered (x0.8 steps) until N candidate balls fit
   double waviness_weight = 0.2;
   double inertia_weight = 0.5;
   Containment containment = Containment::inside;
@@ -43,6 +43,7 @@ struct FitOptions {
   int surface_samples = 3000;
   int max_evaluations = 1500;         // per stage
   int relocation_rounds = 0;          // restarts that move buried spheres to empty places (measured: no gain on the benchmark shapes, so off)
+  bool allow_components = false;      // fit a mesh of several separate solids as one rigid body
   std::function<void(const FitProgress&)> progress;
 };
 
@@ -62,14 +63,18 @@ struct FitResult {
   double objective = 0;                 // final value of E
   double seconds = 0;
   double min_radius = 0, containment_tolerance = 0;  // as used, m
+  double default_min_radius = 0;        // T/4, m: min_radius is below it when it was lowered for N
+  double max_protrusion = 0;            // m, max_i (r_i - signed distance of c_i): how far a sphere sticks out
+  int centres_moved = 0;                // inside: spheres whose centre moved inward so the minimum radius fits
+  int sphere_groups = 0;                // connected groups of overlapping spheres (1: one rigid piece)
   std::string algorithm;                // as recorded in the clump file
 };
 
 // Holds what is reused between sphere counts: the mesh's distance queries and samples.
 class ClumpFitter {
 public:
-  // Throws clumpkit::Error when the mesh is not a closed solid or no sphere of the minimum
-  // radius fits inside it.
+  // Throws clumpkit::Error when the mesh is not a closed solid, is several separate solids
+  // (unless options.allow_components), or no sphere of the minimum radius fits inside it.
   ClumpFitter(const Mesh& mesh, const FitOptions& options);
   ~ClumpFitter();
   ClumpFitter(const ClumpFitter&) = delete;
@@ -77,6 +82,10 @@ public:
 
   FitResult fit(int spheres) const;
   const FitOptions& options() const;
+  // The minimum radius fit(spheres) uses: options.min_radius when given, else T/4 lowered in
+  // x0.8 steps (not below two volume-sample spacings) until `spheres` candidate balls fit.
+  double min_radius_for(int spheres) const;
+  const Mesh& mesh() const;
 
 private:
   std::vector<FitStage> optimise(std::vector<double>& x, const std::vector<double>& lower,

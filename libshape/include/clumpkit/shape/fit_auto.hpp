@@ -1,0 +1,40 @@
+#pragma once
+// `-n auto`: the smallest sphere count whose clump reaches a target precision.
+#include "clumpkit/shape/fit_clump.hpp"
+
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace clumpkit::shape {
+
+struct AutoFitOptions {
+  int max_spheres = 200;      // the ladder's last count
+  double min_gain = 0.002;    // climbing stops when two ladder steps in a row raise the best precision by less
+  std::function<void(int spheres, double precision)> on_fit;  // after each count fitted
+};
+
+struct AutoFitStep {
+  int spheres = 0;
+  double precision = 0;  // 1 - |C △ T| / |T| (clump_metrics); 0 when the count did not fit
+  std::string error;     // why the count did not fit, "" when it did
+};
+
+struct AutoFit {
+  int spheres = 0;          // the count chosen
+  FitResult fit;            // its fit
+  double precision = 0;     // its precision
+  bool reached = false;     // precision >= target
+  std::vector<AutoFitStep> tried;  // each count fitted once, in the order fitted
+  std::string stopped;      // why the search ended
+};
+
+// Climbs the ladder 1, 2, 3, 4, 6, 8, 11, 15, 20, 28, 38, 50, 70, 100, 140, 200 (about 1.4x
+// apart) until a count reaches `target`, then bisects down to the smallest count that reaches
+// it. Every count is fitted once (cached). The climb stops early when the best precision stops
+// rising (less than min_gain over two steps) or a count does not fit; the result is then the
+// best fit found, with `reached` false and `stopped` saying why. Throws clumpkit::Error only
+// when no count fits at all, or for a target outside (0, 1).
+AutoFit fit_to_precision(const ClumpFitter& fitter, double target, const AutoFitOptions& options = {});
+
+}  // namespace clumpkit::shape

@@ -1,0 +1,100 @@
+#include "clumpkit/shape/fit_auto.hpp"
+
+#include "clumpkit/error.hpp"
+#include "clumpkit/shape/clump.hpp"
+#include "clumpkit/shape/clump_metrics.hpp"
+
+#include <fmt/format.h>
+
+#include <map>
+#include <optional>
+
+namespace clumpkit::shape {
+namespace {
+
+constexpr int ladder[] = {1, 2, 3, 4, 6, 8, 11, 15, 20, 28, 38, 50, 70, 100, 140, 200, 280, 400, 560, 800, 1000};
+
+struct Fitted {
+  FitResult fit;
+  double precision = 0;
+};
+
+}  // namespace
+
+AutoFit fit_to_precision(const ClumpFitter& fitter, double target, const AutoFitOptions& options) {
+  if (!(target > 0 && target < 1))
+    throw Error(fmt::format("the target precision must lie between 0 and 1 (got {}), e.g. 0.95", target));
+  AutoFit out;
+  std::map<int, Fitted> cache;
+  // The fit of n, once; nothing when n does not fit (the reason goes into `tried`).
+  const auto fit = [&](int n) -> const Fitted* {
+    if (const auto it = cache.find(n); it != cache.end()) return &it->second;
+    for (const auto& t : out.tried)
+      if (t.spheres == n) return nullptr;  // tried and failed
+    try {
+      Fitted f{fitter.fit(n), 0};
+      f.precision = clump_metrics(canonical_clump(f.fit.spheres), fitter.mesh()).precision;
+      out.tried.push_back({n, f.precision, ""});
+      if (options.on_fit) options.on_fit(n, f.precision);
+      return &cache.emplace(n, std::move(f)).first->second;
+    } catch (const Error& e) {
+      out.tried.push_back({n, 0, e.what()});
+      if (options.on_fit) options.on_fit(n, 0);
+      return nullptr;
+    }
+  };
+  const auto best_fitted = [&]() -> std::optional<int> {
+    std::optional<int> best;
+    for (const auto& [n, f] : cache)
+      if (!best || f.precision > cache.at(*best).precision) best = n;
+    return best;
+  };
+
+  int fail = 0, pass = 0;
+  double best = 0;
+  int flat_steps = 0;
+  for (int n : ladder) {
+    if (n > options.max_spheres) {
+      out.stopped = fmt::format("the ladder's last count ({}) did not reach it", fail);
+      break;
+    }
+    const Fitted* f = fit(n);
+    if (!f) {
+      out.stopped = fmt::format("{} spheres do not fit ({})", n, out.tried.back().error);
+      break;
+    }
+    if (f->precision >= target) {
+      pass = n;
+      break;
+    }
+    flat_steps = f->precision < best + options.min_gain ? flat_steps + 1 : 0;
+    best = std::max(best, f->precision);
+    fail = n;
+    if (flat_steps >= 2) {
+      out.stopped = fmt::format("the precision stopped rising (best {:.4f}; {:.4f} at N = {})", best, f->precision, n);
+      break;
+    }
+  }
+  if (pass > 0) {
+    // Bisect for the smallest count that reaches the target; a count that does not fit counts
+    // as not reaching it.
+    while (pass - fail > 1) {
+      const int mid = (pass + fail) / 2;
+      const Fitted* f = fit(mid);
+      (f && f->precision >= target ? pass : fail) = mid;
+    }
+    out.spheres = pass;
+    out.reached = true;
+    out.stopped = fail > 0 ? fmt::format("N = {} reaches {} and N = {} does not", pass, target, fail)
+                           : fmt::format("N = {} reaches {}", pass, target);
+  } else {
+    const auto b = best_fitted();
+    if (!b) throw Error(fmt::format("no sphere count fits the mesh: {}", out.tried.back().error));
+    out.spheres = *b;
+  }
+  out.fit = cache.at(out.spheres).fit;
+  out.precision = cache.at(out.spheres).precision;
+  return out;
+}
+
+}  // namespace clumpkit::shape

@@ -1,0 +1,179 @@
+// The fitter on shapes the seeds never show it (issue 15): compact and hollow shapes under the
+// default minimum radius, the containment it promises, meshes of several solids, and -n auto.
+#include "clumpkit/error.hpp"
+#include "clumpkit/shape/clump.hpp"
+#include "clumpkit/shape/clump_document.hpp"
+#include "clumpkit/shape/clump_metrics.hpp"
+#include "clumpkit/shape/fit_auto.hpp"
+#include "clumpkit/shape/fit_clump.hpp"
+#include "clumpkit/shape/mesh_properties.hpp"
+#include "clumpkit/shape/mesh_split.hpp"
+#include "clumpkit/shape/seed_shapes.hpp"
+#include "support/test_meshes.hpp"
+
+#include <gtest/gtest.h>
+
+#include <set>
+
+using namespace clumpkit;
+using namespace clumpkit::shape;
+
+namespace {
+constexpr double mm = 1e-3;
+
+FitOptions quick() {
+  FitOptions o;
+  o.volume_samples = 15000;
+  o.surface_samples = 1500;
+  return o;
+}
+
+// Regular tetrahedron, corners (+-1 mm): extent 2 mm along every principal axis, so T/4 = 0.5 mm,
+// but its inradius is 0.577 mm: hardly any point lies 0.5 mm deep.
+Mesh tetrahedron() {
+  Mesh tet;
+  tet.vertices = {{mm, mm, mm}, {mm, -mm, -mm}, {-mm, mm, -mm}, {-mm, -mm, mm}};
+  tet.faces = {{0, 1, 2}, {0, 3, 1}, {0, 2, 3}, {1, 3, 2}};
+  if (mesh_properties(tet).volume < 0) flip_orientation(tet);
+  return tet;
+}
+
+// The largest protrusion max_i (r_i - d(c_i)) over r_eq, by the metrics' exact distance.
+double protrusion(const FitResult& r, const Mesh& m) {
+  return clump_metrics(canonical_clump(r.spheres), m).max_protrusion;
+}
+}  // namespace
+
+// Bug 1: T/4 left 1-6 candidate balls in a compact shape, so N = 10 was refused.
+TEST(FitRobustness, CompactShapeFitsAnyCountWithALoweredDefaultRadius) {
+  const Mesh tet = tetrahedron();
+  const ClumpFitter fitter(tet, quick());
+  const FitResult r = fitter.fit(40);
+  ASSERT_EQ(r.spheres.size(), 40u);
+  EXPECT_NEAR(r.default_min_radius, 0.5 * mm, 1e-9);
+  EXPECT_LT(r.min_radius, r.default_min_radius);  // lowered, and said
+  EXPECT_GT(r.min_radius, 0.05 * mm);
+  for (const auto& s : r.spheres) EXPECT_GE(s.radius, r.min_radius * (1 - 1e-12));
+  EXPECT_GT(clump_metrics(canonical_clump(r.spheres), tet).precision, 0.3);
+  // One sphere still fits at T/4: the default is lowered only when N needs it.
+  EXPECT_EQ(fitter.min_radius_for(1), r.default_min_radius);
+}
+
+// Bug 1: a thick-walled hollow ball (T/4 = 0.5 mm, wall 0.4 mm) was refused outright.
+TEST(FitRobustness, HollowShapeFitsWithTheDefaultRadius) {
+  const Mesh m = transformed(test::hollow_ball(1, 0.6), Eigen::Matrix3d::Identity() * mm, Eigen::Vector3d::Zero());
+  const ClumpFitter fitter(m, quick());
+  const FitResult r = fitter.fit(12);
+  EXPECT_LE(r.min_radius, 0.2 * mm + r.containment_tolerance);  // the wall holds balls of radius 0.2 mm
+  EXPECT_LE(protrusion(r, m) * mesh_properties(m).equivalent_diameter / 2,
+            r.containment_tolerance * (1 + 1e-9));
+}
+
+// Bug 1: a radius the user gives is kept, and the refusal says which radius would fit.
+TEST(FitRobustness, AGivenRadiusIsKeptAndTheRefusalNamesIt) {
+  FitOptions o = quick();
+  o.min_radius = 0.45 * mm;
+  const ClumpFitter fitter(tetrahedron(), o);
+  EXPECT_EQ(fitter.min_radius_for(10), o.min_radius);
+  test::expect_error([&] { fitter.fit(200); }, "--min-radius 0.45 mm");
+}
+
+// Bug 2: a sphere held at the minimum radius stuck out past the tolerance, silently.
+TEST(FitRobustness, InsideContainmentIsKeptEvenAtTheMinimumRadius) {
+  struct Case {
+    Mesh mesh;
+    int n;
+    double min_radius;  // 0: default
+  };
+  SeedShape rice = seed_defaults(SeedKind::rice);
+  const std::vector<Case> cases{{make_seed(seed_defaults(SeedKind::sesame), {60, 40}), 28, 0},
+                                {make_seed(rice, {60, 40}), 20, 0},
+                                {tetrahedron(), 12, 0.3 * mm},
+                                {make_seed(seed_defaults(SeedKind::wheat), {60, 40}), 30, 0.9 * mm}};
+  for (const auto& c : cases) {
+    FitOptions o = quick();
+    o.min_radius = c.min_radius;
+    const FitResult r = fit_clump(c.mesh, c.n, o);
+    const double r_eq = mesh_properties(c.mesh).equivalent_diameter / 2;
+    EXPECT_LE(r.max_protrusion, r.containment_tolerance * (1 + 1e-9)) << c.n;
+    EXPECT_LE(protrusion(r, c.mesh) * r_eq, r.containment_tolerance * (1 + 1e-9)) << c.n;
+    for (const auto& s : r.spheres) EXPECT_GE(s.radius, r.min_radius * (1 - 1e-12));
+  }
+}
+
+// Bug 3: two separate solids are two particles; a cavity is part of its solid.
+TEST(FitRobustness, SeveralSolidsAreRefusedUnlessAllowed) {
+  const Mesh two = test::joined(test::ball(1 * mm), test::ball(0.8 * mm, {3.5 * mm, 0, 0}));
+  EXPECT_EQ(split_solids(two).size(), 2u);
+  EXPECT_EQ(split_solids(test::hollow_ball(1, 0.6)).size(), 1u);
+  EXPECT_EQ(split_solids(test::joined(test::hollow_ball(1, 0.6), test::ball(0.3, {5, 0, 0}))).size(), 2u);
+  EXPECT_NEAR(mesh_properties(split_solids(two)[0]).volume, mesh_properties(test::ball(1 * mm)).volume, 1e-15);
+  test::expect_error([&] { ClumpFitter(two, quick()); }, "2 separate solids");
+  FitOptions o = quick();
+  o.allow_components = true;
+  const FitResult r = fit_clump(two, 8, o);
+  EXPECT_EQ(r.sphere_groups, 2);
+  const ClumpDocument doc = make_clump_document(two, r.spheres, {}, {});
+  EXPECT_EQ(doc.metrics->sphere_groups, 2);
+  bool said = false;
+  for (const auto& n : doc.notes) said = said || n.find("2 separate groups") != std::string::npos;
+  EXPECT_TRUE(said);
+  EXPECT_EQ(sphere_groups({{{0, 0, 0}, 1}, {{2, 0, 0}, 1}, {{5, 0, 0}, 1}}), 2);  // touching joins
+}
+
+// Bug 4: -n auto fits each count once, and keeps the best fit when the target is out of reach.
+TEST(FitRobustness, AutoCountIsCachedAndKeepsTheBestWhenTheTargetIsOutOfReach) {
+  // A tetrahedron (inradius 0.577 mm) holds few balls of 0.5 mm: the precision stops rising;
+  // of 0.54 mm, only one or two: the climb reaches a count that does not fit. Either way the best
+  // fit found comes back, nothing is thrown.
+  for (const double r_min : {0.5 * mm, 0.54 * mm}) {
+    FitOptions o = quick();
+    o.min_radius = r_min;
+    const ClumpFitter fitter(tetrahedron(), o);
+    const AutoFit a = fit_to_precision(fitter, 0.99);
+    EXPECT_FALSE(a.reached);
+    ASSERT_FALSE(a.tried.empty());
+    if (r_min < 0.52 * mm) {
+      EXPECT_NE(a.stopped.find("stopped rising"), std::string::npos) << a.stopped;
+    } else {
+      EXPECT_FALSE(a.tried.back().error.empty()) << a.stopped;
+      EXPECT_NE(a.stopped.find("do not fit"), std::string::npos) << a.stopped;
+    }
+    std::set<int> counts;
+    double best = 0;
+    for (const auto& t : a.tried) {
+      EXPECT_TRUE(counts.insert(t.spheres).second) << "N = " << t.spheres << " fitted twice";
+      best = std::max(best, t.precision);
+    }
+    EXPECT_EQ(a.precision, best);  // the best fit found, not the last
+    EXPECT_EQ(static_cast<int>(a.fit.spheres.size()), a.spheres);
+  }
+}
+
+TEST(FitRobustness, AutoCountFindsTheSmallestCountThatReachesTheTarget) {
+  SeedShape s;
+  s.length = 3 * mm, s.width = 2 * mm, s.thickness = 1.5 * mm;
+  const Mesh m = make_seed(s, {48, 32});
+  const ClumpFitter fitter(m, quick());
+  const AutoFit a = fit_to_precision(fitter, 0.85);
+  ASSERT_TRUE(a.reached) << a.stopped;
+  EXPECT_GE(a.precision, 0.85);
+  std::set<int> counts;
+  for (const auto& t : a.tried) {
+    EXPECT_TRUE(counts.insert(t.spheres).second) << "N = " << t.spheres << " fitted twice";
+    if (t.spheres == a.spheres - 1) {
+      EXPECT_LT(t.precision, 0.85);
+    }
+  }
+  EXPECT_TRUE(counts.count(a.spheres - 1)) << "the count below the answer was not tried";
+}
+
+TEST(FitRobustness, OpenMeshVolumeDoesNotDependOnWhereItLies) {
+  Mesh m = test::box(1, 2, 3);
+  m.faces.pop_back();  // half of one face: a triangular hole
+  const double v = enclosed_volume(m);
+  EXPECT_NEAR(v, 6, 1e-12);
+  const Mesh far = transformed(m, Eigen::Matrix3d::Identity(), Eigen::Vector3d(100, -50, 7));
+  EXPECT_NEAR(enclosed_volume(far), v, 1e-9);
+  EXPECT_GT(std::abs(signed_volume(far) - v), 1);  // the plain sum depends on the origin
+}
