@@ -26,13 +26,17 @@ namespace {
 
 using namespace clumpkit::shape;
 
+// The defaults are the library's: FitOptions{} and TimeStepMaterial{}.
+const FitOptions fit_defaults{};
+const TimeStepMaterial material_defaults{};
+
 struct FitArgs {
   std::string mesh, count = "", output, units = "mm", containment = "inside", mass;
   std::optional<double> min_radius, tolerance, density;  // not given: the documented defaults
-  double waviness = 0.2, inertia = 0.5, target = 0;
-  double shear_modulus = 1e7, poisson = 0.3;
-  std::uint64_t seed = 1;
-  int volume_samples = 40000, surface_samples = 3000;
+  double waviness = fit_defaults.waviness_weight, inertia = fit_defaults.inertia_weight, target = 0;
+  double shear_modulus = material_defaults.shear_modulus, poisson = material_defaults.poisson_ratio;
+  std::uint64_t seed = fit_defaults.seed;
+  int volume_samples = fit_defaults.volume_samples, surface_samples = fit_defaults.surface_samples;
   bool no_preview = false, quiet = false, allow_components = false;
 };
 
@@ -215,16 +219,16 @@ void add_fit_command(CLI::App& app, Status&) {
       ->check(CLI::IsMember({"inside", "free"}))
       ->default_val("inside");
   cmd->add_option("--tolerance", a->tolerance, "how far a sphere may stick out, mesh units (default 1% of r_eq)");
-  cmd->add_option("--waviness-weight", a->waviness, "weight of the surface-waviness term")->default_val(0.2);
-  cmd->add_option("--inertia-weight", a->inertia, "weight of the inertia-mismatch term")->default_val(0.5);
+  cmd->add_option("--waviness-weight", a->waviness, "weight of the surface-waviness term")->default_val(fit_defaults.waviness_weight);
+  cmd->add_option("--inertia-weight", a->inertia, "weight of the inertia-mismatch term")->default_val(fit_defaults.inertia_weight);
   cmd->add_option("--target-precision", a->target, "with -n auto: the smallest N reaching this precision");
   cmd->add_option("--mass", a->mass, "mass of one real particle: 2.7mg, 0.0027g or 2.7e-6kg");
   cmd->add_option("--density", a->density, "density of the real particle, kg/m^3 (default 1000)");
-  cmd->add_option("--shear-modulus", a->shear_modulus, "G for the stated Rayleigh time step, Pa")->default_val(1e7);
-  cmd->add_option("--poisson", a->poisson, "Poisson ratio for the stated time step")->default_val(0.3);
-  cmd->add_option("--seed", a->seed, "random seed (same input and seed give the same clump)")->default_val(1);
-  cmd->add_option("--volume-samples", a->volume_samples, "volume samples of the objective")->default_val(40000);
-  cmd->add_option("--surface-samples", a->surface_samples, "surface samples of the objective")->default_val(3000);
+  cmd->add_option("--shear-modulus", a->shear_modulus, "G for the stated Rayleigh time step, Pa")->default_val(material_defaults.shear_modulus);
+  cmd->add_option("--poisson", a->poisson, "Poisson ratio for the stated time step")->default_val(material_defaults.poisson_ratio);
+  cmd->add_option("--seed", a->seed, "random seed (same input and seed give the same clump)")->default_val(fit_defaults.seed);
+  cmd->add_option("--volume-samples", a->volume_samples, "volume samples of the objective")->default_val(fit_defaults.volume_samples);
+  cmd->add_option("--surface-samples", a->surface_samples, "surface samples of the objective")->default_val(fit_defaults.surface_samples);
   cmd->add_flag("--allow-components", a->allow_components,
                 "fit a mesh of several separate solids as one rigid body (default: refused; see `mesh split`)");
   cmd->add_flag("--no-preview", a->no_preview, "do not write the .svg preview");

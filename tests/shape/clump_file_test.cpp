@@ -59,4 +59,12 @@ TEST(ClumpFile, BadFilesAreRefused) {
 
 TEST(ClumpFile, UnwritableDirectoryLeavesNothing) {
   expect_error([] { write_clump_file("/nonexistent-dir/c.json", reference_body()); }, "does not exist");
+  // The target is a directory: the write fails at the last step, and no temporary file is left.
+  const auto dir = test::scratch_dir();
+  std::filesystem::create_directory(dir / "c.json");
+  EXPECT_THROW(write_clump_file(dir / "c.json", reference_body()), Error);
+  std::vector<std::string> left;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) left.push_back(e.path().filename().string());
+  EXPECT_EQ(left, std::vector<std::string>{"c.json"});
+  EXPECT_TRUE(std::filesystem::is_empty(dir / "c.json"));
 }

@@ -98,7 +98,7 @@ TEST(MeshIO, NoFaces) {
   test::write_text(dir / "points.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\n");
   expect_error([&] { load_mesh(dir / "points.obj"); }, "no triangle faces");
   test::write_text(dir / "points.off", "OFF\n3 0 0\n0 0 0\n1 0 0\n0 1 0\n");
-  expect_error([&] { load_mesh(dir / "points.off"); }, "");
+  expect_error([&] { load_mesh(dir / "points.off"); }, "no valid faces");
 }
 
 TEST(MeshIO, NonFiniteCoordinates) {

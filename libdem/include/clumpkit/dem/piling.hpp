@@ -8,6 +8,7 @@
 // both fixed plates, the external (poured) angle both flanks of the pile below.
 #include "clumpkit/dem/contact_laws.hpp"
 #include "clumpkit/dem/repose.hpp"
+#include "clumpkit/shape/time_step_material.hpp"
 #include "clumpkit/dem/world.hpp"
 #include "clumpkit/shape/clump.hpp"
 
@@ -51,7 +52,8 @@ struct PilingConfig {
   double scale = 1;
 
   // Materials (SI): seed G, nu; glass and steel walls (dem-force-laws.md, starting set).
-  double seed_shear_modulus = 1e7, seed_poisson = 0.3;
+  double seed_shear_modulus = shape::TimeStepMaterial{}.shear_modulus;
+  double seed_poisson = shape::TimeStepMaterial{}.poisson_ratio;
   double glass_shear_modulus = 2.7e10, glass_poisson = 0.23;
   double steel_shear_modulus = 7.9e10, steel_poisson = 0.3;
   Interaction seed_seed{.restitution = 0.45, .friction = 0.45, .rolling_friction = 0.04, .rolling_damping = 0.3};

@@ -1,6 +1,7 @@
 #pragma once
 // The clump file: versioned JSON in SI units (format "clumpkit-clump").
 #include "clumpkit/shape/clump.hpp"
+#include "clumpkit/shape/time_step_material.hpp"
 #include "clumpkit/shape/clump_metrics.hpp"
 
 #include <nlohmann/json.hpp>
@@ -13,12 +14,6 @@
 namespace clumpkit::shape {
 
 inline constexpr int clump_file_version = 1;
-
-// Material used to state the Rayleigh time step of the clump's smallest sphere.
-struct TimeStepMaterial {
-  double shear_modulus = 1e7;  // Pa (reference starting set, dem-force-laws.md)
-  double poisson_ratio = 0.3;
-};
 
 struct ClumpDocument {
   Clump clump;                           // density = the effective density
