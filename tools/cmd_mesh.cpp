@@ -65,7 +65,7 @@ void mesh_info(const MeshArgs& a) {
     warn(a.file + ": the faces point inward; properties are given for the outward-oriented mesh");
     flip_orientation(m);
   }
-  // An open mesh encloses no volume of its own: its holes are closed by flat fans for the
+  // An open mesh encloses no volume of its own: its border is closed by a fan to its centroid for the
   // volume, centroid and inertia (as `mesh repair` measures it), the area is the surface's.
   const bool open = !h.watertight();
   MeshProperties p = mesh_properties(open ? closed_by_fans(m) : m);
@@ -77,7 +77,7 @@ void mesh_info(const MeshArgs& a) {
     j["file_units"] = a.units;
     j["health"] = to_json(h);
     j["watertight"] = h.watertight();
-    if (open) j["volume_note"] = "open mesh: volume, centroid and inertia with each hole closed by a flat fan";
+    if (open) j["volume_note"] = "open mesh: volume, centroid and inertia with its border closed by a fan to its centroid";
     std::cout << j.dump(2) << "\n";
     return;
   }
@@ -85,7 +85,7 @@ void mesh_info(const MeshArgs& a) {
   const std::string u = a.units;
   fmt::print("mesh {}  (coordinates read as {}; {} vertices, {} faces)\n", a.file, u, m.vertices.size(), m.faces.size());
   fmt::print("volume                {:.6g} {}^3{}\n", p.volume * k * k * k, u,
-             open ? "   (open mesh: each hole closed by a flat fan)" : "");
+             open ? "   (open mesh: its border closed by a fan to its centroid)" : "");
   fmt::print("surface area          {:.6g} {}^2\n", p.area * k * k, u);
   fmt::print("centroid              ({:.6g}, {:.6g}, {:.6g}) {}\n", p.centroid.x() * k, p.centroid.y() * k,
              p.centroid.z() * k, u);
@@ -147,7 +147,7 @@ void mesh_repair(const MeshArgs& a) {
   const double v0 = std::abs(rep.volume_before), v1 = rep.volume_after, k2 = std::pow(1.0 / s, 2);
   fmt::print("volume {:.6g} -> {:.6g} {}^3 ({:+.3f} %){}\n", v0 * k3, v1 * k3, a.units,
              v0 > 0 ? 100.0 * (v1 - v0) / v0 : 0.0,
-             rep.before.watertight() ? "" : " (input open: its volume with each hole closed by a flat fan)");
+             rep.before.watertight() ? "" : " (input open: its border closed by a fan to its centroid)");
   fmt::print("area   {:.6g} -> {:.6g} {}^2 ({:+.3f} %)\n", rep.area_before * k2, rep.area_after * k2, a.units,
              rep.area_before > 0 ? 100.0 * (rep.area_after / rep.area_before - 1) : 0.0);
   fmt::print("wrote {} ({} faces, closed solid)\n", a.output, out.faces.size());
