@@ -138,9 +138,11 @@ void run_fit(const FitArgs& a) {
     std::cerr << fmt::format("{}  N={:<3} precision {:.4f}  ({:.2f} s)\n", tty ? "\r" : "", n, doc.metrics->precision,
                              result.seconds);
   if (result.min_radius < result.default_min_radius)
-    doc.notes.push_back(fmt::format("minimum radius {:.4g} {}: the default T/4 ({:.4g} {}) leaves room for fewer than "
-                                    "{} spheres, so it was lowered for this N (it sets the DEM time step)",
-                                    result.min_radius / s, a.units, result.default_min_radius / s, a.units, n));
+    doc.notes.push_back(fmt::format("minimum radius {:.4g} {}: spheres of the default T/4 ({:.4g} {}) do not fit {} "
+                                    "times or cannot reach {:.0f} % of the volume, so it was lowered (it sets the DEM "
+                                    "time step)",
+                                    result.min_radius / s, a.units, result.default_min_radius / s, a.units, n,
+                                    100 * fit_defaults.min_reach));
   if (result.centres_moved > 0)
     doc.notes.push_back(fmt::format("{} sphere centres moved inward so that spheres of the minimum radius stay inside "
                                     "the tolerance",
@@ -180,7 +182,8 @@ void run_fit(const FitArgs& a) {
   fmt::print("minimum radius        {:.4g} {}{}\n", result.min_radius / s, a.units,
              a.min_radius ? " (--min-radius)"
              : result.min_radius < result.default_min_radius
-                 ? fmt::format(" (T/4 = {:.4g} {} lowered so that {} spheres fit)", result.default_min_radius / s, a.units, n)
+                 ? fmt::format(" (T/4 = {:.4g} {} lowered so that {} spheres fit and reach {:.0f} % of the volume)",
+                               result.default_min_radius / s, a.units, n, 100 * fit_defaults.min_reach)
                  : std::string(" (T/4)"));
   print_clump_summary(doc, unit);
   fmt::print("wrote {}{}\n", a.output, preview.empty() ? "" : " and " + preview);

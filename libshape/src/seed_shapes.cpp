@@ -23,31 +23,15 @@ double super(double c, double n) { return std::copysign(std::pow(std::abs(c), 2.
 Mesh tessellate(const SeedShape& s, const SeedResolution& res) {
   const double a = s.blunt_exponent, bw = s.width_tip_exponent, bt = s.thickness_tip_exponent;
   const double fw = profile_max(a, bw), ft = profile_max(a, bt);
-  Mesh m;
-  m.vertices.emplace_back(-s.length / 2, 0.0, 0.0);  // pointed pole, u = -1
-  for (int k = 1; k < res.rings; ++k) {
+  return pole_to_pole_mesh(res.rings, res.segments, [&](int k, int j) -> Eigen::Vector3d {
+    if (k == 0) return {-s.length / 2, 0.0, 0.0};          // pointed pole, u = -1
+    if (k == res.rings) return {s.length / 2, 0.0, 0.0};   // blunt pole, u = +1
     const double u = -std::cos(std::numbers::pi * k / res.rings);  // rings crowd at the ends
     const double w = 0.5 * s.width * profile(u, a, bw) / fw;
     const double t = 0.5 * s.thickness * profile(u, a, bt) / ft;
-    for (int j = 0; j < res.segments; ++j) {
-      const double th = 2.0 * std::numbers::pi * j / res.segments;
-      m.vertices.emplace_back(u * s.length / 2, w * super(std::cos(th), s.section_exponent),
-                              t * super(std::sin(th), s.section_exponent));
-    }
-  }
-  const int tip = static_cast<int>(m.vertices.size());
-  m.vertices.emplace_back(s.length / 2, 0.0, 0.0);  // blunt pole, u = +1
-  const int n = res.segments;
-  auto ring = [n](int k, int j) { return 1 + (k - 1) * n + (j % n); };
-  for (int j = 0; j < n; ++j) m.faces.push_back({0, ring(1, j + 1), ring(1, j)});
-  for (int k = 1; k + 1 < res.rings; ++k)
-    for (int j = 0; j < n; ++j) {
-      m.faces.push_back({ring(k, j), ring(k, j + 1), ring(k + 1, j + 1)});
-      m.faces.push_back({ring(k, j), ring(k + 1, j + 1), ring(k + 1, j)});
-    }
-  for (int j = 0; j < n; ++j) m.faces.push_back({tip, ring(res.rings - 1, j), ring(res.rings - 1, j + 1)});
-  if (signed_volume(m) < 0) flip_orientation(m);
-  return m;
+    const double th = 2.0 * std::numbers::pi * j / res.segments;
+    return {u * s.length / 2, w * super(std::cos(th), s.section_exponent), t * super(std::sin(th), s.section_exponent)};
+  });
 }
 
 void check_shape(const SeedShape& s) {
@@ -61,6 +45,26 @@ void check_shape(const SeedShape& s) {
 }
 
 }  // namespace
+
+Mesh pole_to_pole_mesh(int rings, int segments, const std::function<Eigen::Vector3d(int ring, int segment)>& point) {
+  Mesh m;
+  m.vertices.push_back(point(0, 0));
+  for (int k = 1; k < rings; ++k)
+    for (int j = 0; j < segments; ++j) m.vertices.push_back(point(k, j));
+  const int tip = static_cast<int>(m.vertices.size());
+  m.vertices.push_back(point(rings, 0));
+  const int n = segments;
+  auto ring = [n](int k, int j) { return 1 + (k - 1) * n + (j % n); };
+  for (int j = 0; j < n; ++j) m.faces.push_back({0, ring(1, j + 1), ring(1, j)});
+  for (int k = 1; k + 1 < rings; ++k)
+    for (int j = 0; j < n; ++j) {
+      m.faces.push_back({ring(k, j), ring(k, j + 1), ring(k + 1, j + 1)});
+      m.faces.push_back({ring(k, j), ring(k + 1, j + 1), ring(k + 1, j)});
+    }
+  for (int j = 0; j < n; ++j) m.faces.push_back({tip, ring(rings - 1, j), ring(rings - 1, j + 1)});
+  if (signed_volume(m) < 0) flip_orientation(m);
+  return m;
+}
 
 SeedKind parse_seed_kind(const std::string& name) {
   for (SeedKind k : {SeedKind::sesame, SeedKind::ellipsoid, SeedKind::soybean, SeedKind::maize, SeedKind::rice,

@@ -55,8 +55,13 @@ TEST(FitRobustness, CompactShapeFitsAnyCountWithALoweredDefaultRadius) {
   EXPECT_GT(r.min_radius, 0.05 * mm);
   for (const auto& s : r.spheres) EXPECT_GE(s.radius, r.min_radius * (1 - 1e-12));
   EXPECT_GT(clump_metrics(canonical_clump(r.spheres), tet).precision, 0.3);
-  // One sphere still fits at T/4: the default is lowered only when N needs it.
-  EXPECT_EQ(fitter.min_radius_for(1), r.default_min_radius);
+  // A tetrahedron's corners are out of reach of T/4 balls: even for one sphere the default is
+  // lowered until balls that large reach 90 % of it, or to the floor of two sample spacings
+  // (here: 0.16 mm, where 40 spheres also sit); more spheres never raise it.
+  const double r1 = fitter.min_radius_for(1);
+  EXPECT_LT(r1, r.default_min_radius);
+  EXPECT_TRUE(fitter.reach(r1) >= 0.9 || r1 == r.min_radius) << r1 << " reaches " << fitter.reach(r1);
+  EXPECT_GE(r1, r.min_radius);
 }
 
 // Bug 1: a thick-walled hollow ball (T/4 = 0.5 mm, wall 0.4 mm) was refused outright.
@@ -67,6 +72,22 @@ TEST(FitRobustness, HollowShapeFitsWithTheDefaultRadius) {
   EXPECT_LE(r.min_radius, 0.2 * mm + r.containment_tolerance);  // the wall holds balls of radius 0.2 mm
   EXPECT_LE(protrusion(r, m) * mesh_properties(m).equivalent_diameter / 2,
             r.containment_tolerance * (1 + 1e-9));
+}
+
+// Bug 1: a bone's shaft is thinner than T/4 (a quarter of the knobs' diameter): spheres of T/4
+// reach 80 % of its volume, so the default is lowered until they reach 90 %.
+TEST(FitRobustness, AThinShaftLowersTheDefaultRadiusUntilItCanBeReached) {
+  const Mesh bone = transformed(test::dumbbell(), Eigen::Matrix3d::Identity() * mm, Eigen::Vector3d::Zero());
+  const ClumpFitter fitter(bone, quick());
+  const double t4 = 0.25 * mesh_properties(bone).dimensions.thickness;
+  EXPECT_LT(fitter.reach(t4), 0.85);
+  const double r = fitter.min_radius_for(1);
+  EXPECT_LT(r, 0.36 * mm);  // the shaft's radius 0.35 mm plus the tolerance
+  EXPECT_GE(fitter.reach(r), 0.9);
+  // A sesame's T/4 spheres reach its volume: its default stays T/4.
+  const Mesh sesame = make_seed(seed_defaults(SeedKind::sesame), {60, 40});
+  const ClumpFitter s(sesame, quick());
+  EXPECT_EQ(s.min_radius_for(28), 0.25 * mesh_properties(sesame).dimensions.thickness);
 }
 
 // Bug 1: a radius the user gives is kept, and the refusal says which radius would fit.

@@ -4,7 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <fstream>
+#include <numbers>
 
 namespace clumpkit::test {
 
@@ -49,6 +51,17 @@ shape::Mesh ball(double r, const Eigen::Vector3d& c) {
   shape::SeedShape s;
   s.length = s.width = s.thickness = 2 * r;
   return shape::transformed(shape::make_seed(s, {40, 32}), Eigen::Matrix3d::Identity(), c);
+}
+
+shape::Mesh dumbbell() {
+  const int rings = 160, segments = 48;
+  return shape::pole_to_pole_mesh(rings, segments, [&](int k, int j) -> Eigen::Vector3d {
+    const double x = -3.0 + 6.0 * k / rings, c = 2.2, knob = 0.8, shaft = 0.35;
+    const auto cap = [&](double d) { return d < knob ? std::sqrt(knob * knob - d * d) : 0.0; };
+    const double kr = std::max(cap(std::abs(x - c)), cap(std::abs(x + c))), s = std::abs(x) <= c ? shaft : 0.0;
+    const double r = std::sqrt(kr * kr + s * s), th = 2 * std::numbers::pi * j / segments;
+    return {x, r * std::cos(th), r * std::sin(th)};
+  });
 }
 
 shape::Mesh hollow_ball(double R, double r) {

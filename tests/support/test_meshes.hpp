@@ -25,6 +25,9 @@ shape::Mesh ball(double r, const Eigen::Vector3d& c = Eigen::Vector3d::Zero());
 // A ball of radius R with a concentric spherical cavity of radius r (the inner shell inward):
 // one solid of two shells.
 shape::Mesh hollow_ball(double R, double r);
+// A dumbbell along x (a long bone): knobs of radius 0.8 at x = +-2.2 joined by a shaft of radius
+// 0.35, length 6 in all; a surface of revolution.
+shape::Mesh dumbbell();
 // Four overlapping spheres of distinct radii, no symmetry (distinct moments), density 1500: the
 // engines' and exporters' test clump.
 shape::ClumpDocument asymmetric_clump();

@@ -162,6 +162,8 @@ ClumpFitter::ClumpFitter(const Mesh& mesh, const FitOptions& options) : impl_(st
     throw Error(fmt::format("minimum radius {:.4g} mm is more than half the mesh thickness (T = {:.4g} mm): no such "
                             "sphere fits; use --min-radius below {:.4g} mm",
                             I.options.min_radius / mm, T / mm, 0.5 * T / mm));
+  if (!(I.options.min_reach >= 0 && I.options.min_reach <= 1))
+    throw Error(fmt::format("the minimum reach must lie in [0, 1] (got {})", I.options.min_reach));
   if (I.options.volume_samples < 1000 || I.options.surface_samples < 100)
     throw Error("use at least 1000 volume samples and 100 surface samples");
   I.oracle = std::make_unique<MeshOracle>(I.mesh);
@@ -229,12 +231,24 @@ ClumpFitter::~ClumpFitter() = default;
 const FitOptions& ClumpFitter::options() const { return impl_->options; }
 const Mesh& ClumpFitter::mesh() const { return impl_->mesh; }
 
+double ClumpFitter::reach(double radius) const {
+  const Impl& I = *impl_;
+  std::vector<std::uint64_t> covered(I.covers.front().size(), 0);
+  for (std::size_t c = 0; c < I.candidates.size(); ++c)
+    if (I.candidates[c].radius >= radius)
+      for (std::size_t w = 0; w < covered.size(); ++w) covered[w] |= I.covers[c][w];
+  long n = 0;
+  for (auto w : covered) n += std::popcount(w);
+  return static_cast<double>(n) / static_cast<double>(I.coverage_points.size());
+}
+
 double ClumpFitter::min_radius_for(int spheres) const {
   const Impl& I = *impl_;
   if (I.radius_given) return I.options.min_radius;
   const std::size_t n = static_cast<std::size_t>(std::max(spheres, 1));
   double r = I.default_min_radius;
-  while (I.candidates_from(r) < n && r > I.floor_radius) r = std::max(I.floor_radius, 0.8 * r);
+  while ((I.candidates_from(r) < n || reach(r) < I.options.min_reach) && r > I.floor_radius)
+    r = std::max(I.floor_radius, 0.8 * r);
   return r;
 }
 

@@ -33,7 +33,8 @@ struct FitProgress {
 };
 
 struct FitOptions {
-  double min_radius = 0;              // m; 0: chosen per N: T/4, lowered (x0.8 steps) until N candidate balls fit
+  double min_radius = 0;              // m; 0: chosen per N: T/4, lowered (x0.8 steps) until N candidate balls fit and they reach min_reach of the volume
+  double min_reach = 0.9;             // with the default radius: the fraction of the volume balls of the minimum radius must be able to reach
   double waviness_weight = 0.2;
   double inertia_weight = 0.5;
   Containment containment = Containment::inside;
@@ -83,8 +84,12 @@ public:
   FitResult fit(int spheres) const;
   const FitOptions& options() const;
   // The minimum radius fit(spheres) uses: options.min_radius when given, else T/4 lowered in
-  // x0.8 steps (not below two volume-sample spacings) until `spheres` candidate balls fit.
+  // x0.8 steps (not below two volume-sample spacings) until `spheres` candidate balls fit and
+  // balls that large can reach options.min_reach of the volume (a bone's shaft thinner than T/4).
   double min_radius_for(int spheres) const;
+  // The fraction of the mesh's volume that balls of at least `radius` inside it can reach (the
+  // union of every candidate ball that large, on the coverage samples).
+  double reach(double radius) const;
   const Mesh& mesh() const;
 
 private:

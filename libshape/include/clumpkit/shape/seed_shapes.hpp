@@ -7,6 +7,7 @@
 // is an ellipsoid; b > 1/2 makes the u = -1 end pointed, a < 1/2 makes the u = +1 end blunt.
 #include "clumpkit/shape/mesh.hpp"
 
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -38,5 +39,10 @@ std::vector<std::string> seed_kind_names();
 SeedShape seed_defaults(SeedKind kind);
 // Throws clumpkit::Error when dimensions are not positive and finite or not L >= W >= T.
 Mesh make_seed(const SeedShape& shape, const SeedResolution& resolution = {});
+
+// A closed surface from pole to pole: point(0, 0) and point(rings, 0) are the two poles, point(k,
+// j) for 0 < k < rings the j-th of `segments` points around ring k. Outward oriented. Seeds,
+// surfaces of revolution and star-shaped rocks are of this kind.
+Mesh pole_to_pole_mesh(int rings, int segments, const std::function<Eigen::Vector3d(int ring, int segment)>& point);
 
 }  // namespace clumpkit::shape
