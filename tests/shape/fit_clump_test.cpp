@@ -84,8 +84,8 @@ TEST(FitClump, SameSeedSameClump) {
 TEST(FitClump, BadRequestsAreRefused) {
   const Mesh m = ellipsoid(3, 2, 1);
   const ClumpFitter fitter(m, quick());
-  EXPECT_THROW(fitter.fit(0), Error);
-  EXPECT_THROW(fitter.fit(100000), Error);
+  test::expect_error([&] { fitter.fit(0); }, "sphere count 0 is out of range; use 1 to 1000");
+  test::expect_error([&] { fitter.fit(100000); }, "sphere count 100000 is out of range");
   FitOptions o = quick();
   o.min_radius = 0.6 * mm;  // more than T/2 = 0.5 mm
   try {
@@ -116,7 +116,7 @@ TEST(FitClump, NoSphereFitsARegularTetrahedronWithTooLargeAMinimumRadius) {
 TEST(FitClump, OpenMeshIsRefused) {
   Mesh m = ellipsoid(3, 2, 1);
   m.faces.pop_back();
-  EXPECT_THROW(ClumpFitter(m, quick()), Error);
+  test::expect_error([&] { ClumpFitter(m, quick()); }, "not a closed solid (fix it with `clumpkit mesh repair`)");
 }
 
 TEST(CanonicalClump, FrameIsPrincipalAndRoundTrips) {
