@@ -3,9 +3,11 @@
 // an evaluator that shares no code with the fitter or libshape's metrics: a 200-cell grid of
 // (y, z) lines, each line's inside intervals from its own ray-triangle crossings (Möller-Trumbore
 // over every triangle) against the spheres' chords; inertia by the same line integrals.
+// (The exact mesh volume it is checked against is libshape's signed_volume.)
 // Usage: bench_fit_shapes [SESAME.stl]
 #include "clumpkit/shape/fit_clump.hpp"
 #include "clumpkit/shape/mesh_io.hpp"
+#include "clumpkit/shape/mesh_properties.hpp"
 #include "clumpkit/shape/seed_shapes.hpp"
 
 #include <Eigen/Eigenvalues>
@@ -34,14 +36,8 @@ Mesh pole_to_pole(int rings, int segments, F point) {
   });
 }
 
-double signed_volume_of(const Mesh& m) {
-  double v = 0;
-  for (const auto& f : m.faces) v += m.vertices[f[0]].dot(m.vertices[f[1]].cross(m.vertices[f[2]])) / 6;
-  return v;
-}
-
 Mesh outward(Mesh m) {
-  if (signed_volume_of(m) < 0)
+  if (signed_volume(m) < 0)
     for (auto& f : m.faces) std::swap(f[1], f[2]);
   for (auto& v : m.vertices) v *= mm;
   return m;
@@ -234,7 +230,7 @@ int main(int argc, char** argv) {
           const FitResult f = fitter.fit(10 * (k + 1));
           sec[k] = std::chrono::duration<double>(Clock::now() - t0).count();
           const Score s = score(mesh, f.spheres);
-          p[k] = s.precision, m[k] = s.worst_moment, r[k] = f.min_radius / mm, vt = s.mesh_volume / signed_volume_of(mesh);
+          p[k] = s.precision, m[k] = s.worst_moment, r[k] = f.min_radius / mm, vt = s.mesh_volume / signed_volume(mesh);
         }
       } catch (const std::exception& e) {
         fmt::print("| {} | {} | failed: {} |\n", name, containment == Containment::inside ? "inside" : "free", e.what());

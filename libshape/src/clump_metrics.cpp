@@ -64,9 +64,7 @@ ClumpMetrics clump_metrics(const Clump& clump, const Mesh& mesh, const MetricOpt
   }
   m.surface_deviation_rms = std::sqrt(sum2 / options.surface_samples) / r_eq;
   m.surface_deviation_max = dmax / r_eq;
-  m.max_protrusion = -1e300;
-  for (const auto& s : spheres) m.max_protrusion = std::max(m.max_protrusion, s.radius - oracle.signed_distance(s.centre));
-  m.max_protrusion /= r_eq;
+  m.max_protrusion = max_protrusion(oracle, spheres) / r_eq;
   m.sphere_groups = sphere_groups(spheres);
   m.area_ratio = clump.union_unit.area / T.area;
   const auto sphericity = [](double v, double a) { return std::cbrt(std::numbers::pi) * std::pow(6 * v, 2.0 / 3) / a; };

@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace clumpkit::shape {
 
@@ -97,6 +98,12 @@ double overlap_length(const std::vector<std::pair<double, double>>& a, const std
     (a[i].second < b[j].second ? i : j)++;
   }
   return s;
+}
+
+double max_protrusion(const MeshOracle& oracle, const std::vector<Sphere>& spheres) {
+  double worst = -std::numeric_limits<double>::infinity();
+  for (const auto& s : spheres) worst = std::max(worst, s.radius - oracle.signed_distance(s.centre));
+  return worst;
 }
 
 }  // namespace clumpkit::shape

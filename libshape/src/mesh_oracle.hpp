@@ -2,6 +2,7 @@
 // Geometric queries on a closed triangle mesh (CGAL AABB tree), private to libshape/src:
 // signed distance, inside test, and the exact inside intervals of an axis-parallel line.
 #include "clumpkit/shape/mesh.hpp"
+#include "clumpkit/shape/sphere_union.hpp"
 
 #include <memory>
 #include <utility>
@@ -28,6 +29,10 @@ private:
   std::unique_ptr<Impl> impl_;
   Bounds box_;
 };
+
+// How far the worst sphere sticks out of the mesh: max_i (r_i - signed distance of c_i), m
+// (<= 0 when every sphere is inside).
+double max_protrusion(const MeshOracle& oracle, const std::vector<Sphere>& spheres);
 
 // Length of the intersection of two sorted, disjoint interval lists.
 double overlap_length(const std::vector<std::pair<double, double>>& a, const std::vector<std::pair<double, double>>& b);

@@ -133,7 +133,7 @@ TEST(FitRobustness, SeveralSolidsAreRefusedUnlessAllowed) {
   FitOptions o = quick();
   o.allow_components = true;
   const FitResult r = fit_clump(two, 8, o);
-  EXPECT_EQ(r.sphere_groups, 2);
+  EXPECT_EQ(sphere_groups(r.spheres), 2);
   const ClumpDocument doc = make_clump_document(two, r.spheres, {}, {});
   EXPECT_EQ(doc.metrics->sphere_groups, 2);
   bool said = false;

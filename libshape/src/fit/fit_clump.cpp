@@ -5,7 +5,6 @@
 #include "../surface_samples.hpp"
 #include "clumpkit/error.hpp"
 #include "clumpkit/shape/mesh_health.hpp"
-#include "clumpkit/shape/clump.hpp"
 #include "clumpkit/shape/mesh_properties.hpp"
 #include "clumpkit/shape/mesh_split.hpp"
 #include "fit_objective.hpp"
@@ -148,7 +147,7 @@ ClumpFitter::ClumpFitter(const Mesh& mesh, const FitOptions& options) : impl_(st
     for (const auto& p : health.problems()) list += "\n  - " + p;
     throw Error("the mesh to fit is not a closed solid (fix it with `clumpkit mesh repair`):" + list);
   }
-  if (!options.allow_components)
+  if (!options.allow_components && health.components > 1)
     if (const std::size_t solids = split_solids(I.mesh).size(); solids > 1)
       throw Error(fmt::format("the mesh is {} separate solids, and a clump is one rigid body: split it with `clumpkit "
                               "mesh split` and fit each piece, or fit them as one rigid body with --allow-components",
@@ -496,9 +495,7 @@ FitResult ClumpFitter::fit(int n) const {
       if (move_inward(*I.oracle, I.candidates, r_min, tol, s.centre)) ++result.centres_moved;
       s.radius = std::min(s.radius, I.oracle->signed_distance(s.centre) + tol);
     }
-  for (const auto& s : result.spheres)
-    result.max_protrusion = std::max(result.max_protrusion, s.radius - I.oracle->signed_distance(s.centre));
-  result.sphere_groups = sphere_groups(result.spheres);
+  result.max_protrusion = std::max(0.0, max_protrusion(*I.oracle, result.spheres));
   result.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
   const double h = I.sample_spacing;
   result.algorithm = fmt::format(

@@ -67,7 +67,6 @@ struct FitResult {
   double default_min_radius = 0;        // T/4, m: min_radius is below it when it was lowered for N
   double max_protrusion = 0;            // m, max_i (r_i - signed distance of c_i): how far a sphere sticks out
   int centres_moved = 0;                // inside: spheres whose centre moved inward so the minimum radius fits
-  int sphere_groups = 0;                // connected groups of overlapping spheres (1: one rigid piece)
   std::string algorithm;                // as recorded in the clump file
 };
 
