@@ -4,7 +4,7 @@
 // (y, z) lines, each line's inside intervals from its own ray-triangle crossings (Möller-Trumbore
 // over every triangle) against the spheres' chords; inertia by the same line integrals.
 // (The exact mesh volume it is checked against is libshape's signed_volume.)
-// Usage: bench_fit_shapes [SESAME.stl]
+// Usage: bench_fit_shapes [SESAME.stl] [options below main's Args]
 #include "clumpkit/shape/fit_clump.hpp"
 #include "clumpkit/shape/mesh_io.hpp"
 #include "clumpkit/shape/mesh_properties.hpp"
@@ -12,6 +12,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <algorithm>
 #include <chrono>
@@ -19,6 +20,8 @@
 #include <cmath>
 #include <numbers>
 #include <random>
+#include <stdexcept>
+#include <string>
 
 using namespace clumpkit::shape;
 using Clock = std::chrono::steady_clock;
@@ -201,46 +204,121 @@ Score score(const Mesh& mesh, const std::vector<Sphere>& spheres, int cells = 20
   return out;
 }
 
+
+// Options (for the experiments behind bench/RESULTS.md): --counts 10,20,30 --shapes bone,sesame
+// (substrings of the names) --containment inside|free|both --min-radius-factor F (the minimum
+// radius given as F x the default's T/4, for every N) --volume-samples K --max-evaluations K
+// --waviness W --inertia W --relocation-rounds K.
+struct Args {
+  std::string sesame;
+  std::vector<int> counts{10, 20, 30};
+  std::vector<std::string> shapes;
+  std::vector<Containment> containments{Containment::inside, Containment::free};
+  double min_radius_factor = 0;
+  FitOptions options;
+};
+
+std::vector<std::string> split(const std::string& s) {
+  std::vector<std::string> out;
+  std::size_t a = 0;
+  while (a <= s.size()) {
+    const std::size_t b = std::min(s.find(',', a), s.size());
+    if (b > a) out.push_back(s.substr(a, b - a));
+    a = b + 1;
+  }
+  return out;
+}
+
+Args parse(int argc, char** argv) {
+  Args a;
+  for (int k = 1; k < argc; ++k) {
+    const std::string key = argv[k];
+    if (key.rfind("--", 0) != 0) {
+      a.sesame = key;
+      continue;
+    }
+    if (k + 1 >= argc) throw std::runtime_error(key + " needs a value");
+    const std::string v = argv[++k];
+    if (key == "--counts") {
+      a.counts.clear();
+      for (const auto& c : split(v)) a.counts.push_back(std::stoi(c));
+    } else if (key == "--shapes") a.shapes = split(v);
+    else if (key == "--containment")
+      a.containments = v == "inside" ? std::vector{Containment::inside}
+                       : v == "free" ? std::vector{Containment::free}
+                                     : std::vector{Containment::inside, Containment::free};
+    else if (key == "--min-radius-factor") a.min_radius_factor = std::stod(v);
+    else if (key == "--volume-samples") a.options.volume_samples = std::stoi(v);
+    else if (key == "--max-evaluations") a.options.max_evaluations = std::stoi(v);
+    else if (key == "--waviness") a.options.waviness_weight = std::stod(v);
+    else if (key == "--inertia") a.options.inertia_weight = std::stod(v);
+    else if (key == "--relocation-rounds") a.options.relocation_rounds = std::stoi(v);
+    else throw std::runtime_error("unknown option " + key);
+  }
+  return a;
+}
+
+std::string joined(const std::vector<double>& v, const char* format) {
+  std::string out;
+  for (std::size_t k = 0; k < v.size(); ++k) out += (k ? " / " : "") + fmt::format(fmt::runtime(format), v[k]);
+  return out;
+}
+
 }  // namespace
 
-int main(int argc, char** argv) {
-  std::vector<std::pair<std::string, Mesh>> shapes{
+int main(int argc, char** argv) try {
+  const Args args = parse(argc, argv);
+  std::vector<std::pair<std::string, Mesh>> all{
       {"long bone (6 mm, knobs r 0.8, shaft r 0.35)", bone()},
       {"torus (R 1.5, r 0.6 mm)", torus()},
       {"rough rock (star-shaped, 2.9 x 2.3 x 1.7 mm)", rock()},
       {"ellipsoid 2 : 1.2 : 1 mm", ellipsoid()}};
-  if (argc > 1) shapes.emplace_back("sesame (meshes/sesame.stl)", load_mesh(argv[1]));
-  fmt::print("| shape | containment | P(10) | P(20) | P(30) | rising: P30-P20 >= (P20-P10)/2 | worst mass-matched moment "
-             "10 / 20 / 30 | r_min mm 10 / 20 / 30 | fit s 10 / 20 / 30 | grid V_T / exact V_T |\n|---|---|---|---|---|---|---|---|---|---|\n");
+  if (!args.sesame.empty()) all.emplace_back("sesame (" + args.sesame + ")", load_mesh(args.sesame));
+  std::vector<std::pair<std::string, Mesh>> shapes;
+  for (auto& s : all)
+    if (args.shapes.empty() ||
+        std::any_of(args.shapes.begin(), args.shapes.end(), [&](const std::string& k) { return s.first.find(k) != std::string::npos; }))
+      shapes.push_back(std::move(s));
+  const auto& n = args.counts;
+  const std::string ns = fmt::format("{}", fmt::join(n, " / "));
+  fmt::print("| shape | containment | P at N = {} | decay of 1 - P: alpha per step | worst mass-matched moment % | r_min mm | "
+             "fit s | grid V_T / exact V_T |\n|---|---|---|---|---|---|---|---|\n", ns);
   for (const auto& [name, mesh] : shapes)
-    for (const Containment containment : {Containment::inside, Containment::free}) {
-      FitOptions o;
+    for (const Containment containment : args.containments) {
+      FitOptions o = args.options;
       o.containment = containment;
-      double p[3], m[3], r[3], sec[3], vt = 0;
+      std::vector<double> p, m, r, sec, alpha;
+      double vt = 0;
       try {
+        if (args.min_radius_factor > 0) o.min_radius = args.min_radius_factor * 0.25 * mesh_properties(mesh).dimensions.thickness;
         const ClumpFitter fitter(mesh, o);
         if (std::getenv("REACH")) {
           fmt::print("{}: reach of balls >= r: ", name);
-          for (double r : {1.0, 0.9, 0.8, 0.7, 0.6, 0.5}) fmt::print(" {:.2f} T/4: {:.3f}", r, fitter.reach(r * fitter.min_radius_for(1)));
+          for (double f : {1.0, 0.9, 0.8, 0.7, 0.6, 0.5}) fmt::print(" {:.2f} T/4: {:.3f}", f, fitter.reach(f * fitter.min_radius_for(1)));
           fmt::print("\n");
           break;
         }
-        for (int k = 0; k < 3; ++k) {
+        for (const int count : n) {
           const auto t0 = Clock::now();
-          const FitResult f = fitter.fit(10 * (k + 1));
-          sec[k] = std::chrono::duration<double>(Clock::now() - t0).count();
+          const FitResult f = fitter.fit(count);
+          sec.push_back(std::chrono::duration<double>(Clock::now() - t0).count());
           const Score s = score(mesh, f.spheres);
-          p[k] = s.precision, m[k] = s.worst_moment, r[k] = f.min_radius / mm, vt = s.mesh_volume / signed_volume(mesh);
+          p.push_back(s.precision), m.push_back(100 * s.worst_moment), r.push_back(f.min_radius / mm);
+          vt = s.mesh_volume / signed_volume(mesh);
         }
       } catch (const std::exception& e) {
         fmt::print("| {} | {} | failed: {} |\n", name, containment == Containment::inside ? "inside" : "free", e.what());
         continue;
       }
-      fmt::print("| {} | {} | {:.3f} | {:.3f} | {:.3f} | {} | {:.1f} / {:.1f} / {:.1f} % | {:.3f} / {:.3f} / {:.3f} | "
-                 "{:.1f} / {:.1f} / {:.1f} | {:.5f} |\n",
-                 name, containment == Containment::inside ? "inside" : "free", p[0], p[1], p[2],
-                 p[2] - p[1] >= (p[1] - p[0]) / 2 ? "yes" : "no", 100 * m[0], 100 * m[1], 100 * m[2], r[0], r[1], r[2],
-                 sec[0], sec[1], sec[2], vt);
+      // 1 - P ~ N^-alpha between consecutive counts: alpha = ln((1 - P_a)/(1 - P_b)) / ln(N_b / N_a).
+      for (std::size_t k = 1; k < p.size(); ++k)
+        alpha.push_back(std::log((1 - p[k - 1]) / (1 - p[k])) / std::log(double(n[k]) / n[k - 1]));
+      fmt::print("| {} | {} | {} | {} | {} | {} | {} | {:.5f} |\n", name,
+                 containment == Containment::inside ? "inside" : "free", joined(p, "{:.3f}"), joined(alpha, "{:.2f}"),
+                 joined(m, "{:.1f}"), joined(r, "{:.3f}"), joined(sec, "{:.1f}"), vt);
       std::fflush(stdout);
     }
+} catch (const std::exception& e) {
+  fmt::print(stderr, "bench_fit_shapes: {}\n", e.what());
+  return 1;
 }

@@ -37,6 +37,7 @@ struct FitArgs {
   double shear_modulus = material_defaults.shear_modulus, poisson = material_defaults.poisson_ratio;
   std::uint64_t seed = fit_defaults.seed;
   int volume_samples = fit_defaults.volume_samples, surface_samples = fit_defaults.surface_samples;
+  int threads = fit_defaults.threads;
   bool no_preview = false, quiet = false, allow_components = false;
 };
 
@@ -47,6 +48,8 @@ void check_fit_numbers(const FitArgs& a) {
   checked(a.poisson, poisson_ratio_bound, "--poisson");
   checked(a.waviness, objective_weight_bound, "--waviness-weight");
   checked(a.inertia, objective_weight_bound, "--inertia-weight");
+  if (a.threads < 0 || a.threads > 256)
+    throw Error(fmt::format("--threads must lie in 0 to 256 (got {}); 0 uses every core", a.threads));
   if (a.min_radius && !(std::isfinite(*a.min_radius) && *a.min_radius > 0))
     throw Error(fmt::format("--min-radius must be a positive length in mesh units (got {}); leave it out for the "
                             "default (T/4, lowered for N when N spheres of T/4 do not fit)", *a.min_radius));
@@ -100,6 +103,7 @@ void run_fit(const FitArgs& a) {
   opt.volume_samples = a.volume_samples;
   opt.surface_samples = a.surface_samples;
   opt.allow_components = a.allow_components;
+  opt.threads = a.threads;
   const bool tty = !a.quiet && ::isatty(STDERR_FILENO);
   if (tty)
     opt.progress = [](const FitProgress& p) {
@@ -232,6 +236,8 @@ void add_fit_command(CLI::App& app, Status&) {
   cmd->add_option("--seed", a->seed, "random seed (same input and seed give the same clump)")->default_val(fit_defaults.seed);
   cmd->add_option("--volume-samples", a->volume_samples, "volume samples of the objective")->default_val(fit_defaults.volume_samples);
   cmd->add_option("--surface-samples", a->surface_samples, "surface samples of the objective")->default_val(fit_defaults.surface_samples);
+  cmd->add_option("--threads", a->threads, "threads for the fit's two starts (0: every core); the clump does not depend on it")
+      ->default_val(fit_defaults.threads);
   cmd->add_flag("--allow-components", a->allow_components,
                 "fit a mesh of several separate solids as one rigid body (default: refused; see `mesh split`)");
   cmd->add_flag("--no-preview", a->no_preview, "do not write the .svg preview");

@@ -202,7 +202,7 @@ PilingPlan plan_piling(const PilingConfig& c, const shape::Clump& clump) {
     throw Error(fmt::format("scale {:g} leaves about {:.0f} seeds in the fill; a pile needs at least 40: raise the box scale (box.scale)", c.scale,
                             needed));
   p.bodies = static_cast<int>(std::ceil(c.fill_margin * needed));
-  p.insert_top = c.divider() + reach + p.bodies * v / (P::insert_fraction * c.L() * c.W());
+  p.insert_top = c.divider() + reach + p.bodies * v / (c.insert_fraction * c.L() * c.W());
   const double fall = std::sqrt(2 * (p.insert_top - c.divider()) / g), drop = std::sqrt(2 * c.divider() / g);
   const auto classes = size_class_scales(c);
   const double r_min = clump.min_radius() * *std::min_element(classes.begin(), classes.end());

@@ -39,8 +39,8 @@ std::string piling_fingerprint(const PilingConfig& c, const shape::Clump& clump)
   for (const Interaction& i : {c.seed_seed, c.seed_glass, c.seed_steel})
     t += fmt::format("{:a} {:a} {:a} {:a}|", i.restitution, i.friction, i.rolling_friction, i.rolling_damping);
   // Not the threads, frames or checkpoint cadence: they do not change a result (bit-identical).
-  t += fmt::format("{} {:a} {}|{:a} {:a} {:a} {:a} {}|{:a} {:a} {:a}|{} {:a} {:a} {:a} {:a}|", rolling_model_name(c.rolling), c.size_sd,
-                   c.size_classes, c.time_step_fraction, c.rest_speed, c.max_time, c.fill_margin, c.seed,
+  t += fmt::format("{} {:a} {}|{:a} {:a} {:a} {:a} {:a} {}|{:a} {:a} {:a}|{} {:a} {:a} {:a} {:a}|", rolling_model_name(c.rolling), c.size_sd,
+                   c.size_classes, c.time_step_fraction, c.rest_speed, c.max_time, c.fill_margin, c.insert_fraction, c.seed,
                    c.bin_diameters, c.band_trim, c.moving_speed, drain_end_name(c.drain_end), c.converge_angle,
                    c.converge_window, c.moving_fraction, c.readout_every);
   for (const auto& sp : clump.spheres) t += fmt::format("{:a} {:a} {:a} {:a};", sp.centre.x(), sp.centre.y(), sp.centre.z(), sp.radius);
@@ -91,7 +91,7 @@ PilingConfig load_piling_config(const std::filesystem::path& path, const PilingC
   c.seed_glass = interaction(r, root, "seed_glass", c.seed_glass);
   c.seed_steel = interaction(r, root, "seed_steel", c.seed_steel);
   if (const auto* t = root["simulation"].as_table()) {
-    r.only(*t, "simulation.", {"rolling_model", "time_step_fraction", "rest_speed", "max_time", "fill_margin", "seed",
+    r.only(*t, "simulation.", {"rolling_model", "time_step_fraction", "rest_speed", "max_time", "fill_margin", "insert_fraction", "seed",
                                "frame_every", "threads", "drain_end", "converge_angle", "converge_window", "moving_fraction",
                                "readout_every"});
     c.rolling = r.rolling_model(*t, "simulation.", c.rolling);
@@ -107,6 +107,7 @@ PilingConfig load_piling_config(const std::filesystem::path& path, const PilingC
     c.rest_speed = r.number(*t, "simulation.", "rest_speed", c.rest_speed, 1e-6, 1.0);
     c.max_time = r.number(*t, "simulation.", "max_time", c.max_time, 0.01, 1e4);
     c.fill_margin = r.number(*t, "simulation.", "fill_margin", c.fill_margin, 1.0, 3.0);
+    c.insert_fraction = r.number(*t, "simulation.", "insert_fraction", c.insert_fraction, 0.02, 0.25);
     c.seed = static_cast<std::uint64_t>(r.number(*t, "simulation.", "seed", static_cast<double>(c.seed), 0.0, 1e15));
     c.frame_every = r.number(*t, "simulation.", "frame_every", c.frame_every, 1e-4, 100.0);
     c.threads = static_cast<int>(r.number(*t, "simulation.", "threads", c.threads, 0.0, 256.0));

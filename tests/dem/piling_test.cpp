@@ -103,6 +103,26 @@ TEST(Piling, BadBoxesAndConfigsFailBeforeAnyWork) {
   test::expect_error([&] { load_piling_config(dir / "plates.toml"); }, "box.plate_width");
 }
 
+// The insertion region holds the seeds at simulation.insert_fraction: its height above the
+// plates' reach is bodies * V / (fraction * L * W), so doubling the fraction halves it.
+TEST(Piling, InsertionFractionSetsTheRegionHeight) {
+  const shape::Clump clump = sesame9();
+  PilingConfig c = study_piling_config();
+  const PilingPlan sparse = plan_piling(c, clump);
+  c.insert_fraction = 2 * PilingConfig{}.insert_fraction;
+  const PilingPlan dense = plan_piling(c, clump);
+  EXPECT_EQ(dense.bodies, sparse.bodies);
+  const double column = sparse.bodies * clump.union_unit.volume / (PilingConfig{}.insert_fraction * c.L() * c.W());
+  EXPECT_NEAR(sparse.insert_top - dense.insert_top, column / 2, 1e-12);
+  EXPECT_LT(dense.expected_time, sparse.expected_time);
+  const auto dir = test::scratch_dir();
+  test::write_text(dir / "dense.toml", "[simulation]\ninsert_fraction = 0.18\n");
+  EXPECT_EQ(load_piling_config(dir / "dense.toml").insert_fraction, 0.18);
+  test::write_text(dir / "jam.toml", "[simulation]\ninsert_fraction = 0.5\n");
+  test::expect_error([&] { load_piling_config(dir / "jam.toml"); }, "simulation.insert_fraction");
+  EXPECT_NE(piling_fingerprint(load_piling_config(dir / "dense.toml"), clump), piling_fingerprint(PilingConfig{}, clump));
+}
+
 TEST(CliPile, RefusesBadInputWithClearErrors) {
   const auto dir = test::scratch_dir();
   test::write_text(dir / "not_a_clump.json", "{\"hello\": 1}\n");

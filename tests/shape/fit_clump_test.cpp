@@ -81,6 +81,34 @@ TEST(FitClump, SameSeedSameClump) {
   EXPECT_EQ(a.objective, b.objective);
 }
 
+TEST(FitClump, TheClumpDoesNotDependOnTheThreadCount) {
+  const Mesh m = ellipsoid(3, 2, 1);
+  FitOptions o = quick();
+  o.threads = 1;
+  const FitResult one = fit_clump(m, 6, o);
+  o.threads = 2;
+  const FitResult two = fit_clump(m, 6, o);
+  ASSERT_EQ(one.spheres.size(), two.spheres.size());
+  for (std::size_t i = 0; i < one.spheres.size(); ++i) {
+    EXPECT_EQ(one.spheres[i].centre, two.spheres[i].centre);
+    EXPECT_EQ(one.spheres[i].radius, two.spheres[i].radius);
+  }
+  EXPECT_EQ(one.objective, two.objective);
+  EXPECT_EQ(one.start, two.start);
+  EXPECT_EQ(one.evaluations, two.evaluations);
+}
+
+// With the soft edge ending at one sample spacing, overlapping edges read the gaps between
+// neighbouring spheres as covered, and a 2 : 1.2 : 1 ellipsoid fitted worse with more spheres
+// (inside: 0.976 at N = 30, 0.961 at N = 60 with the default samples).
+TEST(FitClump, MoreSpheresDoNotFitAnEllipsoidWorse) {
+  const Mesh m = ellipsoid(2, 1.2, 1);
+  const ClumpFitter fitter(m, quick());
+  const double p20 = clump_metrics(canonical_clump(fitter.fit(20).spheres), m).precision;
+  const double p40 = clump_metrics(canonical_clump(fitter.fit(40).spheres), m).precision;
+  EXPECT_GT(p40, p20 + 0.003) << "P(20) " << p20 << ", P(40) " << p40;
+}
+
 TEST(FitClump, BadRequestsAreRefused) {
   const Mesh m = ellipsoid(3, 2, 1);
   const ClumpFitter fitter(m, quick());

@@ -144,21 +144,25 @@ TEST(FitRobustness, SeveralSolidsAreRefusedUnlessAllowed) {
 
 // Bug 4: -n auto fits each count once, and keeps the best fit when the target is out of reach.
 TEST(FitRobustness, AutoCountIsCachedAndKeepsTheBestWhenTheTargetIsOutOfReach) {
-  // A tetrahedron (inradius 0.577 mm) holds few balls of 0.5 mm: the precision stops rising;
-  // of 0.54 mm, only one or two: the climb reaches a count that does not fit. Either way the best
-  // fit found comes back, nothing is thrown.
-  for (const double r_min : {0.5 * mm, 0.54 * mm}) {
+  // A faceted ball is fitted by one sphere: more add nothing, so the precision stops rising
+  // short of 0.9999. A tetrahedron (inradius 0.577 mm) holds only one or two balls of 0.54 mm:
+  // the climb reaches a count that does not fit. Either way the best fit found comes back,
+  // nothing is thrown.
+  struct Case {
+    Mesh mesh;
+    double r_min, target;
+    const char* stop;
+  };
+  for (const Case& c : {Case{test::ball(1 * mm), 0, 0.9999, "stopped rising"}, Case{tetrahedron(), 0.54 * mm, 0.99, "do not fit"}}) {
     FitOptions o = quick();
-    o.min_radius = r_min;
-    const ClumpFitter fitter(tetrahedron(), o);
-    const AutoFit a = fit_to_precision(fitter, 0.99);
+    o.min_radius = c.r_min;
+    const ClumpFitter fitter(c.mesh, o);
+    const AutoFit a = fit_to_precision(fitter, c.target);
     EXPECT_FALSE(a.reached);
     ASSERT_FALSE(a.tried.empty());
-    if (r_min < 0.52 * mm) {
-      EXPECT_NE(a.stopped.find("stopped rising"), std::string::npos) << a.stopped;
-    } else {
+    EXPECT_NE(a.stopped.find(c.stop), std::string::npos) << a.stopped;
+    if (std::string(c.stop) == "do not fit") {
       EXPECT_FALSE(a.tried.back().error.empty()) << a.stopped;
-      EXPECT_NE(a.stopped.find("do not fit"), std::string::npos) << a.stopped;
     }
     std::set<int> counts;
     double best = 0;

@@ -10,11 +10,15 @@
 #include "fit_objective.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <nlopt.h>
 
 #include <algorithm>
 #include <bit>
 #include <chrono>
+#include <future>
+#include <mutex>
+#include <thread>
 #include <cmath>
 #include <numbers>
 
@@ -129,6 +133,7 @@ struct ClumpFitter::Impl {
   bool radius_given = false;       // options.min_radius set by the caller
   double default_min_radius = 0;   // T/4
   double floor_radius = 0;         // no candidate ball is smaller
+  mutable std::mutex progress_lock;  // the starts run on threads of their own: one report at a time
 
   // Candidate balls of at least radius r.
   std::size_t candidates_from(double r) const {
@@ -300,9 +305,22 @@ bool move_inward(const MeshOracle& oracle, const std::vector<Candidate>& candida
   return true;
 }
 
+// The soft ball's edge half-width per stage, from the sample spacing h: 4h, 2h, h, then h/2.
+// The occupancy 1 - prod(1 - s_i) counts overlapping soft edges more than once, so at a finite
+// eps the optimiser sees gaps between neighbouring spheres as covered; the bias grows with the
+// spheres meeting at the surface (a 2 : 1.2 : 1 ellipsoid lost precision from N = 30 to 60,
+// 0.976 to 0.961, with h last; with h/2 last it gains, 0.983 to 0.985: bench/RESULTS.md).
+std::vector<double> edge_stages(double h) { return {4 * h, 2 * h, h, h / 2}; }
+
+// Threads for the starts: options.threads (0: the hardware's), at most one per start.
+std::size_t fit_threads(int requested, std::size_t starts) {
+  const std::size_t hw = std::max(1u, std::thread::hardware_concurrency());
+  return std::clamp<std::size_t>(requested > 0 ? static_cast<std::size_t>(requested) : hw, 1, starts);
+}
+
 }  // namespace
 
-// Runs the three smoothing stages from x (in place); returns the stage records.
+// Runs the smoothing stages from x (in place); returns the stage records.
 std::vector<FitStage> ClumpFitter::optimise(std::vector<double>& x, const std::vector<double>& lower,
                                             const std::vector<double>& upper, int start, int first_stage) const {
   const Impl& I = *impl_;
@@ -311,14 +329,17 @@ std::vector<FitStage> ClumpFitter::optimise(std::vector<double>& x, const std::v
     const fit::ObjectiveData* data;
     bool contain = false;
     double tolerance = 0, eps = 0, penalty = 0;
-    int evaluations = 0, stage = 0, n = 0, start = 0;
+    int evaluations = 0, stage = 0, stages = 0, n = 0, start = 0;
     const FitOptions* options;
+    std::mutex* progress_lock;
   };
   const double h = I.sample_spacing;
-  const double eps_stages[] = {4 * h, 2 * h, h};  // half-width of the soft ball's edge
+  const std::vector<double> eps_stages = edge_stages(h);  // half-width of the soft ball's edge
   const double penalty_stages[] = {1e2, 1e3, 1e4};  // weight of the containment penalty
+  const int stage_count = static_cast<int>(eps_stages.size());
   const bool inside = I.options.containment == Containment::inside;
-  Context ctx{&I.data, inside, I.options.containment_tolerance, 0, 0, 0, 0, n, start, &I.options};
+  Context ctx{&I.data,  inside, I.options.containment_tolerance, 0, 0, 0, 0, stage_count, n, start, &I.options,
+              &I.progress_lock};
   const auto objective = [](unsigned dimension, const double* xv, double* grad, void* data) -> double {
     auto* c = static_cast<Context*>(data);
     const std::vector<double> xs(xv, xv + dimension);
@@ -332,23 +353,25 @@ std::vector<FitStage> ClumpFitter::optimise(std::vector<double>& x, const std::v
       for (std::size_t j = 0; j < g.size(); ++j) grad[j] += c->penalty * g[j];
     }
     ++c->evaluations;
-    if (c->options->progress && c->evaluations % 25 == 0)
-      c->options->progress({c->n, c->start, c->stage + 1, 3, c->evaluations, total, 1 - t.volume});
+    if (c->options->progress && c->evaluations % 25 == 0) {
+      const std::lock_guard lock(*c->progress_lock);
+      c->options->progress({c->n, c->start, c->stage + 1, c->stages, c->evaluations, total, 1 - t.volume});
+    }
     return total;
   };
 
   std::vector<FitStage> stages;
-  for (int s = first_stage; s < 3; ++s) {
+  for (int s = first_stage; s < stage_count; ++s) {
     const auto ts = Clock::now();
     ctx.stage = s;
     ctx.eps = eps_stages[s];
-    ctx.penalty = penalty_stages[s];
+    ctx.penalty = penalty_stages[std::min(s, 2)];
     const int before = ctx.evaluations;
     nlopt_opt opt = nlopt_create(NLOPT_LD_LBFGS, static_cast<unsigned>(x.size()));
     nlopt_set_lower_bounds(opt, lower.data());
     nlopt_set_upper_bounds(opt, upper.data());
     nlopt_set_min_objective(opt, objective, &ctx);
-    nlopt_set_ftol_rel(opt, s < 2 ? 1e-5 : 1e-7);
+    nlopt_set_ftol_rel(opt, s + 1 < stage_count ? 1e-5 : 1e-7);
     nlopt_set_maxeval(opt, I.options.max_evaluations);
     double f = 0;
     const nlopt_result status = nlopt_optimize(opt, x.data(), &f);
@@ -415,16 +438,34 @@ FitResult ClumpFitter::fit(int n) const {
                                             dim, nullptr)
                 : 0.0);
   };
+  // The starts are independent: each runs on a thread of its own (up to options.threads), and
+  // the better is kept in start order, so the result does not depend on the thread count.
+  struct Refined {
+    std::vector<double> x;
+    std::vector<FitStage> stages;
+    double objective = 0;
+  };
+  const auto refine = [&](std::size_t s) {
+    Refined r{starts[s], {}, 0};
+    r.stages = optimise(r.x, lower, upper, static_cast<int>(s) + 1, 0);
+    r.objective = final_objective(r.x);
+    return r;
+  };
+  const std::size_t threads = fit_threads(I.options.threads, starts.size());
+  std::vector<std::future<Refined>> running;
+  for (std::size_t s = 1; s < threads; ++s) running.push_back(std::async(std::launch::async, refine, s));
+  std::vector<Refined> refined;
+  refined.push_back(refine(0));
+  for (auto& r : running) refined.push_back(r.get());
+  for (std::size_t s = threads; s < starts.size(); ++s) refined.push_back(refine(s));
   double best = 1e300;
   std::vector<double> best_x;
-  for (std::size_t s = 0; s < starts.size(); ++s) {
-    std::vector<double> x = starts[s];
-    auto stages = optimise(x, lower, upper, static_cast<int>(s) + 1, 0);
-    for (const auto& st : stages) result.evaluations += st.evaluations;
-    if (const double f = final_objective(x); f < best) {
-      best = f;
-      best_x = x;
-      result.stages = stages;
+  for (std::size_t s = 0; s < refined.size(); ++s) {
+    for (const auto& st : refined[s].stages) result.evaluations += st.evaluations;
+    if (refined[s].objective < best) {
+      best = refined[s].objective;
+      best_x = refined[s].x;
+      result.stages = refined[s].stages;
       result.start = static_cast<int>(s) + 1;
     }
   }
@@ -502,12 +543,12 @@ FitResult ClumpFitter::fit(int n) const {
       "two starts (greedy maximal inscribed balls by newly covered volume; k-means centres with inscribed radii), "
       "each NLopt L-BFGS on 4N parameters{}; then up to {} relocation rounds (the N/10 spheres covering least on "
       "their own moved to the emptiest candidate ball, kept when the objective falls); objective smooth |C xor T|/|T| + {:g} mean d^2/r_eq^2 + {:g} "
-      "||G_C - G_T||^2/||G_T||^2 on {} volume and {} surface samples; soft-ball edge half-width eps {:.3g}, {:.3g}, {:.3g} m; best start kept",
+      "||G_C - G_T||^2/||G_T||^2 on {} volume and {} surface samples; soft-ball edge half-width eps {:.3g} m by stage; best start kept",
       I.options.containment == Containment::inside
           ? " with containment (no surface sample deeper than tol inside a sphere) as a growing exterior penalty "
             "(1e2, 1e3, 1e4), then exact projection on the mesh distance"
           : "",
-      I.options.relocation_rounds, I.options.waviness_weight, I.options.inertia_weight, I.data.points.size(), I.data.surface.size(), 4 * h, 2 * h, h);
+      I.options.relocation_rounds, I.options.waviness_weight, I.options.inertia_weight, I.data.points.size(), I.data.surface.size(), fmt::join(edge_stages(h), ", "));
   return result;
 }
 

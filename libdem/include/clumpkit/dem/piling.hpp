@@ -35,7 +35,6 @@ struct PilingProtocol {
   static constexpr double drain_min = 0.15;          // s after the panels stopped before the rest rule may end the drain
   static constexpr double insert_gap = 1e-4;         // m between the plates and the insertion region
   static constexpr double fill_fraction = 0.5;       // solid fraction the struck fill is planned for
-  static constexpr double insert_fraction = 0.12;    // solid fraction of the insertion region (random trials jam above ~0.2)
   static constexpr double overlap_limit = 0.2;       // blow-up: an overlap beyond this fraction of a radius
   static constexpr int insertion_tries = 20000;      // random trials per seed
   static constexpr double rest_check_every = 1e-3;   // s of simulated time between the rest checks (native)
@@ -67,6 +66,7 @@ struct PilingConfig {
   double rest_speed = 0.01;         // m/s: the fill is settled when sqrt(2 KE / M) stays below it
   double max_time = 6;              // s of simulated time, a safety stop (said in the result)
   double fill_margin = 1.3;         // insert this times the bodies the struck fill needs
+  double insert_fraction = 0.12;    // solid fraction of the insertion region (random trials jam above ~0.2)
   std::uint64_t seed = 1;           // insertion seed (repeats use others)
   double frame_every = 0.05;        // s between VTP frames and checkpoints
   int threads = 0;                  // 0: OpenMP's default

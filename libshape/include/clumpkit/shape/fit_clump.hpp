@@ -4,11 +4,12 @@
 // Method: two starts (greedy maximal inscribed balls by newly covered volume; k-means centres),
 // each refined by NLopt L-BFGS on all 4N parameters of a smooth objective
 //   E = |C △ T|_smooth / |T| + w_wav mean(d(q)^2) / r_eq^2 + w_I ||G_C - G_T||^2 / ||G_T||^2,
-// where the union's occupancy is o(p) = 1 - exp(-sum_i softplus((r_i - |p - c_i|)/eps)) on
-// stratified samples, d(q) is the soft-min signed distance of the union at surface samples
-// q, and G = I/V is the mass-normalised inertia tensor. eps shrinks over three stages; inside
-// containment is a growing exterior penalty, then an exact projection. The better start is kept,
-// then spheres that cover little on their own are relocated while that lowers the objective.
+// where the union's occupancy is o(p) = 1 - prod_i (1 - s((r_i - |p - c_i|)/eps)), s a quintic
+// smoothstep over the ball's edge of half-width eps, on stratified samples, d(q) is the soft-min
+// signed distance of the union at surface samples q, and G = I/V is the mass-normalised inertia
+// tensor. eps shrinks over four stages (4h, 2h, h, h/2, h the sample spacing); inside containment
+// is a growing exterior penalty, then an exact projection. The starts run in parallel and the
+// better is kept; spheres that cover little on their own can then be relocated (off by default).
 // See docs/fitting.md.
 #include "clumpkit/shape/mesh.hpp"
 #include "clumpkit/shape/sphere_union.hpp"
@@ -43,6 +44,7 @@ struct FitOptions {
   int volume_samples = 40000;
   int surface_samples = 3000;
   int max_evaluations = 1500;         // per stage
+  int threads = 0;                    // for the starts (two): 0 uses the hardware's; the result does not depend on it
   int relocation_rounds = 0;          // restarts that move buried spheres to empty places (measured: no gain on the benchmark shapes, so off)
   bool allow_components = false;      // fit a mesh of several separate solids as one rigid body
   std::function<void(const FitProgress&)> progress;
