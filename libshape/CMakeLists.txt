@@ -38,11 +38,6 @@ add_library(clumpkit_shape
 )
 add_library(clumpkit::shape ALIAS clumpkit_shape)
 target_include_directories(clumpkit_shape PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-if(TARGET NLopt::nlopt_cxx)
-  set(CLUMPKIT_NLOPT NLopt::nlopt_cxx)
-else()
-  set(CLUMPKIT_NLOPT NLopt::nlopt)
-endif()
 target_link_libraries(clumpkit_shape
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
   PRIVATE CGAL::CGAL assimp::assimp ${CLUMPKIT_NLOPT} fmt::fmt OpenMP::OpenMP_CXX)

@@ -44,7 +44,7 @@ set_tests_properties(${engine_tests_TESTS} PROPERTIES ENVIRONMENT "OMPI_ALLOW_RU
 clumpkit_test(cli_tests integration cli/cli_mesh_test.cpp cli/cli_fit_test.cpp cli/cli_export_test.cpp cli/cli_study_test.cpp)
 add_dependencies(cli_tests clumpkit)
 
-clumpkit_test(study_tests unit study/statistics_test.cpp study/sphere_count_choice_test.cpp)
+clumpkit_test(study_tests unit study/statistics_test.cpp study/sphere_count_choice_test.cpp study/calibration_test.cpp)
 target_link_libraries(study_tests PRIVATE clumpkit::study)
 
 clumpkit_test(bad_input_tests bad_input cli/bad_input_test.cpp)

@@ -9,6 +9,7 @@ add_executable(clumpkit
   cmd_pile.cpp
   pile_run.cpp
   cmd_study.cpp
+  cmd_calibrate.cpp
   cmd_repose.cpp
   report.cpp
 )

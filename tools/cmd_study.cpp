@@ -46,8 +46,8 @@ std::vector<int> parse_counts(const std::string& text) {
 void study(const StudyArgs& a) {
   study::StudySpec spec;
   spec.mesh_name = a.mesh;
-  spec.internal = study::parse_measured(a.measured_internal, "--measured-internal");
-  spec.external = study::parse_measured(a.measured_external, "--measured-external");
+  spec.internal = measured_option(a.measured_internal, "--measured-internal");
+  spec.external = measured_option(a.measured_external, "--measured-external");
   if (!std::isfinite(a.tolerance) || a.tolerance <= 0 || a.tolerance > 45)
     throw Error(fmt::format("--tolerance {} is out of range; give degrees from 0 to 45", a.tolerance));
   if (a.repeats < 1 || a.repeats > 1000 || a.jobs < 1 || a.jobs > 256)
@@ -63,10 +63,6 @@ void study(const StudyArgs& a) {
   apply_scale_option(spec.config, a.scale);
   spec.seed_mass = parse_mass(a.mass);
   spec.dir = a.dir;
-  if (spec.internal.has_spread() && a.measured_internal.find(':', a.measured_internal.find(':') + 1) == std::string::npos)
-    warn("--measured-internal gave an SD without n: 3 laboratory repeats assumed (write MEAN:SD:N)");
-  if (spec.external.has_spread() && a.measured_external.find(':', a.measured_external.find(':') + 1) == std::string::npos)
-    warn("--measured-external gave an SD without n: 3 laboratory repeats assumed (write MEAN:SD:N)");
 
   shape::Mesh mesh = shape::load_mesh(a.mesh, shape::parse_length_unit(a.units));
   std::string warning;

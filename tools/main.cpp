@@ -65,6 +65,7 @@ int main(int argc, char** argv) {
   clumpkit::cli::add_run_command(app, status);
   clumpkit::cli::add_pile_command(app, status);
   clumpkit::cli::add_study_command(app, status);
+  clumpkit::cli::add_calibrate_command(app, status);
   clumpkit::cli::add_repose_command(app, status);
   try {
     app.parse(argc, argv);

@@ -1,5 +1,7 @@
 #include "pile_run.hpp"
 
+#include "cli.hpp"
+
 #include "clumpkit/error.hpp"
 
 #include <fmt/format.h>
@@ -44,6 +46,14 @@ void apply_scale_option(dem::PilingConfig& c, const std::optional<double>& scale
   if (!std::isfinite(*scale) || *scale < 1e-3 || *scale > 100)
     throw Error(fmt::format("--scale {} is out of range; give a box scale from 0.001 to 100 (1 is the paper's box)", *scale));
   c.scale = *scale;
+}
+
+study::Measured measured_option(const std::string& text, const std::string& option, double lo, double hi,
+                                const std::string& unit) {
+  const study::Measured m = study::parse_measured(text, option, lo, hi, unit);
+  if (m.has_spread() && std::count(text.begin(), text.end(), ':') == 1)
+    warn(fmt::format("{} gave an SD without n: 3 laboratory repeats assumed (write MEAN:SD:N)", option));
+  return m;
 }
 
 }  // namespace clumpkit::cli

@@ -55,9 +55,62 @@ PilingConfig piling_preset(const std::string& name, const std::string& what) {
   throw Error(fmt::format("{} '{}' is unknown; use paper, study or quick", what, name));
 }
 
+namespace {
+PilingConfig piling_config_from(const toml::table& root, const Reader& r, const PilingConfig& base);
+}  // namespace
+
 PilingConfig load_piling_config(const std::filesystem::path& path, const PilingConfig& base) {
-  const Reader r{path.string()};
-  const toml::table root = parse_toml(path.string());
+  return piling_config_from(parse_toml(path.string()), Reader{path.string()}, base);
+}
+
+PilingConfig parse_piling_config(const std::string& text, const std::string& origin, const PilingConfig& base) {
+  toml::table root;
+  try {
+    root = toml::parse(text, origin);
+  } catch (const toml::parse_error& e) {
+    throw Error(fmt::format("{}: not valid TOML: {}", origin, std::string(e.description())));
+  }
+  return piling_config_from(root, Reader{origin}, base);
+}
+
+PilingConfig with_piling_value(const PilingConfig& base, const std::string& key, double value, const std::string& origin) {
+  const std::size_t dot = key.find('.');
+  if (dot == std::string::npos || dot == 0 || dot + 1 == key.size() || key.find('.', dot + 1) != std::string::npos ||
+      key.find_first_of(" \t\n\"'=[]#") != std::string::npos)
+    throw Error(fmt::format("{}: '{}' is not a piling-config key; give SECTION.KEY as in docs/piling.md (seed_seed.friction)",
+                            origin, key));
+  return parse_piling_config(fmt::format("[{}]\n{} = {:.17g}\n", key.substr(0, dot), key.substr(dot + 1), value),
+                             origin, base);
+}
+
+std::string piling_config_toml(const PilingConfig& c) {
+  std::string t;
+  const auto num = [](double v) { return fmt::format("{}", v); };  // shortest text that reads back to v
+  t += "[box]\n";
+  for (auto [k, v] : {std::pair{"length", c.length}, {"height", c.height}, {"width", c.width}, {"plate_width", c.plate_width},
+                      {"panel_gap", c.panel_gap}, {"panel_speed", c.panel_speed}, {"fill_height", c.fill_height}, {"scale", c.scale}})
+    t += fmt::format("{} = {}\n", k, num(v));
+  t += fmt::format("\n[seed]\nshear_modulus = {}\npoisson_ratio = {}\nsize_sd = {}\nsize_classes = {}\n", num(c.seed_shear_modulus),
+                   num(c.seed_poisson), num(c.size_sd), c.size_classes);
+  t += fmt::format("\n[glass]\nshear_modulus = {}\npoisson_ratio = {}\n", num(c.glass_shear_modulus), num(c.glass_poisson));
+  t += fmt::format("\n[steel]\nshear_modulus = {}\npoisson_ratio = {}\n", num(c.steel_shear_modulus), num(c.steel_poisson));
+  for (auto [name, i] : {std::pair{"seed_seed", c.seed_seed}, {"seed_glass", c.seed_glass}, {"seed_steel", c.seed_steel}})
+    t += fmt::format("\n[{}]\nrestitution = {}\nfriction = {}\nrolling_friction = {}\nrolling_damping = {}\n", name,
+                     num(i.restitution), num(i.friction), num(i.rolling_friction), num(i.rolling_damping));
+  t += fmt::format("\n[simulation]\nrolling_model = \"{}\"\n", rolling_model_name(c.rolling));
+  for (auto [k, v] : {std::pair{"time_step_fraction", c.time_step_fraction}, {"rest_speed", c.rest_speed}, {"max_time", c.max_time},
+                      {"fill_margin", c.fill_margin}, {"insert_fraction", c.insert_fraction}, {"frame_every", c.frame_every},
+                      {"converge_angle", c.converge_angle}, {"converge_window", c.converge_window},
+                      {"moving_fraction", c.moving_fraction}, {"readout_every", c.readout_every}})
+    t += fmt::format("{} = {}\n", k, num(v));
+  t += fmt::format("seed = {}\nthreads = {}\ndrain_end = \"{}\"\n", c.seed, c.threads, drain_end_name(c.drain_end));
+  t += fmt::format("\n[readout]\nbin_diameters = {}\nband_trim = {}\nmoving_speed = {}\n", num(c.bin_diameters), num(c.band_trim),
+                   num(c.moving_speed));
+  return t;
+}
+
+namespace {
+PilingConfig piling_config_from(const toml::table& root, const Reader& r, const PilingConfig& base) {
   r.only(root, "", {"box", "seed", "glass", "steel", "seed_seed", "seed_glass", "seed_steel", "simulation", "readout"});
   PilingConfig c = base;
   if (const auto* t = root["box"].as_table()) {
@@ -122,5 +175,6 @@ PilingConfig load_piling_config(const std::filesystem::path& path, const PilingC
   if (2 * c.plate_width >= c.length) r.fail("box.plate_width", "two plates must leave an opening (2 plate_width < length)");
   return c;
 }
+}  // namespace
 
 }  // namespace clumpkit::dem

@@ -1,30 +1,16 @@
 #include "clumpkit/study/sphere_count_study.hpp"
 
-#include "clumpkit/atomic_file.hpp"
 #include "clumpkit/dem/piling_readout.hpp"
 #include "clumpkit/error.hpp"
 #include "clumpkit/shape/clump_file.hpp"
 #include "clumpkit/shape/fit_clump.hpp"
+#include "clumpkit/study/pile_jobs.hpp"
 
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <atomic>
-#include <fstream>
-#include <mutex>
-#include <thread>
 
 namespace clumpkit::study {
-namespace {
-
-std::string read_stamp(const std::filesystem::path& p) {
-  std::ifstream in(p);
-  std::string s;
-  std::getline(in, s);
-  return s;
-}
-
-}  // namespace
 
 std::vector<StudyRow> run_study(const StudySpec& spec, const shape::Mesh& mesh,
                                 const std::function<void(const StudyProgress&)>& progress) {
@@ -35,8 +21,7 @@ std::vector<StudyRow> run_study(const StudySpec& spec, const shape::Mesh& mesh,
     if (progress) progress({m});
   };
   dem::PilingConfig config = spec.config;
-  const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
-  if (config.threads == 0) config.threads = std::max(1, static_cast<int>(cores) / spec.jobs);
+  config.threads = threads_per_pile(config.threads, spec.jobs);
   std::filesystem::create_directories(spec.dir);
 
   // Fits first (fast), so a box too small for the seeds is said before any pile runs.
@@ -62,63 +47,25 @@ std::vector<StudyRow> run_study(const StudySpec& spec, const shape::Mesh& mesh,
 
   // Piles: R repeats per count, J at a time, each on cores/J threads; the larger counts first
   // (they take longest), so the last job to finish is a short one.
-  struct Job {
+  struct Slot {
     std::size_t row;
     int repeat;
   };
-  std::vector<Job> jobs;
+  std::vector<Slot> slots;
+  std::vector<PileJob> jobs;
   for (int k = 0; k < spec.repeats; ++k)
-    for (std::size_t r = rows.size(); r-- > 0;) jobs.push_back({r, k});
-  std::atomic<std::size_t> next{0};
-  std::mutex io;
-  const auto worker = [&] {
-    for (std::size_t j; (j = next++) < jobs.size();) {
-      const Job job = jobs[j];
-      StudyRow& row = rows[job.row];
-      dem::PilingConfig c = config;
-      c.seed = config.seed + static_cast<std::uint64_t>(job.repeat);
-      dem::PileRequest request;
-      request.dir = spec.dir / fmt::format("N{:02d}", row.spheres) / fmt::format("pile{}", job.repeat + 1);
-      request.engine = spec.engine;
-      request.processes = spec.processes;
-      request.frames = spec.frames;
-      // An unfinished run is resumed only when it is this pile's (the fingerprint it started with).
-      const std::string fingerprint = dem::pile_fingerprint(c, row.doc.clump, spec.engine);
-      const auto stamp = request.dir / "fingerprint.txt";
-      request.resume = spec.engine == dem::PilingEngine::native && !std::filesystem::exists(request.dir / "result.json") &&
-                       std::filesystem::exists(request.dir / "state.json") && read_stamp(stamp) == fingerprint;
-      dem::ReposeResult r;
-      std::string how = request.resume ? " (resumed)" : "";
-      try {
-        if (auto done = dem::finished_pile(c, row.doc.clump, request)) {
-          r = std::move(*done), how = " (finished before: reused)";
-        } else {
-          std::filesystem::create_directories(request.dir);
-          write_file_atomically(stamp, fingerprint + "\n");
-          r = dem::run_pile(c, row.doc.clump, request);
-        }
-      } catch (const std::exception& e) {
-        // One pile that fails is a result of the study (said in its notes and the verdict),
-        // not the end of it; the other piles go on.
-        r = {};
-        r.failed = true;
-        r.bulk_density = r.solid_fraction = NAN;
-        r.notes.push_back(fmt::format("the pile failed: {}", e.what()));
-        std::lock_guard lock(io);
-        say(fmt::format("N={:<3} pile {}/{}: failed: {}", row.spheres, job.repeat + 1, spec.repeats, e.what()));
-        row.piles[job.repeat] = std::move(r);
-        continue;
-      }
-      std::lock_guard lock(io);
-      say(fmt::format("N={:<3} pile {}/{}: internal {:.1f} ± {:.1f}°, external {:.1f} ± {:.1f}°, bulk {:.0f} kg/m³, {} seeds, {:.0f} s{}",
-                      row.spheres, job.repeat + 1, spec.repeats, r.internal.mean_deg(), r.internal.se_deg(), r.external.mean_deg(),
-                      r.external.se_deg(), r.bulk_density, r.particles, r.wall_seconds, how));
-      row.piles[job.repeat] = std::move(r);
+    for (std::size_t r = rows.size(); r-- > 0;) {
+      PileJob job;
+      job.config = config;
+      job.config.seed = config.seed + static_cast<std::uint64_t>(k);
+      job.clump = &rows[r].doc.clump;
+      job.dir = spec.dir / fmt::format("N{:02d}", rows[r].spheres) / fmt::format("pile{}", k + 1);
+      job.label = fmt::format("N={:<3} pile {}/{}", rows[r].spheres, k + 1, spec.repeats);
+      jobs.push_back(std::move(job));
+      slots.push_back({r, k});
     }
-  };
-  std::vector<std::thread> pool;
-  for (int t = 0; t < std::min<int>(spec.jobs, static_cast<int>(jobs.size())); ++t) pool.emplace_back(worker);
-  for (auto& t : pool) t.join();
+  auto results = run_pile_jobs(jobs, {spec.engine, spec.processes, spec.frames, spec.jobs}, say);
+  for (std::size_t j = 0; j < slots.size(); ++j) rows[slots[j].row].piles[slots[j].repeat] = std::move(results[j]);
   return rows;
 }
 

@@ -31,7 +31,7 @@ double student_t_quantile(double p, double dof) {
   return boost::math::quantile(boost::math::students_t_distribution<double>(dof), p);
 }
 
-Measured parse_measured(const std::string& text, const std::string& what, double lo, double hi) {
+Measured parse_measured(const std::string& text, const std::string& what, double lo, double hi, const std::string& unit) {
   std::vector<double> v;
   std::stringstream ss(text);
   for (std::string item; std::getline(ss, item, ':');) {
@@ -49,7 +49,7 @@ Measured parse_measured(const std::string& text, const std::string& what, double
   if (v.empty() || v.size() > 3) throw Error(fmt::format("{} '{}': write MEAN, MEAN:SD or MEAN:SD:N (e.g. 41.1:1.5:5)", what, text));
   Measured m;
   m.mean = v[0];
-  if (m.mean < lo || m.mean > hi) throw Error(fmt::format("{} {:g} is out of range; an angle lies in [{:g}, {:g}] degrees", what, m.mean, lo, hi));
+  if (m.mean < lo || m.mean > hi) throw Error(fmt::format("{} {:g} is out of range; give a value in [{:g}, {:g}] {}", what, m.mean, lo, hi, unit));
   if (v.size() >= 2) {
     if (!(v[1] > 0)) throw Error(fmt::format("{}: the standard deviation {:g} must be positive", what, v[1]));
     m.sd = v[1];

@@ -2,6 +2,7 @@
 #include "clumpkit/atomic_file.hpp"
 #include "clumpkit/dem/piling_readout.hpp"
 #include "clumpkit/study/sphere_count_study.hpp"
+#include "report_format.hpp"
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -11,8 +12,7 @@
 
 namespace clumpkit::study {
 namespace {
-
-nlohmann::json num(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(); }
+using namespace report;
 
 // The first pile of a row that ran to the end (the charge and sphere count to show).
 const dem::ReposeResult& shown_pile(const StudyRow& row) {
@@ -21,23 +21,6 @@ const dem::ReposeResult& shown_pile(const StudyRow& row) {
   return row.piles.front();
 }
 
-// "mean ± ci (n of m)"; a single value has no interval.
-std::string ci(const Estimate& e, int digits = 1) {
-  if (!std::isfinite(e.mean)) return fmt::format("— (0 of {})", e.of);
-  const std::string mean = fmt::format("{:.{}f}", e.mean, digits);
-  const std::string half = std::isfinite(e.ci95) ? fmt::format(" ± {:.{}f}", e.ci95, digits) : " (one pile)";
-  return mean + half + (e.n < e.of ? fmt::format(" ({} of {})", e.n, e.of) : "");
-}
-
-std::string p_value(const TTest& t) { return std::isfinite(t.p) ? fmt::format("{:.2f}", t.p) : "—"; }
-
-// Round ticks: the step 1, 2 or 5 x 10^k that gives 4 to 8 ticks over [lo, hi].
-double tick_step(double lo, double hi) {
-  const double span = std::max(hi - lo, 1e-9), base = std::pow(10, std::floor(std::log10(span / 5)));
-  for (double m : {1.0, 2.0, 5.0, 10.0})
-    if (span / (m * base) <= 8) return m * base;
-  return 10 * base;
-}
 
 struct Series {
   std::string name;

@@ -77,3 +77,26 @@ TEST(CliStudy, TinyStudyReportsIntervalsAndReposeReadsItsFrameAlike) {
     EXPECT_FALSE(std::filesystem::exists(dir / "z" / "result.json"));
   }
 }
+
+// `clumpkit calibrate` refuses what cannot be calibrated before any pile runs, and says why.
+TEST(CliCalibrate, RefusesBadInputBeforeAnyPile) {
+  const auto dir = test::scratch_dir();
+  const auto q = [](const std::filesystem::path& p) { return test::shell_quote(p); };
+  const std::string clump = test::source_path("examples/sesame9.json"), out = " -o " + q(dir / "cal");
+  const std::string measured = " --measured-internal 41.1 --measured-external 46.8";
+  for (const auto& [args, says] : std::vector<std::pair<std::string, std::string>>{
+           {" --measured-internal 41.1 --measured-external 146.8", "--measured-external 146.8 is out of range"},
+           {measured + " --factor seed_seed.fricton=0.3:0.5", "seed_seed.fricton: unknown key"},
+           {measured + " --factor seed_seed.friction=0.5:0.3", "low end must be below"},
+           {measured + " --factor seed_seed.friction=0.3:50", "out of range"},
+           {measured + " --factor seed_seed.friction=0.3:0.6 --factor seed_seed.friction=0.4:0.5", "given twice"},
+           {measured + " --design bbd", "use --design ccd"},
+           {measured + " --design lhs:3 --centre-points 0", "fewer than the 6 coefficients"},
+           {measured + " --measured-bulk -5", "--measured-bulk -5 is out of range"},
+           {measured + " --confirm 1", "--confirm must be 2 to 100"}}) {
+    const auto r = run_clumpkit("calibrate " + clump + args + out);
+    EXPECT_EQ(r.status, 1) << args;
+    EXPECT_NE(r.err.find(says), std::string::npos) << args << "\n" << r.err;
+    EXPECT_FALSE(std::filesystem::exists(dir / "cal")) << args;
+  }
+}

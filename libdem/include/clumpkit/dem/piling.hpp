@@ -101,6 +101,13 @@ std::vector<double> size_class_scales(const PilingConfig& c);
 // Reads a TOML config (docs/piling.md); unknown keys and out-of-range values name the key.
 // Keys not given keep the values of `base` (the paper's box and the starting set by default).
 PilingConfig load_piling_config(const std::filesystem::path& path, const PilingConfig& base = {});
+// The same from TOML text; errors name `origin` in place of a file.
+PilingConfig parse_piling_config(const std::string& text, const std::string& origin, const PilingConfig& base = {});
+// `base` with one number set by its key ("seed_seed.friction"), checked as the config file's
+// reader checks it (unknown key, out of range: an error naming `origin` and the key).
+PilingConfig with_piling_value(const PilingConfig& base, const std::string& key, double value, const std::string& origin);
+// Every key of the config as TOML that load_piling_config reads back to the same config.
+std::string piling_config_toml(const PilingConfig& c);
 
 // The sphere-count study's default: the paper's box at the smallest scale whose piles hold a
 // slope of at least 10 bins on every side (docs/piling.md, "What the scale does"), a softer

@@ -29,8 +29,9 @@ struct Measured {
   bool has_spread() const { return std::isfinite(sd) && n >= 2; }
 };
 // "41.1", "41.1:1.2" (sd; n taken as 3, said by the caller) or "41.1:1.2:5"; errors name `what`
-// and the range [lo, hi] of the mean.
-Measured parse_measured(const std::string& text, const std::string& what, double lo = 0, double hi = 90);
+// and the range [lo, hi] of the mean, in `unit`.
+Measured parse_measured(const std::string& text, const std::string& what, double lo = 0, double hi = 90,
+                        const std::string& unit = "degrees");
 
 struct TTest {
   double t = NAN, dof = NAN, p = NAN;  // two-sided p

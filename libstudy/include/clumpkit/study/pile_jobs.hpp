@@ -1,0 +1,42 @@
+#pragma once
+// A campaign's piles run J at a time (the sphere-count study, the calibration): each pile in a
+// directory of its own, a finished one with the same fingerprint reused, an unfinished one of
+// its own resumed, a failure recorded as a failed result with the reason, not the end of the
+// campaign.
+#include "clumpkit/dem/pile.hpp"
+#include "clumpkit/dem/piling.hpp"
+#include "clumpkit/shape/clump.hpp"
+
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace clumpkit::study {
+
+struct PileJob {
+  dem::PilingConfig config;
+  const shape::Clump* clump = nullptr;
+  std::filesystem::path dir;
+  std::string label;  // starts the job's progress line ("N=9   pile 1/3")
+};
+
+struct PileJobOptions {
+  dem::PilingEngine engine = dem::PilingEngine::native;
+  int processes = 1;  // MPI processes per LIGGGHTS pile
+  bool frames = false;
+  int jobs = 1;       // piles at once
+};
+
+// One line per pile done: its label, then the angles and bulk density and `how` (" (resumed)"),
+// or "failed" and `how` (": the reason").
+std::string pile_line(const std::string& label, const dem::ReposeResult& r, const std::string& how = "");
+
+// Runs the jobs, `options.jobs` at a time in list order; results in the jobs' order.
+std::vector<dem::ReposeResult> run_pile_jobs(const std::vector<PileJob>& jobs, const PileJobOptions& options,
+                                             const std::function<void(const std::string&)>& say = {});
+
+// The threads each pile gets when `jobs` run at once on this machine (config.threads 0: all cores shared out).
+int threads_per_pile(int configured, int jobs);
+
+}  // namespace clumpkit::study

@@ -1,0 +1,283 @@
+#include "clumpkit/study/calibration.hpp"
+
+#include "clumpkit/error.hpp"
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+#include <nlopt.h>
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+
+namespace clumpkit::study {
+namespace {
+
+double parse_number(const std::string& s, const std::string& what) {
+  std::size_t used = 0;
+  double x = NAN;
+  try {
+    x = std::stod(s, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != s.size() || !std::isfinite(x)) throw Error(fmt::format("{}: '{}' is not a finite number", what, s));
+  return x;
+}
+
+dem::PilingConfig with_factors(const dem::PilingConfig& base, const std::vector<Factor>& factors, const std::vector<double>& natural) {
+  dem::PilingConfig c = base;
+  for (std::size_t i = 0; i < factors.size(); ++i) c = dem::with_piling_value(c, factors[i].key, natural[i], "--factor");
+  return c;
+}
+
+std::string factor_values(const std::vector<Factor>& factors, const std::vector<double>& natural) {
+  std::string s;
+  for (std::size_t i = 0; i < factors.size(); ++i) s += fmt::format("{}{} {:.4g}", i ? ", " : "", factors[i].key, natural[i]);
+  return s;
+}
+
+// sum_r (w_r (y_r(u) - m_r))^2 and its gradient.
+struct Objective {
+  const std::vector<Response>* responses;
+  double operator()(const std::vector<double>& u, std::vector<double>* grad) const {
+    double f = 0;
+    if (grad) grad->assign(u.size(), 0.0);
+    for (const Response& r : *responses) {
+      const double d = r.weight * (r.surface.predict(u) - r.measured.mean);
+      f += d * d;
+      if (grad) {
+        const auto g = r.surface.gradient(u);
+        for (std::size_t i = 0; i < u.size(); ++i) (*grad)[i] += 2 * d * r.weight * g[i];
+      }
+    }
+    return f;
+  }
+};
+
+// The minimum of the objective over [-1, 1]^k: NLopt L-BFGS with bounds from every distinct
+// design point; the lowest kept (first found on ties).
+std::vector<double> minimise(const Objective& objective, const std::vector<std::vector<double>>& starts, double& best) {
+  const unsigned k = static_cast<unsigned>(starts.front().size());
+  best = INFINITY;
+  std::vector<double> best_u;
+  std::set<std::vector<double>> seen;
+  for (const auto& start : starts) {
+    if (!seen.insert(start).second) continue;
+    std::vector<double> u = start;
+    nlopt_opt opt = nlopt_create(NLOPT_LD_LBFGS, k);
+    const std::vector<double> lo(k, -1.0), hi(k, 1.0);
+    nlopt_set_lower_bounds(opt, lo.data());
+    nlopt_set_upper_bounds(opt, hi.data());
+    nlopt_set_min_objective(
+        opt,
+        [](unsigned n, const double* x, double* g, void* data) {
+          const std::vector<double> v(x, x + n);
+          std::vector<double> grad;
+          const double f = (*static_cast<const Objective*>(data))(v, g ? &grad : nullptr);
+          if (g) std::copy(grad.begin(), grad.end(), g);
+          return f;
+        },
+        const_cast<Objective*>(&objective));
+    nlopt_set_ftol_abs(opt, 1e-14);
+    nlopt_set_xtol_abs1(opt, 1e-10);
+    nlopt_set_maxeval(opt, 2000);
+    double f = 0;
+    const nlopt_result status = nlopt_optimize(opt, u.data(), &f);
+    nlopt_destroy(opt);
+    if (status < 0 && status != NLOPT_ROUNDOFF_LIMITED) continue;
+    f = objective(u, nullptr);
+    if (f < best) best = f, best_u = u;
+  }
+  if (best_u.empty()) throw Error("the optimiser found no minimum of the fitted surfaces (NLopt failed from every start)");
+  return best_u;
+}
+
+}  // namespace
+
+std::vector<Factor> default_calibration_factors() {
+  return {{"seed_seed.friction", 0.34, 0.67}, {"seed_seed.rolling_friction", 0.01, 0.09}};
+}
+
+Factor parse_factor(const std::string& text, const dem::PilingConfig& base) {
+  const std::size_t eq = text.find('='), colon = text.find(':', eq == std::string::npos ? 0 : eq);
+  if (eq == std::string::npos || colon == std::string::npos)
+    throw Error(fmt::format("--factor '{}': write KEY=LO:HI, a piling-config key and its range (seed_seed.friction=0.34:0.67)", text));
+  Factor f;
+  f.key = text.substr(0, eq);
+  f.lo = parse_number(text.substr(eq + 1, colon - eq - 1), "--factor " + f.key + " low end");
+  f.hi = parse_number(text.substr(colon + 1), "--factor " + f.key + " high end");
+  if (!(f.lo < f.hi)) throw Error(fmt::format("--factor '{}': the low end must be below the high end", text));
+  dem::with_piling_value(base, f.key, f.lo, "--factor");  // both ends as the config reader checks them
+  dem::with_piling_value(base, f.key, f.hi, "--factor");
+  return f;
+}
+
+CalibrationResult run_calibration(const CalibrationSpec& spec, const shape::Clump& clump, const PileRunner& runner_in,
+                                  const std::function<void(const CalibrationProgress&)>& progress) {
+  const auto say = [&](const std::string& m) {
+    if (progress) progress({m});
+  };
+  CalibrationResult out;
+  out.factors = spec.factors.empty() ? default_calibration_factors() : spec.factors;
+  out.design = spec.design;
+  const int k = static_cast<int>(out.factors.size());
+  std::set<std::string> keys;
+  for (const Factor& f : out.factors) {
+    if (!keys.insert(f.key).second) throw Error(fmt::format("--factor {} is given twice", f.key));
+    if (!(f.lo < f.hi)) throw Error(fmt::format("--factor {}: the low end must be below the high end", f.key));
+    dem::with_piling_value(spec.config, f.key, f.lo, "--factor");
+    dem::with_piling_value(spec.config, f.key, f.hi, "--factor");
+  }
+  for (const auto& [m, what] : {std::pair{spec.internal, "--measured-internal"}, std::pair{spec.external, "--measured-external"}})
+    if (!(m.mean >= 0 && m.mean <= 90)) throw Error(fmt::format("{} must be an angle in [0, 90] degrees", what));
+  const bool with_bulk = std::isfinite(spec.bulk.mean);
+  if (with_bulk && !(spec.bulk.mean > 0)) throw Error("--measured-bulk must be a positive density in kg/m^3");
+  if (spec.confirmations < 2) throw Error("use at least 2 confirmation piles (a CI needs two)");
+  if (!(spec.tolerance > 0)) throw Error("the tolerance must be positive");
+  const auto coded = design_points(spec.design, k);  // throws for a design too small for the surface
+  dem::PilingConfig base = spec.config;
+  base.threads = threads_per_pile(base.threads, spec.piles.jobs);
+  dem::plan_piling(base, clump);  // a box too small for the seeds, before any pile
+  const PileRunner runner = runner_in ? runner_in : [&](const std::vector<PileJob>& jobs) {
+    return run_pile_jobs(jobs, spec.piles, say);
+  };
+
+  // The design: one pile per run, each with an insertion seed of its own (the centre's
+  // replicates are real repeats, not one pile three times).
+  std::vector<PileJob> jobs;
+  for (std::size_t r = 0; r < coded.size(); ++r) {
+    CalibrationRun run;
+    run.coded = coded[r];
+    for (int i = 0; i < k; ++i) run.natural.push_back(out.factors[i].natural(coded[r][i]));
+    PileJob job;
+    job.config = with_factors(base, out.factors, run.natural);
+    job.config.seed = base.seed + r;
+    job.clump = &clump;
+    job.dir = spec.dir / "design" / fmt::format("run{:02d}", r + 1);
+    job.label = fmt::format("design run {}/{} ({})", r + 1, coded.size(), factor_values(out.factors, run.natural));
+    jobs.push_back(std::move(job));
+    out.runs.push_back(std::move(run));
+  }
+  say(fmt::format("{} over {} factor{}: {} runs ({} at the centre)", design_name(spec.design), k, k > 1 ? "s" : "", coded.size(),
+                  spec.design.centre_points));
+  auto piles = runner(jobs);
+  for (std::size_t r = 0; r < piles.size(); ++r) {
+    out.runs[r].pile = std::move(piles[r]);
+    if (out.runs[r].pile.failed)
+      out.failed.push_back(fmt::format("design run {} ({}): {}", r + 1, factor_values(out.factors, out.runs[r].natural),
+                                       out.runs[r].pile.notes.empty() ? "failed" : out.runs[r].pile.notes.back()));
+  }
+
+  // The surfaces.
+  const auto column = [&](double (CalibrationRun::*get)() const) {
+    std::vector<double> v;
+    for (const auto& r : out.runs) v.push_back((r.*get)());
+    return v;
+  };
+  out.responses.push_back({"internal angle", "°", spec.internal, 1 / spec.tolerance, {}, 0, 0, {}, {}, false});
+  out.responses.back().surface = fit_quadratic(coded, column(&CalibrationRun::internal), "internal-angle");
+  out.responses.push_back({"external angle", "°", spec.external, 1 / spec.tolerance, {}, 0, 0, {}, {}, false});
+  out.responses.back().surface = fit_quadratic(coded, column(&CalibrationRun::external), "external-angle");
+  if (with_bulk) {
+    out.responses.push_back({"bulk density", "kg/m³", spec.bulk, 1 / (spec.bulk_tolerance * spec.bulk.mean), {}, 0, 0, {}, {}, false});
+    out.responses.back().surface = fit_quadratic(coded, column(&CalibrationRun::bulk), "bulk-density");
+  }
+
+  // The optimum inside the box, and what holds it there.
+  const Objective objective{&out.responses};
+  out.optimum_coded = minimise(objective, coded, out.objective);
+  for (int i = 0; i < k; ++i) out.optimum.push_back(out.factors[i].natural(out.optimum_coded[i]));
+  out.reachable = true;
+  for (Response& r : out.responses) {
+    r.predicted = r.surface.predict(out.optimum_coded);
+    r.predicted_se = r.surface.prediction_se(out.optimum_coded);
+    out.reachable = out.reachable && std::abs(r.predicted - r.measured.mean) * r.weight <= 1;
+  }
+  std::vector<double> g;
+  objective(out.optimum_coded, &g);
+  for (int i = 0; i < k; ++i) {
+    const double u = out.optimum_coded[i];
+    if (u >= 1 - 1e-6 && g[i] < 0)
+      out.at_bounds.push_back(fmt::format("{} at its high end {:g}: a higher value would bring the responses nearer",
+                                          out.factors[i].key, out.factors[i].hi));
+    if (u <= -1 + 1e-6 && g[i] > 0)
+      out.at_bounds.push_back(fmt::format("{} at its low end {:g}: a lower value would bring the responses nearer",
+                                          out.factors[i].key, out.factors[i].lo));
+  }
+  out.calibrated = with_factors(spec.config, out.factors, out.optimum);
+  say(fmt::format("optimum: {}; predicted {}", factor_values(out.factors, out.optimum), [&] {
+        std::string s;
+        for (const Response& r : out.responses) s += fmt::format("{}{} {:.4g} {}", s.empty() ? "" : ", ", r.name, r.predicted, r.unit);
+        return s;
+      }()));
+
+  // Confirmation piles at the optimum, with insertion seeds the design did not use.
+  std::vector<PileJob> confirm;
+  for (int c = 0; c < spec.confirmations; ++c) {
+    PileJob job;
+    job.config = with_factors(base, out.factors, out.optimum);
+    job.config.seed = base.seed + coded.size() + static_cast<std::uint64_t>(c);
+    job.clump = &clump;
+    job.dir = spec.dir / "confirm" / fmt::format("pile{}", c + 1);
+    job.label = fmt::format("confirmation pile {}/{}", c + 1, spec.confirmations);
+    confirm.push_back(std::move(job));
+  }
+  out.confirmations = runner(confirm);
+  std::vector<double> a, b, rho;
+  for (std::size_t c = 0; c < out.confirmations.size(); ++c) {
+    const auto& p = out.confirmations[c];
+    if (p.failed) out.failed.push_back(fmt::format("confirmation pile {}: {}", c + 1, p.notes.empty() ? "failed" : p.notes.back()));
+    a.push_back(p.failed ? NAN : p.internal.mean_deg());
+    b.push_back(p.failed ? NAN : p.external.mean_deg());
+    rho.push_back(p.failed ? NAN : p.bulk_density);
+  }
+  const std::vector<double>* samples[] = {&a, &b, &rho};
+  out.confirmed = true;
+  for (std::size_t i = 0; i < out.responses.size(); ++i) {
+    Response& r = out.responses[i];
+    r.confirmed = estimate(*samples[i]);
+    r.vs_measured = welch_test(r.confirmed, r.measured);
+    r.within_tolerance = std::isfinite(r.confirmed.mean) && std::abs(r.confirmed.mean - r.measured.mean) * r.weight <= 1;
+    out.confirmed = out.confirmed && r.within_tolerance;
+  }
+
+  // The verdict.
+  std::string v;
+  if (out.confirmed) {
+    v = fmt::format("Calibrated: {}. The {} confirmation piles there give", factor_values(out.factors, out.optimum), spec.confirmations);
+    for (const Response& r : out.responses)
+      v += fmt::format(" {} {:.1f} ± {:.1f} {} (measured {:.1f}, p = {:.2f});", r.name, r.confirmed.mean, r.confirmed.ci95, r.unit,
+                       r.measured.mean, r.vs_measured.p);
+    v += " each within its tolerance of the measured value. ";
+  } else if (!out.reachable) {
+    v = fmt::format("No point in the factor box reaches the measured values by the fitted surfaces: at the nearest point ({}) "
+                    "they predict",
+                    factor_values(out.factors, out.optimum));
+    for (const Response& r : out.responses)
+      v += fmt::format(" {} {:.1f} ± {:.1f} {} against {:.1f};", r.name, r.predicted, r.predicted_se, r.unit, r.measured.mean);
+    if (out.at_bounds.empty())
+      v += " no factor is held at the end of its range, so the factors given cannot reach them together: add another factor. ";
+    else
+      v += fmt::format(" {}. ", fmt::join(out.at_bounds, "; "));
+  } else {
+    v = fmt::format("The surfaces predict the measured values at {}, but the confirmation piles there do not hold them within "
+                    "the tolerance:",
+                    factor_values(out.factors, out.optimum));
+    for (const Response& r : out.responses)
+      v += fmt::format(" {} {:.1f} ± {:.1f} {} (predicted {:.1f}, measured {:.1f});", r.name, r.confirmed.mean, r.confirmed.ci95,
+                       r.unit, r.predicted, r.measured.mean);
+    v += " the surfaces are not good enough there (see their R² and lack of fit): narrow the ranges around the optimum and run "
+         "again, or use more piles. ";
+  }
+  for (const Response& r : out.responses)
+    if (std::isfinite(r.surface.lack_of_fit_p) && r.surface.lack_of_fit_p < 0.05)
+      v += fmt::format("The {} surface shows significant lack of fit (p = {:.3f}): a quadratic does not describe it over these "
+                       "ranges. ",
+                       r.name, r.surface.lack_of_fit_p);
+  if (!out.failed.empty()) v += fmt::format("Failed piles, left out of the fit: {}. ", out.failed.size());
+  out.verdict = v;
+  return out;
+}
+
+}  // namespace clumpkit::study

@@ -1,0 +1,93 @@
+// clumpkit calibrate CLUMP.json --measured-internal 41.1[:SD[:n]] --measured-external 46.8[:SD[:n]]
+//   [--factor KEY=LO:HI ...] [--design bbd|ccd|lhs:K]
+// Parses, calls libstudy (design, piles, surfaces, optimum, confirmation, report) and prints.
+#include "cli.hpp"
+#include "clumpkit/error.hpp"
+#include "clumpkit/shape/clump_file.hpp"
+#include "clumpkit/study/calibration.hpp"
+#include "pile_run.hpp"
+
+#include <fmt/format.h>
+
+#include <memory>
+#include <optional>
+
+namespace clumpkit::cli {
+namespace {
+
+struct CalibrateArgs {
+  std::string clump, config, dir = "out/calibration", preset = "study", design, engine = "native";
+  std::string measured_internal, measured_external, measured_bulk;
+  std::vector<std::string> factors;
+  double tolerance = 2;
+  std::optional<double> scale;
+  int centre_points = 3, confirmations = 3, jobs = 1, processes = 1;
+};
+
+void calibrate(const CalibrateArgs& a) {
+  study::CalibrationSpec spec;
+  spec.internal = measured_option(a.measured_internal, "--measured-internal");
+  spec.external = measured_option(a.measured_external, "--measured-external");
+  if (!a.measured_bulk.empty()) spec.bulk = measured_option(a.measured_bulk, "--measured-bulk", 1, 20000, "kg/m^3");
+  if (!std::isfinite(a.tolerance) || a.tolerance <= 0 || a.tolerance > 45)
+    throw Error(fmt::format("--tolerance {} is out of range; give degrees from 0 to 45", a.tolerance));
+  if (a.jobs < 1 || a.jobs > 256) throw Error("--jobs must be 1 to 256");
+  if (a.confirmations < 2 || a.confirmations > 100) throw Error("--confirm must be 2 to 100 piles");
+  spec.tolerance = a.tolerance;
+  spec.confirmations = a.confirmations;
+  const dem::PilingConfig base = dem::piling_preset(a.preset, "--preset");
+  spec.config = a.config.empty() ? base : dem::load_piling_config(a.config, base);
+  apply_scale_option(spec.config, a.scale);
+  for (const auto& f : a.factors) spec.factors.push_back(study::parse_factor(f, spec.config));
+  const std::size_t k = spec.factors.empty() ? study::default_calibration_factors().size() : spec.factors.size();
+  // Box-Behnken needs three factors: fewer get the face-centred central composite.
+  spec.design = study::parse_design(a.design.empty() ? (k >= 3 ? "bbd" : "ccd") : a.design);
+  spec.design.centre_points = a.centre_points;
+  study::design_points(spec.design, static_cast<int>(k));  // a design too small for its surface, before the first line
+  spec.piles.engine = dem::parse_piling_engine(a.engine, "--engine");
+  spec.piles.processes = a.processes;
+  spec.piles.jobs = a.jobs;
+  dem::check_piling_engine(spec.piles.engine, spec.piles.processes);
+  spec.dir = a.dir;
+  const shape::Clump clump = shape::read_clump_file(a.clump).clump;
+
+  const dem::PilingConfig& c = spec.config;
+  fmt::print("box {:.0f} x {:.0f} x {:.0f} mm (scale {:g}), {} at a time, engine {}\n", c.L() * 1e3, c.H() * 1e3, c.W() * 1e3, c.scale,
+             spec.piles.jobs, a.engine);
+  std::fflush(stdout);
+  const study::CalibrationResult r = study::run_calibration(spec, clump, {}, [](const study::CalibrationProgress& p) {
+    fmt::print("{}\n", p.message);
+    std::fflush(stdout);
+  });
+  study::write_calibration_report(spec, r);
+  fmt::print("\n{}\nreport: {}/calibration.md (calibration.json, calibrated.toml, design/run*/, confirm/pile*/)\n", r.verdict, a.dir);
+}
+
+}  // namespace
+
+void add_calibrate_command(CLI::App& app, Status&) {
+  auto a = std::make_shared<CalibrateArgs>();
+  CLI::App* cmd = app.add_subcommand("calibrate", "fit contact parameters to measured angles by a designed experiment of piles");
+  cmd->add_option("CLUMP", a->clump, "clump file (clumpkit fit or import)")->required();
+  cmd->add_option("--measured-internal", a->measured_internal, "measured internal (drained) angle, degrees: MEAN[:SD[:N]]")->required();
+  cmd->add_option("--measured-external", a->measured_external, "measured external (poured) angle, degrees: MEAN[:SD[:N]]")->required();
+  cmd->add_option("--measured-bulk", a->measured_bulk, "measured bulk density, kg/m^3 (also a response when given)");
+  cmd->add_option("--factor", a->factors,
+                  "KEY=LO:HI, a piling-config key and its range, repeatable (default: seed_seed.friction=0.34:0.67 and "
+                  "seed_seed.rolling_friction=0.01:0.09)");
+  cmd->add_option("--design", a->design, "bbd (3-5 factors), ccd (face-centred central composite) or lhs:K (default: bbd, or "
+                                         "ccd for fewer than 3 factors)");
+  cmd->add_option("--centre-points", a->centre_points, "piles at the design's centre (the pure error)")->default_val(3);
+  cmd->add_option("--confirm", a->confirmations, "confirmation piles at the optimum")->default_val(3);
+  cmd->add_option("--tolerance", a->tolerance, "degrees: how near the measured angles the confirmation must come")->default_val(2);
+  cmd->add_option("--jobs", a->jobs, "piles run at once (threads are shared out)")->default_val(1);
+  cmd->add_option("--scale", a->scale, "box scale (the seeds keep their size)");
+  cmd->add_option("--config", a->config, "piling config (TOML) over the preset: every key not a factor");
+  cmd->add_option("--preset", a->preset, "study (default), quick or paper")->default_val("study");
+  cmd->add_option("--engine", a->engine, "native or liggghts")->default_val("native");
+  cmd->add_option("--np", a->processes, "MPI processes per pile for --engine liggghts")->default_val(1);
+  cmd->add_option("-o,--output", a->dir, "output directory (run again to pick up where it stopped)")->default_val("out/calibration");
+  cmd->callback([a] { calibrate(*a); });
+}
+
+}  // namespace clumpkit::cli
