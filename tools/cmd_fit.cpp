@@ -147,6 +147,13 @@ void run_fit(const FitArgs& a) {
                                     "time step)",
                                     result.min_radius / s, a.units, result.default_min_radius / s, a.units, n,
                                     100 * fit_defaults.min_reach));
+  if (result.reach < 0.97)
+    doc.notes.push_back(fmt::format("spheres of the minimum radius {:.4g} {} inside the mesh can reach only {:.1f} % of its "
+                                    "volume: the rest (thin rims, tips) stays empty whatever N, which lowers the precision "
+                                    "and the mass-matched moments most (the missing volume lies far from the centre); a "
+                                    "smaller --min-radius reaches more at a shorter time step, --containment free trades "
+                                    "it against spheres sticking out",
+                                    result.min_radius / s, a.units, 100 * result.reach));
   if (result.centres_moved > 0)
     doc.notes.push_back(fmt::format("{} sphere centres moved inward so that spheres of the minimum radius stay inside "
                                     "the tolerance",
@@ -174,6 +181,7 @@ void run_fit(const FitArgs& a) {
              {"algorithm", result.algorithm},
              {"max_protrusion", result.max_protrusion},
              {"centres_moved", result.centres_moved},
+             {"reach", result.reach},
              {"history", fit_history_json(result)}};
   write_clump_file(out, doc);
   std::string preview;

@@ -67,7 +67,7 @@ std::vector<std::vector<double>> design_points(const DesignSpec& d, int k) {
         for (int i = 0; i < k; ++i) p[i] = (m >> i & 1) ? 1.0 : -1.0;
         x.push_back(p);
       }
-      for (int i = 0; i < k; ++i)
+      for (int i = 0; i < k && k > 1; ++i)  // one factor: the face centres are the corners
         for (const double a : {-1.0, 1.0}) {
           std::vector<double> p(k, 0.0);
           p[i] = a;

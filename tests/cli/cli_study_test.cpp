@@ -100,3 +100,33 @@ TEST(CliCalibrate, RefusesBadInputBeforeAnyPile) {
     EXPECT_FALSE(std::filesystem::exists(dir / "cal")) << args;
   }
 }
+
+// A real calibration, as small as a pile can be: one factor, its two ends and two centre piles,
+// two confirmations, the tiny box. Its numbers mean nothing at this size; the path is the
+// point: real piles in design/ and confirm/, the report, a config that reads back, and a second
+// run that reuses every pile.
+TEST(CliCalibrate, TinyRealCalibrationWritesItsReportAndReusesItsPiles) {
+  const auto dir = test::scratch_dir();
+  const std::string cmd = "calibrate " + test::source_path("examples/sesame9.json") +
+                          " --measured-internal 35 --measured-external 30 --factor seed_seed.rolling_friction=0.02:0.08 "
+                          "--centre-points 2 --confirm 2 --jobs 2 --preset quick --scale 0.15 -o " +
+                          test::shell_quote(dir / "cal");
+  auto r = run_clumpkit(cmd);
+  ASSERT_EQ(r.status, 0) << r.err << r.out;
+  EXPECT_NE(r.out.find("face-centred central composite over 1 factor: 4 runs (2 at the centre)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("confirmation pile 2/2"), std::string::npos) << r.out;
+  for (const char* f : {"calibration.md", "calibration.json", "calibrated.toml", "design/run04/result.json", "confirm/pile2/result.json"})
+    EXPECT_TRUE(std::filesystem::exists(dir / "cal" / f)) << f;
+  const auto j = read_json(dir / "cal" / "calibration.json");
+  ASSERT_EQ(j["runs"].size(), 4u);
+  const double mr = j["optimum"]["seed_seed.rolling_friction"].get<double>();
+  EXPECT_GE(mr, 0.02);
+  EXPECT_LE(mr, 0.08);
+  EXPECT_EQ(j["responses"].size(), 2u);
+  EXPECT_NE(read_text(dir / "cal" / "calibrated.toml").find("rolling_friction = "), std::string::npos);
+  r = run_clumpkit(cmd);
+  ASSERT_EQ(r.status, 0) << r.err << r.out;
+  std::size_t reused = 0;
+  for (std::size_t at = 0; (at = r.out.find("(finished before: reused)", at)) != std::string::npos; ++at) ++reused;
+  EXPECT_EQ(reused, 6u) << r.out;
+}

@@ -404,6 +404,7 @@ FitResult ClumpFitter::fit(int n) const {
   result.min_radius = r_min;
   result.default_min_radius = I.radius_given ? r_min : I.default_min_radius;
   result.containment_tolerance = I.options.containment_tolerance;
+  if (I.options.containment == Containment::inside) result.reach = reach(r_min);
 
   // Bounds: centres in the mesh box, radii between the minimum and the largest inscribed.
   const Bounds b = I.oracle->box();

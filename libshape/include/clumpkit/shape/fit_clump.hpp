@@ -69,6 +69,7 @@ struct FitResult {
   double default_min_radius = 0;        // T/4, m: min_radius is below it when it was lowered for N
   double max_protrusion = 0;            // m, max_i (r_i - signed distance of c_i): how far a sphere sticks out
   int centres_moved = 0;                // inside: spheres whose centre moved inward so the minimum radius fits
+  double reach = 1;                     // inside: the fraction of the volume balls of min_radius inside the mesh can reach
   std::string algorithm;                // as recorded in the clump file
 };
 

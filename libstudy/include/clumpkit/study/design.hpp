@@ -32,7 +32,8 @@ std::string design_name(const DesignSpec& d);
 // Coded points, one row per run, the centre points last. Box-Behnken (3-5 factors): for every
 // pair of factors the four (+-1, +-1) with the others at 0 (12, 24, 40 runs, as the textbook
 // tables: Box & Behnken 1960; Montgomery, Design and Analysis of Experiments, Table 11.9);
-// central composite, face-centred: the 2^k corners and the 2k face centres (+-1 on one axis);
+// central composite, face-centred: the 2^k corners and the 2k face centres (+-1 on one axis;
+// for one factor they are the corners, so its design is -1, +1 and the centre);
 // Latin hypercube: K points, each factor's range cut into K equal strata, one point in each,
 // at the stratum's middle, the strata paired by random permutations. Throws clumpkit::Error
 // for a design that cannot fit a quadratic surface in that many factors.
