@@ -208,7 +208,7 @@ Score score(const Mesh& mesh, const std::vector<Sphere>& spheres, int cells = 20
 // Options (for the experiments behind bench/RESULTS.md): --counts 10,20,30 --shapes bone,sesame
 // (substrings of the names) --containment inside|free|both --min-radius-factor F (the minimum
 // radius given as F x the default's T/4, for every N) --volume-samples K --max-evaluations K
-// --waviness W --inertia W --relocation-rounds K --threads K (the fit's starts; 0: every core).
+// --waviness W --inertia W --relocation-rounds K --threads K (the fit's starts; 0: every core) --seed K (the fit's).
 struct Args {
   std::string sesame;
   std::vector<int> counts{10, 20, 30};
@@ -254,6 +254,7 @@ Args parse(int argc, char** argv) {
     else if (key == "--inertia") a.options.inertia_weight = std::stod(v);
     else if (key == "--relocation-rounds") a.options.relocation_rounds = std::stoi(v);
     else if (key == "--threads") a.options.threads = std::stoi(v);
+    else if (key == "--seed") a.options.seed = std::stoull(v);
     else throw std::runtime_error("unknown option " + key);
   }
   return a;

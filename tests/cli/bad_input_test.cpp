@@ -224,13 +224,13 @@ TEST(BadInput, AHandEditedClumpFileDoesNotShowTheOldSpheresMetrics) {
                         "--surface-samples 300 -o " + q(dir / "m3.json"));
   ASSERT_EQ(r.status, 0) << r.err;
   r = run_clumpkit("info " + q(dir / "m3.json"));
-  EXPECT_NE(r.out.find("precision"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("\nprecision "), std::string::npos) << r.out;
   nlohmann::json j = test::read_json(dir / "m3.json");
   j["spheres"][0][3] = j["spheres"][0][3].get<double>() * 0.9;
   test::write_text(dir / "edited.json", j.dump());
   r = run_clumpkit("info " + q(dir / "edited.json"));
   ASSERT_EQ(r.status, 0) << r.err;
-  EXPECT_EQ(r.out.find("precision"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("\nprecision "), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("belonged to other spheres"), std::string::npos) << r.out;
 }
 
