@@ -270,6 +270,14 @@ CalibrationResult run_calibration(const CalibrationSpec& spec, const shape::Clum
     v += " the surfaces are not good enough there (see their R² and lack of fit): narrow the ranges around the optimum and run "
          "again, or use more piles. ";
   }
+  // A surface that explains little of the spread cannot say where the optimum lies.
+  for (const Response& r : out.responses)
+    if (!(r.surface.adjusted_r2 >= 0.5))
+      v += fmt::format("The {} surface explains little of the spread between piles (adjusted R² {:.2f}, residual sd {:.2g} {}): "
+                       "the factors' effects over these ranges are not distinguishable from the piles' scatter, so the optimum "
+                       "and the directions above rest on noise; more centre points or repeats, larger piles, or wider ranges "
+                       "would tell. ",
+                       r.name, r.surface.adjusted_r2, r.surface.residual_sd, r.unit);
   for (const Response& r : out.responses)
     if (std::isfinite(r.surface.lack_of_fit_p) && r.surface.lack_of_fit_p < 0.05)
       v += fmt::format("The {} surface shows significant lack of fit (p = {:.3f}): a quadratic does not describe it over these "

@@ -199,6 +199,31 @@ TEST(Calibration, SaysWhenTheBoxCannotReachTheMeasuredValues) {
   EXPECT_FALSE(r.confirmed);
   EXPECT_NE(r.verdict.find("No point in the factor box"), std::string::npos) << r.verdict;
   EXPECT_NE(r.verdict.find("seed_seed.rolling_friction at its high end 0.09: a higher value"), std::string::npos) << r.verdict;
+  EXPECT_EQ(r.verdict.find("explains little"), std::string::npos) << r.verdict;  // these surfaces explain the runs
+}
+
+// Angles that do not depend on the factors at all (scatter only): the verdict says that the
+// surfaces cannot place an optimum.
+TEST(Calibration, SaysWhenTheSurfacesAreOnlyNoise) {
+  CalibrationSpec spec;
+  spec.design = {DesignKind::central_composite, 0, 3};
+  spec.internal = {41.1};
+  spec.external = {46.8};
+  spec.config = dem::study_piling_config();
+  spec.dir = test::scratch_dir();
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> scatter(35, 4);
+  const PileRunner noise = [&](const std::vector<PileJob>& jobs) {
+    std::vector<dem::ReposeResult> out(jobs.size());
+    for (auto& r : out) {
+      r.internal.left.angle_deg = r.internal.right.angle_deg = scatter(rng);
+      r.external.left.angle_deg = r.external.right.angle_deg = scatter(rng) - 7;
+    }
+    return out;
+  };
+  const CalibrationResult r = run_calibration(spec, test::asymmetric_clump().clump, noise);
+  EXPECT_LT(r.responses[0].surface.adjusted_r2, 0.5);
+  EXPECT_NE(r.verdict.find("internal angle surface explains little"), std::string::npos) << r.verdict;
 }
 
 TEST(Calibration, BadFactorsAndMeasurementsFailBeforeAnyPile) {
