@@ -28,6 +28,18 @@ std::string slurp(const std::filesystem::path& p) {
   return s.str();
 }
 
+// The default factors over a face-centred central composite with `centres` centre piles, the
+// study preset, measured angles `internal` and `external`.
+CalibrationSpec ccd_spec(int centres, double internal, double external) {
+  CalibrationSpec spec;
+  spec.design = {DesignKind::central_composite, 0, centres};
+  spec.internal = {internal};
+  spec.external = {external};
+  spec.config = dem::study_piling_config();
+  spec.dir = test::scratch_dir();
+  return spec;
+}
+
 }  // namespace
 
 // Box-Behnken, 3 factors (Montgomery, Table 11.9 / Box & Behnken 1960): the 12 edge midpoints of
@@ -130,13 +142,8 @@ TEST(ResponseSurface, NoiseGivesTheRightErrorsAndLackOfFitFindsWhatAQuadraticLac
 // The loop with a stand-in for the piles: angles that are a known function of the two default
 // factors plus noise; the optimum found is where that function meets the measured values.
 TEST(Calibration, FindsTheKnownOptimumOfAStandIn) {
-  const auto dir = test::scratch_dir();
-  CalibrationSpec spec;
-  spec.design = {DesignKind::central_composite, 0, 3};
-  spec.internal = {41.1};
-  spec.external = {46.8};
-  spec.config = dem::study_piling_config();
-  spec.dir = dir;
+  const CalibrationSpec spec = ccd_spec(3, 41.1, 46.8);
+  const auto dir = spec.dir;
   // internal = 25.1 + 20 mu + 100 mu_r, external = 28.6 + 10 mu + 220 mu_r: 41.1 / 46.8 at
   // mu = 0.5, mu_r = 0.06 (inside the default box 0.34-0.67 x 0.01-0.09).
   std::mt19937_64 rng(5);
@@ -177,12 +184,7 @@ TEST(Calibration, FindsTheKnownOptimumOfAStandIn) {
 // Measured values the box cannot reach: the verdict says so and names the factor held by its
 // range, with the direction that would help.
 TEST(Calibration, SaysWhenTheBoxCannotReachTheMeasuredValues) {
-  CalibrationSpec spec;
-  spec.design = {DesignKind::central_composite, 0, 2};
-  spec.internal = {60};
-  spec.external = {60};
-  spec.config = dem::study_piling_config();
-  spec.dir = test::scratch_dir();
+  const CalibrationSpec spec = ccd_spec(2, 60, 60);
   const PileRunner stand_in = [&](const std::vector<PileJob>& jobs) {
     std::vector<dem::ReposeResult> out;
     for (const auto& j : jobs) {
@@ -205,12 +207,7 @@ TEST(Calibration, SaysWhenTheBoxCannotReachTheMeasuredValues) {
 // Angles that do not depend on the factors at all (scatter only): the verdict says that the
 // surfaces cannot place an optimum.
 TEST(Calibration, SaysWhenTheSurfacesAreOnlyNoise) {
-  CalibrationSpec spec;
-  spec.design = {DesignKind::central_composite, 0, 3};
-  spec.internal = {41.1};
-  spec.external = {46.8};
-  spec.config = dem::study_piling_config();
-  spec.dir = test::scratch_dir();
+  const CalibrationSpec spec = ccd_spec(3, 41.1, 46.8);
   std::mt19937_64 rng(11);
   std::normal_distribution<double> scatter(35, 4);
   const PileRunner noise = [&](const std::vector<PileJob>& jobs) {
