@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <array>
 #include <atomic>
+#include <mutex>
 #include <cmath>
 #include <numbers>
 #include <string>
@@ -207,6 +208,7 @@ std::pair<Moments3, Moments3> integrate(const std::vector<Sphere>& spheres, cons
   const bool large = static_cast<double>(n) * static_cast<double>(spheres.size()) > 1e6;
   std::atomic<std::size_t> done{0};
   std::atomic<int> reported{0};
+  std::mutex report_lock;
 #pragma omp parallel if (large)
   {
     std::vector<Disk> disks;
@@ -229,11 +231,16 @@ std::pair<Moments3, Moments3> integrate(const std::vector<Sphere>& spheres, cons
         }
       }
       if (large) {
+        // Under the lock, so that the reports reach the sink in increasing order (two threads
+        // claiming 81 and 83 could otherwise deliver 83 first).
         const int percent = static_cast<int>(100 * (done.fetch_add(1) + 1) / n);
-        int last = reported.load();
-        while (percent > last && !reported.compare_exchange_weak(last, percent)) {
+        if (percent > reported.load()) {
+          const std::lock_guard lock(report_lock);
+          if (percent > reported.load()) {
+            reported.store(percent);
+            report_progress(fmt_union_task(spheres.size()), percent / 100.0);
+          }
         }
-        if (percent > last) report_progress(fmt_union_task(spheres.size()), percent / 100.0);
       }
     }
   }
