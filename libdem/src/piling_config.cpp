@@ -64,13 +64,7 @@ PilingConfig load_piling_config(const std::filesystem::path& path, const PilingC
 }
 
 PilingConfig parse_piling_config(const std::string& text, const std::string& origin, const PilingConfig& base) {
-  toml::table root;
-  try {
-    root = toml::parse(text, origin);
-  } catch (const toml::parse_error& e) {
-    throw Error(fmt::format("{}: not valid TOML: {}", origin, std::string(e.description())));
-  }
-  return piling_config_from(root, Reader{origin}, base);
+  return piling_config_from(parse_toml_text(text, origin), Reader{origin}, base);
 }
 
 PilingConfig with_piling_value(const PilingConfig& base, const std::string& key, double value, const std::string& origin) {

@@ -201,21 +201,27 @@ inline std::string toml_pre_check(std::string_view s) {
   return "";
 }
 
-// Parses a TOML file, a parse error becoming a clumpkit::Error with the line. The file must be a
-// regular file of at most 1 MB of UTF-8 text; it becomes one of the command's protected inputs.
-inline toml::table parse_toml(const std::string& path) {
-  const std::string text = read_input_file(path, 1u << 20, "TOML file");
+// Parses TOML text, a parse error becoming a clumpkit::Error with the line; `origin` (a file's
+// path, or what the text came from) starts every message. The text must be UTF-8 and pass the
+// pre-checks above.
+inline toml::table parse_toml_text(const std::string& text, const std::string& origin) {
   if (const auto bad = first_bad_text_byte(text); bad != std::string_view::npos) {
     const auto line = 1 + std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(bad), '\n');
     throw Error(fmt::format("{}: line {} holds a byte that is not UTF-8 text (0x{:02x}); a config is plain text, "
-                            "save it as UTF-8", path, line, static_cast<unsigned char>(text[bad])));
+                            "save it as UTF-8", origin, line, static_cast<unsigned char>(text[bad])));
   }
-  if (const std::string wrong = toml_pre_check(text); !wrong.empty()) throw Error(fmt::format("{}: {}", path, wrong));
+  if (const std::string wrong = toml_pre_check(text); !wrong.empty()) throw Error(fmt::format("{}: {}", origin, wrong));
   try {
-    return toml::parse(text, path);
+    return toml::parse(text, origin);
   } catch (const toml::parse_error& e) {
-    throw Error(fmt::format("{}: not valid TOML at line {}: {}", path, e.source().begin.line, std::string(e.description())));
+    throw Error(fmt::format("{}: not valid TOML at line {}: {}", origin, e.source().begin.line, std::string(e.description())));
   }
+}
+
+// Parses a TOML file. The file must be a regular file of at most 1 MB of UTF-8 text; it becomes
+// one of the command's protected inputs.
+inline toml::table parse_toml(const std::string& path) {
+  return parse_toml_text(read_input_file(path, 1u << 20, "TOML file"), path);
 }
 
 }  // namespace clumpkit::dem

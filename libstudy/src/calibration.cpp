@@ -14,15 +14,16 @@ namespace clumpkit::study {
 namespace {
 
 double parse_number(const std::string& s, const std::string& what) {
-  std::size_t used = 0;
-  double x = NAN;
-  try {
-    x = std::stod(s, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used == 0 || used != s.size() || !std::isfinite(x)) throw Error(fmt::format("{}: '{}' is not a finite number", what, s));
-  return x;
+  const auto x = finite_number(s);
+  if (!x) throw Error(fmt::format("{}: '{}' is not a finite number", what, s));
+  return *x;
+}
+
+// A factor's range, and both its ends as the config reader checks its key.
+void check_factor(const Factor& f, const dem::PilingConfig& base) {
+  if (!(f.lo < f.hi)) throw Error(fmt::format("--factor {}: the low end must be below the high end", f.key));
+  dem::with_piling_value(base, f.key, f.lo, "--factor");
+  dem::with_piling_value(base, f.key, f.hi, "--factor");
 }
 
 dem::PilingConfig with_factors(const dem::PilingConfig& base, const std::vector<Factor>& factors, const std::vector<double>& natural) {
@@ -107,9 +108,7 @@ Factor parse_factor(const std::string& text, const dem::PilingConfig& base) {
   f.key = text.substr(0, eq);
   f.lo = parse_number(text.substr(eq + 1, colon - eq - 1), "--factor " + f.key + " low end");
   f.hi = parse_number(text.substr(colon + 1), "--factor " + f.key + " high end");
-  if (!(f.lo < f.hi)) throw Error(fmt::format("--factor '{}': the low end must be below the high end", text));
-  dem::with_piling_value(base, f.key, f.lo, "--factor");  // both ends as the config reader checks them
-  dem::with_piling_value(base, f.key, f.hi, "--factor");
+  check_factor(f, base);
   return f;
 }
 
@@ -125,9 +124,7 @@ CalibrationResult run_calibration(const CalibrationSpec& spec, const shape::Clum
   std::set<std::string> keys;
   for (const Factor& f : out.factors) {
     if (!keys.insert(f.key).second) throw Error(fmt::format("--factor {} is given twice", f.key));
-    if (!(f.lo < f.hi)) throw Error(fmt::format("--factor {}: the low end must be below the high end", f.key));
-    dem::with_piling_value(spec.config, f.key, f.lo, "--factor");
-    dem::with_piling_value(spec.config, f.key, f.hi, "--factor");
+    check_factor(f, spec.config);
   }
   for (const auto& [m, what] : {std::pair{spec.internal, "--measured-internal"}, std::pair{spec.external, "--measured-external"}})
     if (!(m.mean >= 0 && m.mean <= 90)) throw Error(fmt::format("{} must be an angle in [0, 90] degrees", what));

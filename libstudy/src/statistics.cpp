@@ -31,20 +31,26 @@ double student_t_quantile(double p, double dof) {
   return boost::math::quantile(boost::math::students_t_distribution<double>(dof), p);
 }
 
+std::optional<double> finite_number(const std::string& text) {
+  std::size_t used = 0;
+  double x = NAN;
+  try {
+    x = std::stod(text, &used);
+  } catch (const std::exception&) {
+    return std::nullopt;
+  }
+  if (used == 0 || used != text.size() || !std::isfinite(x)) return std::nullopt;
+  return x;
+}
+
 Measured parse_measured(const std::string& text, const std::string& what, double lo, double hi, const std::string& unit) {
   std::vector<double> v;
   std::stringstream ss(text);
   for (std::string item; std::getline(ss, item, ':');) {
-    std::size_t used = 0;
-    double x = NAN;
-    try {
-      x = std::stod(item, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used != item.size() || !std::isfinite(x))
+    const auto x = finite_number(item);
+    if (!x)
       throw Error(fmt::format("{} '{}': '{}' is not a finite number; write MEAN, MEAN:SD or MEAN:SD:N (e.g. 41.1:1.5:5)", what, text, item));
-    v.push_back(x);
+    v.push_back(*x);
   }
   if (v.empty() || v.size() > 3) throw Error(fmt::format("{} '{}': write MEAN, MEAN:SD or MEAN:SD:N (e.g. 41.1:1.5:5)", what, text));
   Measured m;

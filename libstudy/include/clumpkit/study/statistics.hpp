@@ -3,6 +3,7 @@
 // of a small sample (Student t), laboratory values given with their spread, and Welch's t-test
 // for "statistically equal" (Boost.Math for the t distribution).
 #include <cmath>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -28,6 +29,9 @@ struct Measured {
   int n = 0;
   bool has_spread() const { return std::isfinite(sd) && n >= 2; }
 };
+// The whole of `text` read as a finite number, or nothing ("", "1x", "nan", "1e400").
+std::optional<double> finite_number(const std::string& text);
+
 // "41.1", "41.1:1.2" (sd; n taken as 3, said by the caller) or "41.1:1.2:5"; errors name `what`
 // and the range [lo, hi] of the mean, in `unit`.
 Measured parse_measured(const std::string& text, const std::string& what, double lo = 0, double hi = 90,
