@@ -6,6 +6,7 @@
 #include "clumpkit/dem/output.hpp"
 #include "clumpkit/dem/piling_readout.hpp"
 #include "clumpkit/dem/step.hpp"
+#include "clumpkit/dem/time_step.hpp"
 #include "clumpkit/error.hpp"
 #include "clumpkit/shape/clump_metrics.hpp"
 #include "clumpkit/shape/size_family.hpp"
@@ -128,6 +129,7 @@ struct RunState {
   int phase = 0;  // 0 fill and settle, 1 drain
   double open_time = 0, bulk_density = 0, wall_seconds = 0;
   double quiet_since = -1;  // start of the current stretch below rest_speed (s)
+  double max_overlap = 0;   // the largest overlap over radius seen at the checks
   int particles = 0;
   std::vector<std::string> notes;
   std::vector<Readout> readouts;  // the drain's read-outs since the panels stopped
@@ -136,7 +138,7 @@ struct RunState {
 void save_state(const std::filesystem::path& dir, const RunState& s) {
   nlohmann::json j{{"phase", s.phase}, {"open_time", s.open_time}, {"bulk_density", s.bulk_density},
                    {"wall_seconds", s.wall_seconds}, {"particles", s.particles}, {"notes", s.notes},
-                   {"quiet_since", s.quiet_since}, {"readouts", drain_readouts_json(s.readouts)}};
+                   {"quiet_since", s.quiet_since}, {"readouts", drain_readouts_json(s.readouts)}, {"max_overlap", s.max_overlap}};
   write_file_atomically(dir / "state.json", j.dump(1) + "\n");
 }
 
@@ -150,6 +152,7 @@ RunState load_state(const std::filesystem::path& dir) {
     s.wall_seconds = j.at("wall_seconds"), s.particles = j.at("particles"), s.quiet_since = j.at("quiet_since");
     s.notes = j.at("notes").get<std::vector<std::string>>();
     s.readouts = drain_readouts_from_json(j.at("readouts"));
+    s.max_overlap = j.value("max_overlap", 0.0);
     return s;
   } catch (const nlohmann::json::exception& e) {
     throw Error(fmt::format("{} is damaged ({}); start the run afresh", (dir / "state.json").string(), e.what()));
@@ -258,6 +261,13 @@ ReposeResult run_piling(const PilingConfig& c, const shape::Clump& clump, const 
   const int check_every = std::max(1, static_cast<int>(P::rest_check_every / w.dt));  // every simulated millisecond
   const long readout_every = check_every * std::max(1L, std::lround(c.readout_every / (check_every * w.dt)));  // on a check step
   const double d_eq = equivalent_diameter(clump);
+  // The blow-up limit: a seed of the smallest class landing on its smallest sphere after the
+  // longer of the two falls (insertion to plates, plates to floor) sets it (time_step.hpp).
+  const auto classes = size_class_scales(c);
+  const double s_min = *std::min_element(classes.begin(), classes.end());
+  const double landing = std::sqrt(2 * g * std::max(plan.insert_top - c.divider(), c.divider()));
+  const double limit = overlap_limit(P::overlap_limit, body_template(clump).mass * s_min * s_min * s_min, clump.min_radius() * s_min,
+                                     w.materials[seed_material].elastic, landing);
   std::string ended = "max_time";
   bool rested = false;
   double& quiet_since = state.quiet_since;
@@ -271,10 +281,11 @@ ReposeResult run_piling(const PilingConfig& c, const shape::Clump& clump, const 
     if (std::llround(w.time / w.dt) % check_every) continue;  // on the run's own step count, so a resume checks alike
     bool finite = true;
     for (const auto& b : w.bodies) finite = finite && b.x.allFinite() && b.v.allFinite();
-    if (!finite || w.max_overlap_ratio > P::overlap_limit)
+    if (!finite || w.max_overlap_ratio > limit)
       throw Error(fmt::format("the piling run blew up at t = {:.4g} s ({}); lower time_step_fraction (now {:g}) or raise "
-                              "the seed's shear modulus", w.time, finite ? fmt::format("overlap beyond {:g} % of a radius", 100 * P::overlap_limit) : "a non-finite state",
+                              "the seed's shear modulus", w.time, finite ? fmt::format("overlap beyond {:.0f} % of a radius", 100 * limit) : "a non-finite state",
                               c.time_step_fraction));
+    state.max_overlap = std::max(state.max_overlap, w.max_overlap_ratio);
     const double v = rms_speed(w);
     if (v >= c.rest_speed) quiet_since = -1;
     else if (quiet_since < 0) quiet_since = w.time;
@@ -338,6 +349,12 @@ ReposeResult run_piling(const PilingConfig& c, const shape::Clump& clump, const 
                                   c.drain_end == DrainEnd::converged ? "read-out converged" : "seeds came to rest", rms_speed(w)));
   read_out(c, seed_spheres(w), d_eq, r);
   r.drain_end = ended;
+  r.max_overlap = state.max_overlap;
+  if (state.max_overlap > P::overlap_limit)
+    r.notes.push_back(fmt::format("the largest overlap was {:.0f} % of a sphere's radius (seeds landing at up to {:.2f} m/s; this run's limit "
+                                  "{:.0f} %): Hertz's law is rough there; a stiffer seed (seed.shear_modulus, now {:.3g} Pa) keeps contacts "
+                                  "smaller (docs/piling.md: the angles did not move with a four times stiffer seed)",
+                                  100 * state.max_overlap, landing, 100 * limit, c.seed_shear_modulus));
   r.drain_readouts = state.readouts;
   r.bulk_density = state.bulk_density;
   r.solid_fraction = state.bulk_density / clump.density;

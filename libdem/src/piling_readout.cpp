@@ -137,6 +137,7 @@ std::string repose_json(const ReposeResult& r, const PilingConfig& c) {
                    {"wall_seconds", r.wall_seconds},
                    {"time_step", r.time_step},
                    {"open_time", r.open_time},
+                   {"max_overlap_over_radius", r.max_overlap},
                    {"came_to_rest", r.came_to_rest},
                    {"drain_end", r.drain_end},
                    {"scale", c.scale},
@@ -175,6 +176,7 @@ ReposeResult repose_from_json(const std::filesystem::path& path) {
     r.simulated_seconds = j.at("simulated_seconds").get<double>(), r.wall_seconds = j.at("wall_seconds").get<double>();
     r.time_step = j.at("time_step").get<double>(), r.open_time = j.at("open_time").get<double>();
     r.came_to_rest = j.at("came_to_rest").get<bool>();
+    r.max_overlap = j.value("max_overlap_over_radius", 0.0);
     r.drain_end = j.at("drain_end").get<std::string>();
     r.notes = j.at("notes").get<std::vector<std::string>>();
     r.failed = j.value("failed", false);

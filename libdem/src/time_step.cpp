@@ -5,6 +5,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <limits>
 
 namespace clumpkit::dem {
@@ -22,6 +23,11 @@ TimeStepEstimate estimate_time_step(const World& w, double impact_speed) {
     }
   }
   return e;
+}
+
+double overlap_limit(double floor, double body_mass, double r_min, const ElasticProperties& seed, double impact_speed) {
+  const double E = 1 / ((1 - seed.poisson_ratio * seed.poisson_ratio) / seed.youngs_modulus);  // against a rigid wall
+  return std::max(floor, 1.5 * hertz_max_overlap(body_mass, r_min, E, impact_speed) / r_min);
 }
 
 void check_time_step(const World& w, double dt, double max_fraction, double impact_speed, bool force) {

@@ -146,4 +146,9 @@ inline double hertz_contact_time(double m_eff, double r_eff, double youngs_eff, 
   return 2.87 * std::pow(m_eff * m_eff / (r_eff * youngs_eff * youngs_eff * v), 0.2);
 }
 
+// Largest overlap of an undamped Hertz impact at speed v: (15 m* v^2 / (16 E* sqrt(R*)))^(2/5).
+inline double hertz_max_overlap(double m_eff, double r_eff, double youngs_eff, double v) {
+  return std::pow(15 * m_eff * v * v / (16 * youngs_eff * std::sqrt(r_eff)), 0.4);
+}
+
 }  // namespace clumpkit::dem

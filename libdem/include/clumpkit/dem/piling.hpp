@@ -35,7 +35,7 @@ struct PilingProtocol {
   static constexpr double drain_min = 0.15;          // s after the panels stopped before the rest rule may end the drain
   static constexpr double insert_gap = 1e-4;         // m between the plates and the insertion region
   static constexpr double fill_fraction = 0.5;       // solid fraction the struck fill is planned for
-  static constexpr double overlap_limit = 0.2;       // blow-up: an overlap beyond this fraction of a radius
+  static constexpr double overlap_limit = 0.2;       // blow-up: an overlap beyond this fraction of a radius, or beyond 1.5 x Hertz's estimate for the landing (time_step.hpp)
   static constexpr int insertion_tries = 20000;      // random trials per seed
   static constexpr double rest_check_every = 1e-3;   // s of simulated time between the rest checks (native)
   static constexpr double deck_rest_check_every = 1e-2;  // s between the LIGGGHTS deck's checks (each a `run` of its own)
@@ -143,6 +143,7 @@ struct ReposeResult {
   int spheres = 0;
   double simulated_seconds = 0, wall_seconds = 0, time_step = 0;
   double open_time = 0;        // s, when the panels started to move
+  double max_overlap = 0;      // native: the largest overlap over a sphere's radius at the run's checks
   bool came_to_rest = false;   // false: stopped at max_time
   std::string drain_end;       // the rule that ended the drain ("converged", "rest", "max_time")
   struct DrainReadout {
