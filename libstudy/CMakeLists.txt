@@ -2,7 +2,8 @@
 # and their statistics. Above libdem and libshape; knows no CLI.
 find_package(Boost REQUIRED)
 add_library(clumpkit_study src/statistics.cpp src/design.cpp src/response_surface.cpp src/pile_jobs.cpp src/sphere_count_study.cpp
-            src/study_report.cpp src/calibration.cpp src/calibration_report.cpp)
+            src/study_report.cpp src/calibration.cpp src/calibration_report.cpp src/calibration_plots.cpp
+            src/sample_comparison.cpp src/sample_input.cpp src/job_pool.cpp src/meter_campaign.cpp)
 add_library(clumpkit::study ALIAS clumpkit_study)
 target_include_directories(clumpkit_study PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(clumpkit_study PUBLIC clumpkit::dem clumpkit::shape PRIVATE Boost::headers fmt::fmt nlohmann_json::nlohmann_json ${CLUMPKIT_NLOPT})

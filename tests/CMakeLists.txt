@@ -33,7 +33,7 @@ clumpkit_test(shape_fit_tests unit
   shape/export_readers_test.cpp)
 
 clumpkit_test(dem_tests unit dem/contact_validation_test.cpp dem/scenario_test.cpp dem/mesh_wall_test.cpp dem/repose_test.cpp
-  dem/repose_heaps_test.cpp dem/size_classes_test.cpp dem/piling_test.cpp dem/sort_bodies_test.cpp)
+  dem/repose_heaps_test.cpp dem/size_classes_test.cpp dem/piling_test.cpp dem/sort_bodies_test.cpp dem/seed_meter_test.cpp)
 add_dependencies(dem_tests clumpkit)
 target_link_libraries(dem_tests PRIVATE clumpkit::dem)
 
@@ -41,10 +41,13 @@ clumpkit_test(engine_tests engines engines/engines_test.cpp engines/dem_cross_ch
 target_link_libraries(engine_tests PRIVATE clumpkit::dem)
 set_tests_properties(${engine_tests_TESTS} PROPERTIES ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
 
-clumpkit_test(cli_tests integration cli/cli_mesh_test.cpp cli/cli_fit_test.cpp cli/cli_export_test.cpp cli/cli_study_test.cpp)
+clumpkit_test(cli_tests integration cli/cli_mesh_test.cpp cli/cli_fit_test.cpp cli/cli_export_test.cpp cli/cli_study_test.cpp
+  cli/cli_meter_test.cpp)
 add_dependencies(cli_tests clumpkit)
+target_link_libraries(cli_tests PRIVATE clumpkit::dem)
 
-clumpkit_test(study_tests unit study/statistics_test.cpp study/sphere_count_choice_test.cpp study/calibration_test.cpp)
+clumpkit_test(study_tests unit study/statistics_test.cpp study/sphere_count_choice_test.cpp study/calibration_test.cpp
+               study/sample_comparison_test.cpp)
 target_link_libraries(study_tests PRIVATE clumpkit::study)
 
 clumpkit_test(bad_input_tests bad_input cli/bad_input_test.cpp)

@@ -10,7 +10,10 @@ add_executable(clumpkit
   pile_run.cpp
   cmd_study.cpp
   cmd_calibrate.cpp
+  calibration_options.cpp
   cmd_repose.cpp
+  cmd_compare.cpp
+  cmd_meter.cpp
   report.cpp
 )
 target_compile_definitions(clumpkit PRIVATE CLUMPKIT_VERSION="${PROJECT_VERSION}")

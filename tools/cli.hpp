@@ -21,6 +21,8 @@ void add_pile_command(CLI::App& app, Status& status);
 void add_study_command(CLI::App& app, Status& status);
 void add_repose_command(CLI::App& app, Status& status);
 void add_calibrate_command(CLI::App& app, Status& status);
+void add_compare_command(CLI::App& app, Status& status);
+void add_meter_command(CLI::App& app, Status& status);
 
 // Adds `--units mm|cm|m|in` (default mm) bound to `units`.
 CLI::Option* add_units_option(CLI::App& cmd, std::string& units);

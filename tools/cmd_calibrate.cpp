@@ -5,6 +5,7 @@
 #include "clumpkit/error.hpp"
 #include "clumpkit/shape/clump_file.hpp"
 #include "clumpkit/study/calibration.hpp"
+#include "calibration_options.hpp"
 #include "pile_run.hpp"
 
 #include <fmt/format.h>
@@ -16,39 +17,25 @@ namespace clumpkit::cli {
 namespace {
 
 struct CalibrateArgs {
-  std::string clump, config, dir = "out/calibration", preset = "study", design, engine = "native";
-  std::string measured_internal, measured_external, measured_bulk;
-  std::vector<std::string> factors;
+  std::string clump, config, dir = "out/calibration", preset = "study", engine = "native";
+  std::string measured_internal, measured_external;
+  CalibrationOptions calibration;
   double tolerance = 2;
   std::optional<double> scale;
-  int centre_points = 3, confirmations = 3, jobs = 1, processes = 1;
+  int jobs = 1, processes = 1;
 };
 
 void calibrate(const CalibrateArgs& a) {
-  study::CalibrationSpec spec;
-  spec.internal = measured_option(a.measured_internal, "--measured-internal");
-  spec.external = measured_option(a.measured_external, "--measured-external");
-  if (!a.measured_bulk.empty()) spec.bulk = measured_option(a.measured_bulk, "--measured-bulk", 1, 20000, "kg/m^3");
   if (!std::isfinite(a.tolerance) || a.tolerance <= 0 || a.tolerance > 45)
     throw Error(fmt::format("--tolerance {} is out of range; give degrees from 0 to 45", a.tolerance));
   if (a.jobs < 1 || a.jobs > 256) throw Error("--jobs must be 1 to 256");
-  if (a.confirmations < 2 || a.confirmations > 100) throw Error("--confirm must be 2 to 100 piles");
-  spec.tolerance = a.tolerance;
-  spec.confirmations = a.confirmations;
   const dem::PilingConfig base = dem::piling_preset(a.preset, "--preset");
-  spec.config = a.config.empty() ? base : dem::load_piling_config(a.config, base);
-  apply_scale_option(spec.config, a.scale);
-  for (const auto& f : a.factors) spec.factors.push_back(study::parse_factor(f, spec.config));
-  const std::size_t k = spec.factors.empty() ? study::default_calibration_factors().size() : spec.factors.size();
-  // Box-Behnken needs three factors: fewer get the face-centred central composite.
-  spec.design = study::parse_design(a.design.empty() ? (k >= 3 ? "bbd" : "ccd") : a.design);
-  spec.design.centre_points = a.centre_points;
-  study::design_points(spec.design, static_cast<int>(k));  // a design too small for its surface, before the first line
-  spec.piles.engine = dem::parse_piling_engine(a.engine, "--engine");
-  spec.piles.processes = a.processes;
-  spec.piles.jobs = a.jobs;
-  dem::check_piling_engine(spec.piles.engine, spec.piles.processes);
-  spec.dir = a.dir;
+  dem::PilingConfig config = a.config.empty() ? base : dem::load_piling_config(a.config, base);
+  apply_scale_option(config, a.scale);
+  const study::CalibrationSpec spec =
+      calibration_spec(a.calibration, measured_option(a.measured_internal, "--measured-internal"),
+                       measured_option(a.measured_external, "--measured-external"), a.tolerance, config,
+                       {dem::parse_piling_engine(a.engine, "--engine"), a.processes, false, a.jobs}, a.dir);
   const shape::Clump clump = shape::read_clump_file(a.clump).clump;
 
   const dem::PilingConfig& c = spec.config;
@@ -71,14 +58,7 @@ void add_calibrate_command(CLI::App& app, Status&) {
   cmd->add_option("CLUMP", a->clump, "clump file (clumpkit fit or import)")->required();
   cmd->add_option("--measured-internal", a->measured_internal, "measured internal (drained) angle, degrees: MEAN[:SD[:N]]")->required();
   cmd->add_option("--measured-external", a->measured_external, "measured external (poured) angle, degrees: MEAN[:SD[:N]]")->required();
-  cmd->add_option("--measured-bulk", a->measured_bulk, "measured bulk density, kg/m^3 (also a response when given)");
-  cmd->add_option("--factor", a->factors,
-                  "KEY=LO:HI, a piling-config key and its range, repeatable (default: seed_seed.friction=0.34:0.67 and "
-                  "seed_seed.rolling_friction=0.01:0.09)");
-  cmd->add_option("--design", a->design, "bbd (3-5 factors), ccd (face-centred central composite) or lhs:K (default: bbd, or "
-                                         "ccd for fewer than 3 factors)");
-  cmd->add_option("--centre-points", a->centre_points, "piles at the design's centre (the pure error)")->default_val(3);
-  cmd->add_option("--confirm", a->confirmations, "confirmation piles at the optimum")->default_val(3);
+  add_calibration_options(*cmd, a->calibration);
   cmd->add_option("--tolerance", a->tolerance, "degrees: how near the measured angles the confirmation must come")->default_val(2);
   cmd->add_option("--jobs", a->jobs, "piles run at once (threads are shared out)")->default_val(1);
   cmd->add_option("--scale", a->scale, "box scale (the seeds keep their size)");

@@ -5,10 +5,14 @@
 #include "clumpkit/shape/mesh_health.hpp"
 #include "clumpkit/shape/mesh_io.hpp"
 #include "clumpkit/study/sphere_count_study.hpp"
+#include "calibration_options.hpp"
+#include "clumpkit/shape/clump_file.hpp"
+#include "clumpkit/study/calibration.hpp"
 #include "pile_run.hpp"
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <memory>
 #include <sstream>
 
@@ -20,9 +24,37 @@ struct StudyArgs {
   std::string measured_internal, measured_external, engine = "native";
   double tolerance = 2;
   std::optional<double> scale;
-  int repeats = 3, jobs = 1, processes = 1;
-  bool frames = false;
+  int repeats = 3, jobs = 1, processes = 1, calibrate_at = 0;
+  bool frames = false, calibrate = false;
+  CalibrationOptions calibration;
 };
+
+// `--calibrate`: the contact set fitted at one N first (the paper calibrated before it compared
+// counts); the study then runs with the calibrated config. Returns the line the report carries.
+std::string calibrate_first(const StudyArgs& a, study::StudySpec& spec, const shape::Mesh& mesh) {
+  const int n = a.calibrate_at > 0 ? a.calibrate_at : *std::max_element(spec.counts.begin(), spec.counts.end());
+  const auto dir = spec.dir / "calibration";
+  const study::CalibrationSpec cal = calibration_spec(a.calibration, spec.internal, spec.external, spec.tolerance, spec.config,
+                                                      {spec.engine, spec.processes, false, spec.jobs}, dir);
+  double seconds = 0;
+  const shape::ClumpDocument doc = study::fit_study_clump(spec, mesh, n, &seconds);
+  std::filesystem::create_directories(dir);
+  shape::write_clump_file(dir / "clump.json", doc);
+  fmt::print("calibration at N={} (precision {:.3f}, fitted in {:.1f} s), {}\n", n, doc.metrics->precision, seconds, study::design_name(cal.design));
+  std::fflush(stdout);
+  const study::CalibrationResult r = study::run_calibration(cal, doc.clump, {}, [](const study::CalibrationProgress& p) {
+    fmt::print("{}\n", p.message);
+    std::fflush(stdout);
+  });
+  study::write_calibration_report(cal, r);
+  fmt::print("{}\n\n", r.verdict);
+  spec.config = r.calibrated;
+  std::string values;
+  for (std::size_t i = 0; i < r.factors.size(); ++i) values += fmt::format("{}{} = {:.4g}", i ? ", " : "", r.factors[i].key, r.optimum[i]);
+  return fmt::format("calibrated at N = {} ({}; calibration/calibration.md), {}", n, values,
+                     r.confirmed ? "its confirmation piles within the tolerance of the measured angles"
+                                 : "its confirmation piles NOT within the tolerance of the measured angles (the verdict there says why)");
+}
 
 std::vector<int> parse_counts(const std::string& text) {
   std::vector<int> out;
@@ -68,6 +100,9 @@ void study(const StudyArgs& a) {
   std::string warning;
   shape::require_closed_solid(mesh, fmt::format("'{}'", a.mesh), &warning);
   if (!warning.empty()) warn(warning);
+  if (a.calibrate) spec.calibration = calibrate_first(a, spec, mesh);
+  else if (a.calibrate_at > 0 || !a.calibration.factors.empty() || !a.calibration.design.empty())
+    throw Error("--calibrate-at, --factor and --design belong to --calibrate; add it, or leave them out");
   const dem::PilingConfig& c = spec.config;
   fmt::print("box {:.0f} x {:.0f} x {:.0f} mm (scale {:g}), {} piles per count, {} at a time, engine {}\n", c.L() * 1e3, c.H() * 1e3,
              c.W() * 1e3, c.scale, spec.repeats, spec.jobs, a.engine);
@@ -102,6 +137,10 @@ void add_study_command(CLI::App& app, Status&) {
   cmd->add_option("--engine", a->engine, "native or liggghts")->default_val("native");
   cmd->add_option("--np", a->processes, "MPI processes per pile for --engine liggghts")->default_val(1);
   cmd->add_flag("--frames", a->frames, "write VTP frames of every pile");
+  cmd->add_flag("--calibrate", a->calibrate, "calibrate the contact set at one N first (calibrate's design, surfaces and "
+                                             "confirmation), then compare the counts with it");
+  cmd->add_option("--calibrate-at", a->calibrate_at, "the N to calibrate at (default the largest count)");
+  add_calibration_options(*cmd, a->calibration);
   add_units_option(*cmd, a->units);
   cmd->add_option("-o,--output", a->dir, "output directory")->default_val("out/study");
   cmd->callback([a] { study(*a); });

@@ -67,6 +67,8 @@ int main(int argc, char** argv) {
   clumpkit::cli::add_study_command(app, status);
   clumpkit::cli::add_calibrate_command(app, status);
   clumpkit::cli::add_repose_command(app, status);
+  clumpkit::cli::add_compare_command(app, status);
+  clumpkit::cli::add_meter_command(app, status);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

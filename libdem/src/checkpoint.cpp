@@ -18,7 +18,7 @@
 namespace clumpkit::dem {
 namespace {
 
-constexpr char magic[8] = {'C', 'K', 'D', 'E', 'M', 'C', 'P', '5'};
+constexpr char magic[8] = {'C', 'K', 'D', 'E', 'M', 'C', 'P', '6'};
 constexpr char older_magic[7] = {'C', 'K', 'D', 'E', 'M', 'C', 'P'};
 
 
@@ -67,8 +67,9 @@ void write_checkpoint(const std::filesystem::path& path, const World& w, const R
   o.put(static_cast<std::uint64_t>(w.bodies.size()));
   for (const auto& b : w.bodies) {
     o.vec(b.x), o.vec(b.v), o.put(b.q.w()), o.put(b.q.x()), o.put(b.q.y()), o.put(b.q.z()), o.vec(b.L);
-    o.put(b.mass), o.vec(b.inertia), o.put(static_cast<int>(b.fixed)), o.vec(b.force), o.vec(b.torque);
+    o.put(b.mass), o.vec(b.inertia), o.put(static_cast<int>(b.fixed)), o.vec(b.force), o.vec(b.torque), o.put(b.id);
   }
+  o.put(w.next_body_id);
   // Contact histories in key order, so the file itself is deterministic.
   const std::vector<HistoryRecord> histories = contact_histories(w);
   o.put(static_cast<std::uint64_t>(histories.size()));
@@ -78,6 +79,13 @@ void write_checkpoint(const std::filesystem::path& path, const World& w, const R
   for (double t : c.frame_times) o.put(t);
   o.put(static_cast<std::uint64_t>(c.batches_done.size()));
   for (int b : c.batches_done) o.put(b);
+  o.put(static_cast<std::uint64_t>(c.counters.seen.size()));
+  for (const auto& seen : c.counters.seen) {
+    o.put(static_cast<std::uint64_t>(seen.size()));
+    o.bytes.append(reinterpret_cast<const char*>(seen.data()), seen.size());
+  }
+  o.put(static_cast<std::uint64_t>(c.counters.events.size()));
+  for (const auto& e : c.counters.events) o.put(e.time), o.put(e.counter), o.put(e.body);
   o.put(static_cast<std::uint64_t>(w.spheres.size()));
   for (const auto& s : w.spheres) o.put(s.body), o.vec(s.offset), o.put(s.radius), o.put(s.material);
   o.put(fnv1a(o.bytes));
@@ -117,8 +125,11 @@ void read_checkpoint(const std::filesystem::path& path, World& w, RunCursor& c, 
     const double qw = in.get<double>(), qx = in.get<double>(), qy = in.get<double>(), qz = in.get<double>();
     b.q = Eigen::Quaterniond(qw, qx, qy, qz);
     b.L = in.vec(), b.mass = in.get<double>(), b.inertia = in.vec(), b.fixed = in.get<int>() != 0;
-    b.force = in.vec(), b.torque = in.vec();
+    b.force = in.vec(), b.torque = in.vec(), b.id = in.get<std::uint64_t>();
   }
+  w.next_body_id = in.get<std::uint64_t>();
+  for (const auto& b : w.bodies)
+    if (b.id >= w.next_body_id) throw Error(fmt::format("checkpoint '{}' is corrupt (a body id beyond the ids given)", path.string()));
   std::vector<HistoryRecord> histories(in.count(1000000000));
   for (auto& h : histories) h.a = in.get<std::uint64_t>(), h.b = in.get<std::uint64_t>(), h.shear = in.vec(), h.roll = in.vec();
   c.next_output = in.get<double>();
@@ -126,6 +137,17 @@ void read_checkpoint(const std::filesystem::path& path, World& w, RunCursor& c, 
   for (double& t : c.frame_times) t = in.get<double>();
   c.batches_done.resize(in.count(100000000));
   for (int& b : c.batches_done) b = in.get<int>();
+  c.counters.seen.resize(in.count(10000));
+  for (auto& seen : c.counters.seen) {
+    seen.resize(in.count(w.next_body_id));
+    for (auto& s : seen) s = in.get<std::uint8_t>();
+  }
+  c.counters.events.resize(in.count(w.next_body_id * c.counters.seen.size()));
+  for (auto& e : c.counters.events) {
+    e.time = in.get<double>(), e.counter = in.get<int>(), e.body = in.get<std::uint64_t>();
+    if (e.counter < 0 || e.counter >= static_cast<int>(c.counters.seen.size()))
+      throw Error(fmt::format("checkpoint '{}' is corrupt (a count of an unknown counter)", path.string()));
+  }
   w.spheres.resize(in.count(1000000000));
   for (auto& s : w.spheres) {
     s.body = in.get<int>(), s.offset = in.vec(), s.radius = in.get<double>(), s.material = in.get<int>();

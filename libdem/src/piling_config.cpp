@@ -68,13 +68,7 @@ PilingConfig parse_piling_config(const std::string& text, const std::string& ori
 }
 
 PilingConfig with_piling_value(const PilingConfig& base, const std::string& key, double value, const std::string& origin) {
-  const std::size_t dot = key.find('.');
-  if (dot == std::string::npos || dot == 0 || dot + 1 == key.size() || key.find('.', dot + 1) != std::string::npos ||
-      key.find_first_of(" \t\n\"'=[]#") != std::string::npos)
-    throw Error(fmt::format("{}: '{}' is not a piling-config key; give SECTION.KEY as in docs/piling.md (seed_seed.friction)",
-                            origin, key));
-  return parse_piling_config(fmt::format("[{}]\n{} = {:.17g}\n", key.substr(0, dot), key.substr(dot + 1), value),
-                             origin, base);
+  return parse_piling_config(single_value_toml(key, value, origin, "piling-config", "as in docs/piling.md: seed_seed.friction"), origin, base);
 }
 
 std::string piling_config_toml(const PilingConfig& c) {

@@ -27,7 +27,7 @@ namespace clumpkit::dem {
 Scenario load_scenario(const std::filesystem::path& path) {
   Reader r{path.string()};
   const toml::table root = parse_toml(path.string());
-  r.only(root, "", {"simulation", "material", "interaction", "wall", "bodies", "output"});
+  r.only(root, "", {"simulation", "material", "interaction", "wall", "bodies", "counter", "output"});
   Scenario s;
   s.identity = "scenario " + shape::file_hash(path);
   World& w = s.world;
@@ -207,6 +207,35 @@ Scenario load_scenario(const std::filesystem::path& path) {
     s.groups.push_back(g);
   }
 
+  // Counters: planes or boxes that count the bodies crossing into them.
+  if (const auto* counters = r.tables(root, "counter"))
+    for (std::size_t i = 0; i < counters->size(); ++i) {
+      const auto& t = *(*counters)[i].as_table();
+      const std::string at = fmt::format("counter[{}].", i);
+      Counter c;
+      c.name = r.text(t, at, "name", fmt::format("counter{}", i));
+      if (c.name.empty() || c.name.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-") != std::string::npos)
+        r.fail(at + "name", "use letters, digits, '_' and '-' only (it names a series.csv column)");
+      for (const auto& other : s.counters)
+        if (other.name == c.name) r.fail(at + "name", "'" + c.name + "' is used twice");
+      const std::string type = r.text(t, at, "type", std::string("plane"));
+      if (type == "plane") {
+        r.only(t, at, {"name", "type", "point", "normal"});
+        c.point = r.vec3(t, at, "point", std::nullopt);
+        c.normal = r.vec3(t, at, "normal", Eigen::Vector3d::UnitZ());
+        if (c.normal.norm() == 0) r.fail(at + "normal", "must not be zero (it points to the side bodies come from)");
+        c.normal.normalize();
+      } else if (type == "box") {
+        r.only(t, at, {"name", "type", "lo", "hi"});
+        c.box = true;
+        c.lo = r.vec3(t, at, "lo", std::nullopt), c.hi = r.vec3(t, at, "hi", std::nullopt);
+        if ((c.hi - c.lo).minCoeff() <= 0) r.fail(at + "hi", "must exceed lo in every coordinate");
+      } else {
+        r.fail(at + "type", "'" + type + "' is not one of plane, box");
+      }
+      s.counters.push_back(c);
+    }
+
   // Time step: explicit, or a fraction of the Rayleigh step; checked either way.
   const TimeStepEstimate e = estimate_time_step(w, impact_speed);
   w.dt = dt > 0 ? dt : fraction * e.rayleigh;
@@ -255,6 +284,21 @@ std::string resumed_series(const std::filesystem::path& path, const std::string&
   return out;
 }
 
+// series.csv: the world's columns, then one count_NAME per counter.
+std::string series_header(const World& w, const std::vector<Counter>& counters) {
+  std::string h = time_series_header(w);
+  if (counters.empty()) return h;
+  h.pop_back();
+  return h + counter_header(counters) + "\n";
+}
+
+std::string series_row(const World& w, const std::vector<Counter>& counters, const CounterState& state) {
+  std::string row = time_series_row(w);
+  if (counters.empty()) return row;
+  row.pop_back();
+  return row + counter_row(state, counters.size()) + "\n";
+}
+
 // Refused before any work: a body that starts behind a plane wall, or into it by more than the
 // overlap a run allows, would be thrown out by the first contact force (the blow-up message
 // would then blame the time step).
@@ -292,9 +336,9 @@ RunSummary run_scenario(Scenario& s, const std::filesystem::path& dir,
   std::string series;
   if (control.resume) {
     read_checkpoint(checkpoint, w, cursor, s.identity);
-    series = resumed_series(dir / "series.csv", time_series_header(w), w.time + 0.5 * w.dt);
+    series = resumed_series(dir / "series.csv", series_header(w, s.counters), w.time + 0.5 * w.dt);
   } else {
-    series = time_series_header(w);
+    series = series_header(w, s.counters);
   }
   FrameSeries frames(dir, "frame", cursor.frame_times);
   RunSummary sum;
@@ -325,11 +369,13 @@ RunSummary run_scenario(Scenario& s, const std::filesystem::path& dir,
     // The series first: a kill between the two renames leaves rows past the checkpoint, which a
     // resume drops, never a checkpoint past the series.
     write_file_atomically(dir / "series.csv", series);
+    if (!s.counters.empty()) write_file_atomically(dir / "counts.csv", count_events_csv(s.counters, cursor.counters));
     write_checkpoint(checkpoint, w, cursor, s.identity);
   };
+  if (!s.counters.empty() && !control.resume) update_counters(w, s.counters, cursor.counters);
   while (true) {
     if (w.time >= cursor.next_output - 0.5 * w.dt) {
-      series += time_series_row(w);
+      series += series_row(w, s.counters, cursor.counters);
       if (s.output.frames) frames.write(w);
       cursor.next_output += s.output.every;
       save();
@@ -351,6 +397,7 @@ RunSummary run_scenario(Scenario& s, const std::filesystem::path& dir,
     }
     step(w);
     ++sum.steps;
+    if (!s.counters.empty()) update_counters(w, s.counters, cursor.counters);
     bool finite = true;
     for (const auto& b : w.bodies) finite = finite && b.x.allFinite() && b.v.allFinite() && b.L.allFinite();
     const double e_now = finite && !driven ? mechanical() : e_ref;

@@ -218,6 +218,17 @@ inline toml::table parse_toml_text(const std::string& text, const std::string& o
   }
 }
 
+// One config value as TOML text, "[SECTION]\nKEY = value", for the readers' with_*_value: `key`
+// must be SECTION.KEY (an error names `origin`, the kind of config and an example key otherwise).
+inline std::string single_value_toml(const std::string& key, double value, const std::string& origin, const std::string& kind,
+                                     const std::string& example) {
+  const std::size_t dot = key.find('.');
+  if (dot == std::string::npos || dot == 0 || dot + 1 == key.size() || key.find('.', dot + 1) != std::string::npos ||
+      key.find_first_of(" \t\n\"'=[]#") != std::string::npos)
+    throw Error(fmt::format("{}: '{}' is not a {} key; give SECTION.KEY ({})", origin, key, kind, example));
+  return fmt::format("[{}]\n{} = {:.17g}\n", key.substr(0, dot), key.substr(dot + 1), value);
+}
+
 // Parses a TOML file. The file must be a regular file of at most 1 MB of UTF-8 text; it becomes
 // one of the command's protected inputs.
 inline toml::table parse_toml(const std::string& path) {

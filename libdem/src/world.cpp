@@ -16,6 +16,7 @@ int add_body(World& w, const std::vector<std::pair<Eigen::Vector3d, double>>& sp
   b.q = orientation.normalized();
   b.mass = mass;
   b.inertia = inertia;
+  b.id = w.next_body_id++;
   b.force = mass * w.gravity;  // no contact yet: valid forces when added during a run
   w.bodies.push_back(b);
   const int id = static_cast<int>(w.bodies.size()) - 1;

@@ -172,14 +172,17 @@ CalibrationResult run_calibration(const CalibrationSpec& spec, const shape::Clum
     for (const auto& r : out.runs) v.push_back((r.*get)());
     return v;
   };
-  out.responses.push_back({"internal angle", "°", spec.internal, 1 / spec.tolerance, {}, 0, 0, {}, {}, false});
-  out.responses.back().surface = fit_quadratic(coded, column(&CalibrationRun::internal), "internal-angle");
-  out.responses.push_back({"external angle", "°", spec.external, 1 / spec.tolerance, {}, 0, 0, {}, {}, false});
-  out.responses.back().surface = fit_quadratic(coded, column(&CalibrationRun::external), "external-angle");
-  if (with_bulk) {
-    out.responses.push_back({"bulk density", "kg/m³", spec.bulk, 1 / (spec.bulk_tolerance * spec.bulk.mean), {}, 0, 0, {}, {}, false});
-    out.responses.back().surface = fit_quadratic(coded, column(&CalibrationRun::bulk), "bulk-density");
-  }
+  const auto add = [&](const char* name, const char* unit, const Measured& m, double weight, double (CalibrationRun::*get)() const,
+                       const char* what) {
+    Response resp;
+    resp.name = name, resp.unit = unit, resp.measured = m, resp.weight = weight;
+    resp.simulated = column(get);
+    resp.surface = fit_quadratic(coded, resp.simulated, what);
+    out.responses.push_back(std::move(resp));
+  };
+  add("internal angle", "°", spec.internal, 1 / spec.tolerance, &CalibrationRun::internal, "internal-angle");
+  add("external angle", "°", spec.external, 1 / spec.tolerance, &CalibrationRun::external, "external-angle");
+  if (with_bulk) add("bulk density", "kg/m³", spec.bulk, 1 / (spec.bulk_tolerance * spec.bulk.mean), &CalibrationRun::bulk, "bulk-density");
 
   // The optimum inside the box, and what holds it there.
   const Objective objective{&out.responses};

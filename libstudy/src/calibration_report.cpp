@@ -1,5 +1,6 @@
 // The calibration's report: calibration.md, calibration.json and calibrated.toml.
 #include "clumpkit/atomic_file.hpp"
+#include "calibration_plots.hpp"
 #include "clumpkit/study/calibration.hpp"
 #include "report_format.hpp"
 
@@ -103,7 +104,16 @@ void write_calibration_report(const CalibrationSpec& spec, const CalibrationResu
   md += "\n## Response surfaces\n\nQuadratic in the coded factors (−1 at the low end, +1 at the high end), least squares, ± the "
         "coefficients' standard errors; lack of fit against the centre's replicates.\n\n" +
         surface_table(r);
-  md += "\n## Optimum\n\n";
+  std::vector<std::pair<std::string, std::string>> pictures;  // file, svg
+  if (r.factors.size() >= 2)
+    for (const auto& resp : r.responses) {
+      std::string file = "contour_" + resp.name.substr(0, resp.name.find(' ')) + ".svg";
+      pictures.emplace_back(file, contour_svg(r, resp));
+    }
+  pictures.emplace_back("predicted_vs_simulated.svg", predicted_vs_simulated_svg(r));
+  md += "\n";
+  for (const auto& [file, svg] : pictures) md += fmt::format("![{}]({})\n\n", file.substr(0, file.size() - 4), file);
+  md += "## Optimum\n\n";
   for (std::size_t i = 0; i < r.factors.size(); ++i) md += fmt::format("- {} = {:.4g}\n", r.factors[i].key, r.optimum[i]);
   for (const auto& f : r.at_bounds) md += fmt::format("- {}\n", f);
   md += "\n| response | measured | predicted (± se) | confirmed (95 % CI) | p | within tolerance |\n|---|---|---|---|---|---|\n";
@@ -116,6 +126,7 @@ void write_calibration_report(const CalibrationSpec& spec, const CalibrationResu
     md += "\n## Failed piles\n\n";
     for (const auto& f : r.failed) md += "- " + f + "\n";
   }
+  for (const auto& [file, svg] : pictures) write_file_atomically(spec.dir / file, svg);
   write_file_atomically(spec.dir / "calibration.json", j.dump(2) + "\n");
   write_file_atomically(spec.dir / "calibrated.toml",
                         "# The piling config at the calibration's optimum (calibration.md): every key.\n" +

@@ -1,11 +1,11 @@
 #include "clumpkit/study/pile_jobs.hpp"
 
 #include "clumpkit/atomic_file.hpp"
+#include "clumpkit/study/job_pool.hpp"
 
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <atomic>
 #include <fstream>
 #include <mutex>
 #include <thread>
@@ -39,47 +39,41 @@ std::vector<dem::ReposeResult> run_pile_jobs(const std::vector<PileJob>& jobs, c
                                              const std::function<void(const std::string&)>& say) {
   dem::check_piling_engine(o.engine, o.processes);
   std::vector<dem::ReposeResult> results(jobs.size());
-  std::atomic<std::size_t> next{0};
   std::mutex io;
-  const auto worker = [&] {
-    for (std::size_t j; (j = next++) < jobs.size();) {
-      const PileJob& job = jobs[j];
-      dem::PileRequest request;
-      request.dir = job.dir;
-      request.engine = o.engine;
-      request.processes = o.processes;
-      request.frames = o.frames;
-      // An unfinished run is resumed only when it is this pile's (the fingerprint it started with).
-      const std::string fingerprint = dem::pile_fingerprint(job.config, *job.clump, o.engine);
-      const auto stamp = request.dir / "fingerprint.txt";
-      request.resume = o.engine == dem::PilingEngine::native && !std::filesystem::exists(request.dir / "result.json") &&
-                       std::filesystem::exists(request.dir / "state.json") && read_stamp(stamp) == fingerprint;
-      dem::ReposeResult r;
-      std::string how = request.resume ? " (resumed)" : "";
-      try {
-        if (auto done = dem::finished_pile(job.config, *job.clump, request)) {
-          r = std::move(*done), how = " (finished before: reused)";
-        } else {
-          std::filesystem::create_directories(request.dir);
-          write_file_atomically(stamp, fingerprint + "\n");
-          r = dem::run_pile(job.config, *job.clump, request);
-        }
-      } catch (const std::exception& e) {
-        // One pile that fails is a result of the campaign (said in its notes), not the end of it.
-        r = {};
-        r.failed = true;
-        r.bulk_density = r.solid_fraction = NAN;
-        r.notes.push_back(fmt::format("the pile failed: {}", e.what()));
-        how = fmt::format(": {}", e.what());
+  run_job_pool(jobs.size(), o.jobs, [&](std::size_t j) {
+    const PileJob& job = jobs[j];
+    dem::PileRequest request;
+    request.dir = job.dir;
+    request.engine = o.engine;
+    request.processes = o.processes;
+    request.frames = o.frames;
+    // An unfinished run is resumed only when it is this pile's (the fingerprint it started with).
+    const std::string fingerprint = dem::pile_fingerprint(job.config, *job.clump, o.engine);
+    const auto stamp = request.dir / "fingerprint.txt";
+    request.resume = o.engine == dem::PilingEngine::native && !std::filesystem::exists(request.dir / "result.json") &&
+                     std::filesystem::exists(request.dir / "state.json") && read_stamp(stamp) == fingerprint;
+    dem::ReposeResult r;
+    std::string how = request.resume ? " (resumed)" : "";
+    try {
+      if (auto done = dem::finished_pile(job.config, *job.clump, request)) {
+        r = std::move(*done), how = " (finished before: reused)";
+      } else {
+        std::filesystem::create_directories(request.dir);
+        write_file_atomically(stamp, fingerprint + "\n");
+        r = dem::run_pile(job.config, *job.clump, request);
       }
-      const std::lock_guard lock(io);
-      if (say) say(pile_line(job.label, r, how));
-      results[j] = std::move(r);
+    } catch (const std::exception& e) {
+      // One pile that fails is a result of the campaign (said in its notes), not the end of it.
+      r = {};
+      r.failed = true;
+      r.bulk_density = r.solid_fraction = NAN;
+      r.notes.push_back(fmt::format("the pile failed: {}", e.what()));
+      how = fmt::format(": {}", e.what());
     }
-  };
-  std::vector<std::thread> pool;
-  for (int t = 0; t < std::min<int>(o.jobs, static_cast<int>(jobs.size())); ++t) pool.emplace_back(worker);
-  for (auto& t : pool) t.join();
+    const std::lock_guard lock(io);
+    if (say) say(pile_line(job.label, r, how));
+    results[j] = std::move(r);
+  });
   return results;
 }
 

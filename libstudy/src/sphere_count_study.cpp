@@ -12,6 +12,15 @@
 
 namespace clumpkit::study {
 
+shape::ClumpDocument fit_study_clump(const StudySpec& spec, const shape::Mesh& mesh, int n, double* seconds) {
+  const shape::ClumpFitter fitter(mesh, shape::FitOptions{});
+  shape::MassSpec mass;
+  mass.mass = spec.seed_mass;
+  const shape::FitResult fit = fitter.fit(n);
+  if (seconds) *seconds = fit.seconds;
+  return shape::make_clump_document(mesh, fit.spheres, mass, shape::TimeStepMaterial{spec.config.seed_shear_modulus, spec.config.seed_poisson});
+}
+
 std::vector<StudyRow> run_study(const StudySpec& spec, const shape::Mesh& mesh,
                                 const std::function<void(const StudyProgress&)>& progress) {
   if (spec.counts.empty()) throw Error("the study needs at least one sphere count");
@@ -25,21 +34,16 @@ std::vector<StudyRow> run_study(const StudySpec& spec, const shape::Mesh& mesh,
   std::filesystem::create_directories(spec.dir);
 
   // Fits first (fast), so a box too small for the seeds is said before any pile runs.
-  const shape::ClumpFitter fitter(mesh, shape::FitOptions{});
-  shape::MassSpec mass;
-  mass.mass = spec.seed_mass;
   std::vector<StudyRow> rows;
   for (int n : spec.counts) {
     StudyRow row;
     row.spheres = n;
-    const shape::FitResult fit = fitter.fit(n);
-    row.doc = shape::make_clump_document(mesh, fit.spheres, mass, shape::TimeStepMaterial{config.seed_shear_modulus, config.seed_poisson});
-    row.fit_seconds = fit.seconds;
+    row.doc = fit_study_clump(spec, mesh, n, &row.fit_seconds);
     const auto dir = spec.dir / fmt::format("N{:02d}", n);
     std::filesystem::create_directories(dir);
     shape::write_clump_file(dir / "clump.json", row.doc);
     const dem::PilingPlan plan = dem::plan_piling(config, row.doc.clump);
-    say(fmt::format("N={:<3} precision {:.3f}, fitted in {:.1f} s; {} seeds to insert", n, row.doc.metrics->precision, fit.seconds,
+    say(fmt::format("N={:<3} precision {:.3f}, fitted in {:.1f} s; {} seeds to insert", n, row.doc.metrics->precision, row.fit_seconds,
                     plan.bodies));
     row.piles.resize(spec.repeats);
     rows.push_back(std::move(row));

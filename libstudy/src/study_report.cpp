@@ -186,6 +186,7 @@ void write_study_report(const StudySpec& spec, const std::vector<StudyRow>& rows
                          {"piles", piles}});
   }
   write_file_atomically(spec.dir / "study.csv", csv);
+  if (!spec.calibration.empty()) j["calibration"] = spec.calibration;
   write_file_atomically(spec.dir / "study.json", j.dump(2) + "\n");
   const dem::PilingConfig& c = spec.config;
   std::string md = fmt::format("# Sphere-count study: {}\n\nBox {:.0f} × {:.0f} × {:.0f} mm (scale {:g} of the paper's 200 × 200 × 34 mm), "
@@ -194,6 +195,7 @@ void write_study_report(const StudySpec& spec, const std::vector<StudyRow>& rows
                                "measured value (α {:g}); tolerance ±{:g}°.\n\n",
                                spec.mesh_name, c.L() * 1e3, c.H() * 1e3, c.W() * 1e3, c.scale, spec.repeats, c.seed,
                                c.seed + spec.repeats - 1, dem::piling_engine_name(spec.engine), spec.alpha, spec.tolerance);
+  if (!spec.calibration.empty()) md += "Contact parameters: " + spec.calibration + "\n\n";
   md += study_table(spec, rows, s) + "\n" + s.verdict + "\n\n";
   for (std::size_t i = 0; i < s.rows.size(); ++i) {
     const RowSummary& r = s.rows[i];

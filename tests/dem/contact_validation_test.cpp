@@ -1,6 +1,7 @@
 // libdem against closed forms: Hertz impacts (contact time, restitution), sliding on an
 // incline, a free rigid body, an elastic gas in a box.
 #include "clumpkit/dem/step.hpp"
+#include "clumpkit/dem/time_step.hpp"
 #include "support/clump_pour.hpp"
 
 #include <gtest/gtest.h>
@@ -25,6 +26,7 @@ World world_with(double restitution, double friction) {
 
 struct Impact {
   double restitution, contact_time, expected_time;
+  double max_overlap, expected_overlap;  // m: the largest overlap seen, and Hertz's (15 m* v^2 / (16 E* sqrt(R*)))^(2/5)
 };
 
 // A sphere (r 1 mm) hits a plane, or an equal sphere head-on, at v0; gravity off.
@@ -47,15 +49,16 @@ Impact impact(double e, bool on_sphere) {
   const double E = effective_youngs(w.materials[0].elastic, w.materials[0].elastic);
   const double T = hertz_contact_time(m_eff, r_eff, E, v0);
   w.dt = T / 400;
-  double t_in = -1, t_out = -1;
+  double t_in = -1, t_out = -1, overlap = 0;
   for (int k = 0; k < 400000 && t_out < 0; ++k) {
     step(w);
+    overlap = std::max(overlap, w.max_overlap_ratio * r);
     const bool touching = on_sphere ? (w.bodies[a].x - w.bodies[b].x).norm() < 2 * r : w.bodies[a].x.z() < r;
     if (touching && t_in < 0) t_in = w.time;
     if (!touching && t_in >= 0) t_out = w.time;
   }
   const double v_out = on_sphere ? w.bodies[a].v.z() - w.bodies[b].v.z() : w.bodies[a].v.z();
-  return {v_out / v0, t_out - t_in, T};
+  return {v_out / v0, t_out - t_in, T, overlap, hertz_max_overlap(m_eff, r_eff, E, v0)};
 }
 
 }  // namespace
@@ -70,11 +73,12 @@ TEST(HertzImpact, RestitutionOnAPlaneAndOnASphere) {
     }
 }
 
-TEST(HertzImpact, ContactTimeMatchesHertz) {
+TEST(HertzImpact, ContactTimeAndLargestOverlapMatchHertz) {
   for (bool on_sphere : {false, true}) {
     const Impact i = impact(1.0, on_sphere);  // undamped: Hertz's T = 2.87 (m*^2/(R* E*^2 v))^(1/5)
     EXPECT_NEAR(i.contact_time / i.expected_time, 1, 0.02) << (on_sphere ? "sphere" : "plane");
     EXPECT_NEAR(i.restitution, 1, 1e-3);
+    EXPECT_NEAR(i.max_overlap / i.expected_overlap, 1, 0.01) << (on_sphere ? "sphere" : "plane");  // the piles' blow-up limit rests on it
   }
 }
 
@@ -284,4 +288,16 @@ TEST(Threads, PourOfClumpsIsBitIdenticalOnOneAndTwoThreads) {
     EXPECT_EQ(a.bodies[k].x, b.bodies[k].x) << k;
     EXPECT_EQ(a.bodies[k].L, b.bodies[k].L) << k;
   }
+}
+
+TEST(HertzImpact, BlowUpLimitIsOneAndAHalfHertzOverlapsAboveItsFloor) {
+  // A sesame seed of the smallest size class (2.24 mg) landing on its smallest sphere (0.22 mm) at
+  // 1.0 m/s (the fall from the top of the insertion region at scale 0.4, 51 mm): a stiff seed stays
+  // at the floor, a soft one gets 1.5 x Hertz's largest overlap against a rigid wall.
+  const double m = 2.24e-6, r = 2.2e-4, v = std::sqrt(2 * 9.81 * 0.051);
+  const ElasticProperties stiff{youngs_modulus(1e9, 0.3), 0.3}, soft{youngs_modulus(2.5e6, 0.3), 0.3};
+  EXPECT_DOUBLE_EQ(overlap_limit(0.2, m, r, stiff, v), 0.2);
+  const double hertz = hertz_max_overlap(m, r, soft.youngs_modulus / (1 - 0.09), v) / r;
+  EXPECT_GT(hertz, 0.2);  // the drop that cost make run two piles at G 2.5 MPa
+  EXPECT_NEAR(overlap_limit(0.2, m, r, soft, v), 1.5 * hertz, 1e-12);
 }

@@ -8,7 +8,11 @@
 
 #include <gtest/gtest.h>
 
+#include <fmt/format.h>
+
 #include <fstream>
+#include <set>
+#include <sstream>
 
 using namespace clumpkit;
 using namespace clumpkit::dem;
@@ -256,4 +260,125 @@ every = 0.01
   const auto foreign = test::run_clumpkit("run " + test::shell_quote(other) + " -q --resume -o " + test::shell_quote(dir / "split"));
   EXPECT_EQ(foreign.status, 1);
   EXPECT_NE(foreign.err.find("belongs to another run"), std::string::npos) << foreign.err;
+}
+
+TEST(Counter, CountsEachBodyOnceByItsIdWhateverItsPlaceInTheList) {
+  World w;
+  w.materials = {{{1e7, 0.3}, 1000}};
+  set_interaction(w, 0, 0, {});
+  for (double z : {1.0, -1.0, 2.0}) add_sphere(w, 0.1, 1000, 0, {0, 0, z});  // ids 0, 1, 2; id 1 starts behind
+  Counter plane;
+  plane.name = "sensor";
+  Counter box;
+  box.name = "bin", box.box = true, box.lo = {-1, -1, -4}, box.hi = {1, 1, -2};
+  const std::vector<Counter> counters{plane, box};
+  CounterState s;
+  update_counters(w, counters, s);
+  EXPECT_TRUE(s.events.empty());
+  w.time = 0.1, w.bodies[0].x.z() = -0.5;
+  update_counters(w, counters, s);
+  ASSERT_EQ(s.events.size(), 1u);
+  EXPECT_EQ(s.events[0].body, 0u);
+  EXPECT_DOUBLE_EQ(s.events[0].time, 0.1);
+  w.time = 0.2, w.bodies[0].x.z() = 1;  // back in front, then behind again: still counted once
+  update_counters(w, counters, s);
+  w.time = 0.3, w.bodies[0].x.z() = -1, w.bodies[2].x.z() = -3;  // body 2 passes the plane and lands in the bin
+  std::swap(w.bodies[0], w.bodies[2]);  // a sort reorders the list: ids travel with the bodies
+  update_counters(w, counters, s);
+  add_sphere(w, 0.1, 1000, 0, {0, 0, 1});  // rain: id 3, first seen in front
+  update_counters(w, counters, s);
+  w.time = 0.4, w.bodies[3].x.z() = -2.5;
+  update_counters(w, counters, s);
+  EXPECT_EQ(s.totals(), (std::vector<long>{3, 2}));  // plane: 0, 2, 3; bin: 2, 3; body 1 never (started behind)
+  std::vector<std::uint64_t> plane_ids;
+  for (const auto& e : s.events)
+    if (e.counter == 0) plane_ids.push_back(e.body);
+  EXPECT_EQ(plane_ids, (std::vector<std::uint64_t>{0, 2, 3}));
+  EXPECT_EQ(count_events_csv(counters, s).substr(0, 29), "time_s,counter,body_id\n0.1,se");
+}
+
+TEST(CliRun, CountersLogTheBodiesCrossingThemAndResumeBitForBit) {
+  const std::string text = R"(
+[simulation]
+duration = 0.1
+[[material]]
+name = "seed"
+shear_modulus = 1e7
+density = 1000
+[[wall]]
+type = "box"
+lo = [0, 0, 0]
+hi = [0.01, 0.01, 0.03]
+open_top = true
+material = "seed"
+[[bodies]]
+sphere_radius = 0.0008
+count = 10
+lo = [0, 0, 0]
+hi = [0.01, 0.01, 0.0035]
+material = "seed"
+[[bodies]]
+sphere_radius = 0.0008
+count = 10
+lo = [0, 0, 0.015]
+hi = [0.01, 0.01, 0.028]
+seed = 2
+material = "seed"
+[[counter]]
+name = "sensor"
+point = [0, 0, 0.01]
+normal = [0, 0, 1]
+[[counter]]
+name = "floor-bin"
+type = "box"
+lo = [0, 0, 0]
+hi = [0.01, 0.01, 0.004]
+[output]
+every = 0.01
+frames = false
+)";
+  const auto file = write(text);
+  const auto dir = file.parent_path();
+  const auto once = test::run_clumpkit("run " + test::shell_quote(file) + " -q -o " + test::shell_quote(dir / "once"));
+  ASSERT_EQ(once.status, 0) << once.err;
+  const std::string counts = test::read_text(dir / "once" / "counts.csv");
+  std::istringstream in(counts);
+  std::string line;
+  std::getline(in, line);
+  EXPECT_EQ(line, "time_s,counter,body_id");
+  std::set<long> sensor, bin;
+  while (std::getline(in, line)) {
+    const auto a = line.find(','), b = line.rfind(',');
+    const std::string name = line.substr(a + 1, b - a - 1);
+    const long id = std::stol(line.substr(b + 1));
+    EXPECT_GE(id, 10) << "a body of the lower group (ids 0-9, inside both counters from the start) was counted: " << line;
+    (name == "sensor" ? sensor : bin).insert(id);
+  }
+  EXPECT_EQ(sensor.size(), 10u) << counts;  // every upper body falls past z = 10 mm, each once
+  EXPECT_LE(bin.size(), 10u);
+  const std::string series = test::read_text(dir / "once" / "series.csv");
+  EXPECT_NE(series.find(",count_sensor,count_floor-bin\n"), std::string::npos);
+  const std::string last = series.substr(series.rfind('\n', series.size() - 2) + 1);
+  EXPECT_NE(last.find(fmt::format(",10,{}\n", bin.size())), std::string::npos) << last;
+  auto part = test::run_clumpkit("run " + test::shell_quote(file) + " -q --until 0.035 -o " + test::shell_quote(dir / "split"));
+  ASSERT_EQ(part.status, 0) << part.err;
+  part = test::run_clumpkit("run " + test::shell_quote(file) + " -q --resume -o " + test::shell_quote(dir / "split"));
+  ASSERT_EQ(part.status, 0) << part.err;
+  EXPECT_EQ(test::read_text(dir / "split" / "counts.csv"), counts);
+  EXPECT_EQ(test::read_text(dir / "split" / "series.csv"), series);
+  for (const auto& [key, says] : std::vector<std::pair<std::string, std::string>>{
+           {"[[counter]]\nname = \"a b\"\npoint = [0, 0, 0]\n", "letters, digits"},
+           {"[[counter]]\ntype = \"disk\"\npoint = [0, 0, 0]\n", "not one of plane, box"},
+           {"[[counter]]\npoint = [0, 0, 0]\nnormal = [0, 0, 0]\n", "must not be zero"},
+           {"[[counter]]\ntype = \"box\"\nlo = [0, 0, 0]\nhi = [1, 0, 1]\n", "must exceed lo"},
+           {"[[counter]]\nname = \"x\"\npoint = [0, 0, 0]\n[[counter]]\nname = \"x\"\npoint = [0, 0, 1]\n", "used twice"},
+           {"[[counter]]\npoint = [0, 0, 0]\nlo = [0, 0, 0]\n", "lo"}}) {
+    const auto bad = write(base + key);
+    try {
+      load_scenario(bad);
+      ADD_FAILURE() << key << " was accepted";
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find(says), std::string::npos) << e.what();
+    }
+  }
 }

@@ -179,6 +179,18 @@ TEST(Calibration, FindsTheKnownOptimumOfAStandIn) {
   EXPECT_EQ(dem::piling_fingerprint(back, clump), dem::piling_fingerprint(r.calibrated, clump));
   EXPECT_NE(slurp(dir / "calibration.md").find("Calibrated: seed_seed.friction"), std::string::npos);
   EXPECT_NE(slurp(dir / "calibration.json").find("\"optimum\""), std::string::npos);
+  // The pictures: each angle's contours with the measured level drawn (the box reaches it), and
+  // every design run against its prediction.
+  for (const char* file : {"contour_internal.svg", "contour_external.svg"}) {
+    const std::string svg = slurp(dir / file);
+    EXPECT_NE(svg.find("stroke=\"black\" stroke-width=\"2.5\""), std::string::npos) << file;
+    EXPECT_NE(svg.find("black line: the measured"), std::string::npos) << file;
+    EXPECT_NE(slurp(dir / "calibration.md").find(std::string("](") + file + ")"), std::string::npos);
+  }
+  const std::string pvs = slurp(dir / "predicted_vs_simulated.svg");
+  std::size_t circles = 0;
+  for (auto at = pvs.find("<circle"); at != std::string::npos; at = pvs.find("<circle", at + 1)) ++circles;
+  EXPECT_EQ(circles, 2 * r.runs.size());  // two panels, every run in each
 }
 
 // Measured values the box cannot reach: the verdict says so and names the factor held by its
@@ -202,6 +214,9 @@ TEST(Calibration, SaysWhenTheBoxCannotReachTheMeasuredValues) {
   EXPECT_NE(r.verdict.find("No point in the factor box"), std::string::npos) << r.verdict;
   EXPECT_NE(r.verdict.find("seed_seed.rolling_friction at its high end 0.09: a higher value"), std::string::npos) << r.verdict;
   EXPECT_EQ(r.verdict.find("explains little"), std::string::npos) << r.verdict;  // these surfaces explain the runs
+  write_calibration_report(spec, r);  // the contour map says that 60° is nowhere in the box
+  EXPECT_NE(slurp(spec.dir / "contour_internal.svg").find("the measured 60.0 ° is outside"), std::string::npos);
+  EXPECT_EQ(slurp(spec.dir / "contour_internal.svg").find("stroke-width=\"2.5\""), std::string::npos);
 }
 
 // Angles that do not depend on the factors at all (scatter only): the verdict says that the

@@ -1,6 +1,7 @@
 #pragma once
 // Checkpoints: the whole world state, bit for bit (binary, versioned), so a run restarted from
 // one continues exactly as if it had never stopped.
+#include "clumpkit/dem/counter.hpp"
 #include "clumpkit/dem/world.hpp"
 
 #include <filesystem>
@@ -13,6 +14,7 @@ struct RunCursor {
   double next_output = 0;            // s
   std::vector<double> frame_times;   // frames already written
   std::vector<int> batches_done;     // per insertion group (rain)
+  CounterState counters;             // what the scenario's counters have seen and counted
 };
 
 // `owner` names the run the checkpoint belongs to (the scenario's and its clump files' hashes,

@@ -2,6 +2,7 @@
 // Scenarios described in TOML (docs/scenarios.md): materials, interactions, walls, bodies
 // (clump files or spheres) inserted in regions, duration, time step and output. SI units.
 // Unknown keys and out-of-range values are errors that name the key.
+#include "clumpkit/dem/counter.hpp"
 #include "clumpkit/dem/insertion.hpp"
 #include "clumpkit/dem/world.hpp"
 
@@ -28,6 +29,7 @@ struct InsertionGroup {
 struct Scenario {
   World world;
   std::vector<InsertionGroup> groups;
+  std::vector<Counter> counters;  // [[counter]]: series.csv count_NAME columns, counts.csv
   double duration = 0;           // s
   double max_overlap = 0.15;     // blow-up limit: overlap / radius
   OutputSettings output;
@@ -54,8 +56,8 @@ struct RunControl {
   double until = -1;     // stop at this simulated time (s) with a checkpoint; < 0: the duration
 };
 
-// Runs to the duration (or control.until), writing frames, series.csv and, at every output
-// time, dir/checkpoint.bin. Stops with clumpkit::Error at a blow-up (non-finite state, or
+// Runs to the duration (or control.until), writing frames, series.csv, counts.csv (when the
+// scenario has counters) and, at every output time, dir/checkpoint.bin. Stops with clumpkit::Error at a blow-up (non-finite state, or
 // overlap beyond max_overlap of a radius), naming the last checkpoint.
 RunSummary run_scenario(Scenario& s, const std::filesystem::path& dir,
                         const std::function<void(const RunProgress&)>& progress = {}, const RunControl& control = {});

@@ -34,6 +34,7 @@ struct Body {
   double mass = 0;                                   // kg
   Eigen::Vector3d inertia = Eigen::Vector3d::Ones(); // principal moments, body frame, kg m^2
   bool fixed = false;
+  std::uint64_t id = 0;  // stable through sorting and removals: the order of creation in its world
   Eigen::Vector3d force = Eigen::Vector3d::Zero(), torque = Eigen::Vector3d::Zero();
 
   Eigen::Vector3d omega() const {  // w = Q I^-1 Q^T L
@@ -64,6 +65,7 @@ struct World {
   Eigen::Vector3d gravity = Eigen::Vector3d::Zero();
   double dt = 1e-6;
   double time = 0;
+  std::uint64_t next_body_id = 0;  // the id add_body gives next
   RollingModel rolling = RollingModel::none;
   ContactState contacts;  // neighbour list, contact histories, work arrays
   int threads = 0;        // OpenMP threads for the force loop and the integrator; 0: OpenMP's default

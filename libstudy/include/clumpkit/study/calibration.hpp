@@ -53,6 +53,7 @@ struct Response {
   std::string unit;      // "°", "kg/m³"
   Measured measured;
   double weight = 1;     // 1 / the tolerance in the response's unit: the objective is sum (w (y - m))^2
+  std::vector<double> simulated;  // per design run; NaN where its pile failed
   QuadraticSurface surface;
   double predicted = 0, predicted_se = 0;  // at the optimum
   Estimate confirmed;                      // the confirmation piles

@@ -32,6 +32,7 @@ struct StudySpec {
   int processes = 1;                // MPI processes per LIGGGHTS pile
   bool frames = false;
   bool quick = false;               // a preset whose piles are too small to decide N (said in the verdict)
+  std::string calibration;          // when the contact set came from `study --calibrate`: where and what (said in the report)
   std::filesystem::path dir;        // N09/clump.json, N09/pile1/..., the report
 };
 
@@ -62,6 +63,9 @@ struct StudySummary {
 struct StudyProgress {
   std::string message;  // one line: a fit done, a pile done
 };
+
+// The study's clump of n spheres fitted to the mesh, with the seed mass and the config's seed material.
+shape::ClumpDocument fit_study_clump(const StudySpec& spec, const shape::Mesh& mesh, int n, double* seconds = nullptr);
 
 // Fits every count (a box too small is said before any pile runs), runs the piles R at a time
 // as jobs, and returns the rows. Each pile is resumed when its directory holds an unfinished
