@@ -92,6 +92,12 @@ void write_checkpoint(const std::filesystem::path& path, const World& w, const R
   write_file_atomically(path, o.bytes);
 }
 
+bool checkpoint_is_current(const std::filesystem::path& path) {
+  std::ifstream f(path, std::ios::binary);
+  char tag[sizeof magic] = {};
+  return f.read(tag, sizeof tag) && std::memcmp(tag, magic, sizeof magic) == 0;
+}
+
 void read_checkpoint(const std::filesystem::path& path, World& w, RunCursor& c, const std::string& owner) {
   std::ifstream f(path, std::ios::binary);
   if (!f) throw Error(fmt::format("no checkpoint '{}' to resume from; start the run afresh first", path.string()));

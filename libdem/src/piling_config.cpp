@@ -1,5 +1,6 @@
 #include "clumpkit/dem/piling.hpp"
 
+#include "clump_fingerprint.hpp"
 #include "clumpkit/hash.hpp"
 #include "toml_reader.hpp"
 
@@ -43,9 +44,7 @@ std::string piling_fingerprint(const PilingConfig& c, const shape::Clump& clump)
                    c.size_classes, c.time_step_fraction, c.rest_speed, c.max_time, c.fill_margin, c.insert_fraction, c.seed,
                    c.bin_diameters, c.band_trim, c.moving_speed, drain_end_name(c.drain_end), c.converge_angle,
                    c.converge_window, c.moving_fraction, c.readout_every);
-  for (const auto& sp : clump.spheres) t += fmt::format("{:a} {:a} {:a} {:a};", sp.centre.x(), sp.centre.y(), sp.centre.z(), sp.radius);
-  t += fmt::format("|{:a}", clump.density);
-  return hex(fnv1a(t));
+  return hex(fnv1a(t + clump_fingerprint_text(clump)));
 }
 
 PilingConfig piling_preset(const std::string& name, const std::string& what) {

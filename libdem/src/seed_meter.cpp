@@ -136,10 +136,10 @@ MeterResult run_meter(const MeterConfig& c, const shape::Clump& clump, const Met
     for (const auto& b : w.bodies) finite = finite && b.x.allFinite() && b.v.allFinite();
     if (!finite || w.max_overlap_ratio > limit)
       throw Error(fmt::format("the meter run blew up at t = {:.4g} s ({}); lower run.time_step_fraction (now {:g}) or raise the seed's "
-                              "shear modulus (seed.shear_modulus); a seed pinched between the rising plate and a hole's upper edge "
-                              "does this too (a clearance near the seed's size)",
+                              "shear modulus (seed.shear_modulus); at a clearance of {:g} mm the rising plate can also crush seeds caught "
+                              "in a hole (its stroke is prescribed: it cannot yield as the paper's spring does; docs/seed-meter.md)",
                               w.time, finite ? fmt::format("overlap beyond {:.0f} % of a radius", 100 * limit) : "a non-finite state",
-                              c.time_step_fraction));
+                              c.time_step_fraction, c.clearance * 1e3));
     max_overlap = std::max(max_overlap, w.max_overlap_ratio);
     // Seeds past the sensor are done: they leave the world (they would fall for ever).
     std::vector<char> gone(w.bodies.size(), 0);

@@ -2,6 +2,7 @@
 // [seed], [steel], [seed_seed], [seed_steel], [run], [field]. SI units; the angle in degrees.
 #include "clumpkit/dem/seed_meter.hpp"
 
+#include "clump_fingerprint.hpp"
 #include "clumpkit/hash.hpp"
 #include "toml_reader.hpp"
 
@@ -127,9 +128,7 @@ std::string meter_fingerprint(const MeterConfig& c, const shape::Clump& clump) {
   MeterConfig same = c;
   same.threads = 0, same.frame_every = 0;  // they do not change a result
   std::string t = meter_config_toml(same);
-  for (const auto& sp : clump.spheres) t += fmt::format("{:a} {:a} {:a} {:a};", sp.centre.x(), sp.centre.y(), sp.centre.z(), sp.radius);
-  t += fmt::format("|{:a}", clump.density);
-  return hex(fnv1a(t));
+  return hex(fnv1a(t + clump_fingerprint_text(clump)));
 }
 
 MeterConfig load_meter_config(const std::filesystem::path& path, const MeterConfig& base) {

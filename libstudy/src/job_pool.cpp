@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <fstream>
 #include <thread>
 #include <vector>
 
@@ -15,6 +16,13 @@ void run_job_pool(std::size_t count, int at_once, const std::function<void(std::
   std::vector<std::thread> pool;
   for (int t = 0; t < std::min<int>(std::max(1, at_once), static_cast<int>(count)); ++t) pool.emplace_back(worker);
   for (auto& t : pool) t.join();
+}
+
+std::string read_stamp(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  std::string s;
+  std::getline(in, s);
+  return s;
 }
 
 }  // namespace clumpkit::study

@@ -18,13 +18,6 @@
 namespace clumpkit::study {
 namespace {
 
-std::string read_line(const std::filesystem::path& p) {
-  std::ifstream in(p);
-  std::string s;
-  std::getline(in, s);
-  return s;
-}
-
 std::string values_text(const std::vector<MeterFactor>& f, const std::vector<double>& v) {
   std::string s;
   for (std::size_t i = 0; i < f.size(); ++i) s += fmt::format("{}{} {:g}{}", i ? ", " : "", f[i].name, v[i], f[i].unit == "-" ? "" : " " + f[i].unit);
@@ -131,7 +124,7 @@ std::vector<MeterRun> run_meter_jobs(const std::vector<MeterJob>& jobs, const sh
     const std::string fingerprint = dem::meter_fingerprint(cfg, clump);
     try {
       std::filesystem::create_directories(job.dir);
-      if (std::filesystem::exists(job.dir / "meter.json") && read_line(job.dir / "fingerprint.txt") == fingerprint) {
+      if (std::filesystem::exists(job.dir / "meter.json") && read_stamp(job.dir / "fingerprint.txt") == fingerprint) {
         run.result = dem::read_meter_result(job.dir / "meter.json"), run.reused = true;
       } else {
         write_file_atomically(job.dir / "fingerprint.txt", fingerprint + "\n");
@@ -249,7 +242,8 @@ void write_meter_campaign_report(const MeterCampaign& c, const MeterCampaignSpec
     md += "| ";
     for (double v : p.values) md += fmt::format("{:g} | ", v);
     const double ha = p.flow.mean / 60e3 / (spec.base.working_speed * spec.base.row_spacing) * 1e4;
-    md += fmt::format("{} | {} | {:.2f} |\n", report::ci(p.flow, 2), report::ci(p.count, 2), ha);
+    md += fmt::format("{} | {} | {} |\n", report::ci(p.flow, 2, "one run"), report::ci(p.count, 2, "one run"),
+                      std::isfinite(ha) ? fmt::format("{:.2f}", ha) : "—");
     for (double v : p.values) csv += fmt::format("{:g},", v);
     csv += fmt::format("{},{},{},{},{}\n", p.flow.mean, p.flow.ci95, p.count.mean, p.count.ci95, p.flow.n);
   }

@@ -1,6 +1,7 @@
 #include "clumpkit/study/pile_jobs.hpp"
 
 #include "clumpkit/atomic_file.hpp"
+#include "clumpkit/dem/checkpoint.hpp"
 #include "clumpkit/study/job_pool.hpp"
 
 #include <fmt/format.h>
@@ -11,16 +12,6 @@
 #include <thread>
 
 namespace clumpkit::study {
-namespace {
-
-std::string read_stamp(const std::filesystem::path& p) {
-  std::ifstream in(p);
-  std::string s;
-  std::getline(in, s);
-  return s;
-}
-
-}  // namespace
 
 int threads_per_pile(int configured, int jobs) {
   if (configured > 0) return configured;
@@ -52,8 +43,10 @@ std::vector<dem::ReposeResult> run_pile_jobs(const std::vector<PileJob>& jobs, c
     const auto stamp = request.dir / "fingerprint.txt";
     request.resume = o.engine == dem::PilingEngine::native && !std::filesystem::exists(request.dir / "result.json") &&
                      std::filesystem::exists(request.dir / "state.json") && read_stamp(stamp) == fingerprint;
-    dem::ReposeResult r;
     std::string how = request.resume ? " (resumed)" : "";
+    if (request.resume && !dem::checkpoint_is_current(request.dir / "checkpoint.bin"))
+      request.resume = false, how = " (its unfinished run was an older clumpkit's: started afresh)";
+    dem::ReposeResult r;
     try {
       if (auto done = dem::finished_pile(job.config, *job.clump, request)) {
         r = std::move(*done), how = " (finished before: reused)";

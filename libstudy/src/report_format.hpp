@@ -14,10 +14,10 @@ namespace clumpkit::study::report {
 inline nlohmann::json num(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(); }
 
 // "mean ± ci (n of m)"; a single value has no interval.
-inline std::string ci(const Estimate& e, int digits = 1) {
+inline std::string ci(const Estimate& e, int digits = 1, const char* one = "one pile") {
   if (!std::isfinite(e.mean)) return fmt::format("— (0 of {})", e.of);
   const std::string mean = fmt::format("{:.{}f}", e.mean, digits);
-  const std::string half = std::isfinite(e.ci95) ? fmt::format(" ± {:.{}f}", e.ci95, digits) : " (one pile)";
+  const std::string half = std::isfinite(e.ci95) ? fmt::format(" ± {:.{}f}", e.ci95, digits) : fmt::format(" ({})", one);
   return mean + half + (e.n < e.of ? fmt::format(" ({} of {})", e.n, e.of) : "");
 }
 

@@ -25,5 +25,7 @@ void write_checkpoint(const std::filesystem::path& path, const World& w, const R
 // file, for a missing, truncated, damaged (checksum) or foreign (another owner) checkpoint, or one
 // holding non-finite values.
 void read_checkpoint(const std::filesystem::path& path, World& w, RunCursor& cursor, const std::string& owner);
+// Whether `path` is a checkpoint this version of clumpkit writes (its format's tag), before a resume.
+bool checkpoint_is_current(const std::filesystem::path& path);
 
 }  // namespace clumpkit::dem
