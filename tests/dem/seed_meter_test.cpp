@@ -40,6 +40,7 @@ MeterConfig small_meter(double clearance_mm, double angle_deg) {
   c.oscillations = 2;
   c.max_fill_time = 0.3;
   c.rest_speed = 0.05;
+  c.threads = 1;  // ctest runs two tests at once on two cores
   return c;
 }
 
