@@ -69,12 +69,6 @@ World build_world(const PilingConfig& c, const shape::Clump& clump) {
   return w;
 }
 
-double rms_speed(const World& w) {
-  double m = 0;
-  for (const auto& b : w.bodies) m += b.mass;
-  return m > 0 ? std::sqrt(2 * kinetic_energy(w) / m) : 0;
-}
-
 // Every sphere as (x, y, z, r), its body and its speed |v + w x (q d)|.
 std::vector<SeedSphere> seed_spheres(const World& w) {
   std::vector<SeedSphere> rows;
@@ -165,12 +159,14 @@ double equivalent_diameter(const shape::Clump& clump) { return std::cbrt(6 * clu
 
 const char* drain_end_name(DrainEnd e) { return e == DrainEnd::converged ? "converged" : "rest"; }
 
-std::vector<double> size_class_scales(const PilingConfig& c) {
-  if (c.size_sd <= 0 || c.size_classes <= 1) return {1.0};
+std::vector<double> size_class_scales(double size_sd, int size_classes) {
+  if (size_sd <= 0 || size_classes <= 1) return {1.0};
   std::vector<double> out;
-  for (const auto& k : shape::normal_size_classes(1, c.size_sd, c.size_classes)) out.push_back(k.scale);
+  for (const auto& k : shape::normal_size_classes(1, size_sd, size_classes)) out.push_back(k.scale);
   return out;
 }
+
+std::vector<double> size_class_scales(const PilingConfig& c) { return size_class_scales(c.size_sd, c.size_classes); }
 
 double ReposeSide::mean_deg() const {
   double s = 0;

@@ -10,7 +10,6 @@
 #include "clumpkit/error.hpp"
 #include "clumpkit/input_file.hpp"
 #include "clumpkit/shape/clump_metrics.hpp"
-#include "clumpkit/shape/size_family.hpp"
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -27,13 +26,6 @@ constexpr int seed_material = 0, steel = 1;
 using P = PilingProtocol;  // the same run protocol as the piling test: gravity, settling, checks, the overlap floor
 constexpr double g = P::gravity;
 
-std::vector<double> size_scales(const MeterConfig& c) {
-  if (c.size_sd <= 0 || c.size_classes <= 1) return {1.0};
-  std::vector<double> out;
-  for (const auto& k : shape::normal_size_classes(1, c.size_sd, c.size_classes)) out.push_back(k.scale);
-  return out;
-}
-
 // The phase (s after a stroke starts) with the fewest crossings, by 5 ms bins of the period.
 double window_phase(const std::vector<CountEvent>& events, double start, double period) {
   const int bins = std::max(1, static_cast<int>(std::lround(period / 5e-3)));
@@ -44,12 +36,6 @@ double window_phase(const std::vector<CountEvent>& events, double start, double 
   return (static_cast<double>(quiet) + 0.5) * period / bins;
 }
 
-double rms_speed(const World& w) {
-  double m = 0;
-  for (const auto& b : w.bodies) m += b.mass;
-  return m > 0 ? std::sqrt(2 * kinetic_energy(w) / m) : 0;
-}
-
 }  // namespace
 
 MeterResult run_meter(const MeterConfig& c, const shape::Clump& clump, const MeterControl& control) {
@@ -57,12 +43,11 @@ MeterResult run_meter(const MeterConfig& c, const shape::Clump& clump, const Met
   if (clump.spheres.empty() || !(clump.union_unit.volume > 0)) throw Error("the clump has no spheres");
   const auto t0 = std::chrono::steady_clock::now();
   const auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
-  const auto scales = size_scales(c);
+  const auto scales = size_class_scales(c.size_sd, c.size_classes);  // the piling test's classes
   const double s_max = *std::max_element(scales.begin(), scales.end()), s_min = *std::min_element(scales.begin(), scales.end());
   const BodyTemplate tpl = body_template(clump);
   const double reach = tpl.bounding_radius() * s_max;
-  // A seed must be able to pass a hole lying flat: its thickness (the smallest principal extent,
-  // at least the smallest sphere's diameter) must fit the hole's width.
+  // A hole narrower than a third of the seed's longest extent passes no seed (sesame: W/L = 0.57).
   if (c.hole_width < 2 * reach * 0.3)
     throw Error(fmt::format("the holes ({:.2f} mm wide) are narrower than a third of the seed's length ({:.2f} mm): no seed passes; widen "
                             "design.hole_width", c.hole_width * 1e3, 2 * reach * 1e3));

@@ -395,6 +395,12 @@ void step(World& w) {
   });
 }
 
+double rms_speed(const World& w) {
+  double m = 0;
+  for (const auto& b : w.bodies) m += b.mass;
+  return m > 0 ? std::sqrt(2 * kinetic_energy(w) / m) : 0;  // sqrt(2 KE / M)
+}
+
 double kinetic_energy(const World& w) {
   double e = 0;
   for (const auto& b : w.bodies) {

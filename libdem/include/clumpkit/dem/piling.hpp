@@ -97,6 +97,7 @@ const char* drain_end_name(DrainEnd e);
 // The scale factors of the size classes: the medians of size_classes equal-probability bins of
 // the normal distribution N(1, size_sd) (libshape's size family, as `export --sizes`).
 std::vector<double> size_class_scales(const PilingConfig& c);
+std::vector<double> size_class_scales(double size_sd, int size_classes);
 
 // Reads a TOML config (docs/piling.md); unknown keys and out-of-range values name the key.
 // Keys not given keep the values of `base` (the paper's box and the starting set by default).

@@ -9,6 +9,7 @@ namespace clumpkit::dem {
 void compute_forces(World& w);  // contacts (Verlet list), gravity, rolling friction
 void step(World& w);            // one time step of w.dt
 double kinetic_energy(const World& w);
+double rms_speed(const World& w);  // sqrt(2 KE / M) over all bodies: the rest rule of piles and meters
 Eigen::Vector3d total_angular_momentum(const World& w);  // about the origin
 
 std::size_t contact_count(const World& w);  // touching pairs and wall contacts, last evaluation
