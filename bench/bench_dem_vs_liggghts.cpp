@@ -6,6 +6,7 @@
 //
 //   bench_dem_vs_liggghts CLUMP.json [--clumps N] [--pour S] [--settle S] [--ours-only T] [--sort-every K] [--dir D]
 #include "clumpkit/dem/insertion.hpp"
+#include "clumpkit/dem/neighbour_list.hpp"
 #include "clumpkit/dem/piling_liggghts.hpp"
 #include "clumpkit/dem/step.hpp"
 #include "clumpkit/shape/clump_file.hpp"

@@ -1,7 +1,7 @@
 #include "clumpkit/dem/checkpoint.hpp"
 
 #include "clumpkit/atomic_file.hpp"
-#include "clumpkit/dem/step.hpp"
+#include "clumpkit/dem/neighbour_list.hpp"
 #include "clumpkit/error.hpp"
 #include "clumpkit/hash.hpp"
 

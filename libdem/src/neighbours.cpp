@@ -1,6 +1,6 @@
 #include "neighbours.hpp"
 
-#include "clumpkit/dem/step.hpp"
+#include "clumpkit/dem/neighbour_list.hpp"
 #include "clumpkit/error.hpp"
 
 

@@ -1,7 +1,8 @@
 #include "clumpkit/dem/output.hpp"
 
 #include "clumpkit/atomic_file.hpp"
-#include "clumpkit/dem/step.hpp"
+#include "clumpkit/dem/neighbour_list.hpp"
+#include "clumpkit/dem/world_measures.hpp"
 
 #include <fmt/format.h>
 

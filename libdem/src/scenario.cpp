@@ -6,6 +6,7 @@
 #include "clumpkit/dem/output.hpp"
 #include "clumpkit/dem/step.hpp"
 #include "clumpkit/dem/time_step.hpp"
+#include "clumpkit/dem/world_measures.hpp"
 #include "clumpkit/error.hpp"
 #include "clumpkit/shape/clump_file.hpp"
 #include "clumpkit/shape/mesh_io.hpp"

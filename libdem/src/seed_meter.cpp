@@ -1,5 +1,6 @@
 // The oscillating seed meter's run (seed_meter.hpp): fill the hopper, let it settle, swing the
 // plate `oscillations` times, count the seeds passing the sensor in each oscillation.
+#include "clumpkit/dem/neighbour_list.hpp"
 #include "clumpkit/dem/seed_meter.hpp"
 
 #include "clumpkit/atomic_file.hpp"
@@ -7,6 +8,7 @@
 #include "clumpkit/dem/output.hpp"
 #include "clumpkit/dem/step.hpp"
 #include "clumpkit/dem/time_step.hpp"
+#include "clumpkit/dem/world_measures.hpp"
 #include "clumpkit/error.hpp"
 #include "clumpkit/input_file.hpp"
 #include "clumpkit/shape/clump_metrics.hpp"

@@ -1,7 +1,6 @@
 #include "clumpkit/dem/checkpoint.hpp"
 #include "clumpkit/dem/insertion.hpp"
 #include "clumpkit/dem/scenario.hpp"
-#include "clumpkit/dem/step.hpp"
 #include "clumpkit/error.hpp"
 #include "support/run_command.hpp"
 #include "support/test_meshes.hpp"

@@ -1,6 +1,7 @@
 // sort_bodies: reordering the bodies by place changes nothing physical (forces, contact
 // histories), keeps runs bit-identical on any thread count and across a checkpoint resume.
 #include "clumpkit/dem/checkpoint.hpp"
+#include "clumpkit/dem/neighbour_list.hpp"
 #include "clumpkit/dem/step.hpp"
 #include "support/clump_pour.hpp"
 #include "support/test_meshes.hpp"
@@ -14,10 +15,10 @@ using namespace clumpkit::dem;
 
 namespace {
 
-// 300 three-sphere clumps (900 spheres, support/clump_pour.hpp); sorting on from the first
-// sphere, every 400 steps.
-World pour_world(int threads) {
-  World w = clumpkit::test::clump_pour(300, 5, threads);
+// 300 three-sphere clumps (900 spheres, support/clump_pour.hpp) inserted up to `height`; sorting
+// on from the first sphere, every 400 steps.
+World pour_world(int threads, double height = 30e-3) {
+  World w = clumpkit::test::clump_pour(300, 5, threads, height);
   w.sort_every = 400;
   w.sort_min_spheres = 0;
   return w;
@@ -34,9 +35,9 @@ std::vector<std::tuple<double, double, double, double, double, double>> states(c
 }  // namespace
 
 TEST(SortBodies, ReorderKeepsForcesAndContactHistories) {
-  World w = pour_world(1);
+  World w = pour_world(1, 10e-3);  // a low column: a bed of ~230 contacts after 12,500 steps (25 ms)
   w.sort_every = 0;  // unsorted until here: insertion order
-  for (int s = 0; s < 30000; ++s) step(w);
+  for (int s = 0; s < 12500; ++s) step(w);
   ASSERT_GT(contact_count(w), 150u);  // a bed
   World sorted = w;
   sort_bodies(sorted);

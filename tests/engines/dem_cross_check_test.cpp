@@ -3,6 +3,7 @@
 #include "clumpkit/dem/insertion.hpp"
 #include "clumpkit/dem/piling_liggghts.hpp"
 #include "clumpkit/dem/step.hpp"
+#include "clumpkit/dem/world_measures.hpp"
 #include "clumpkit/shape/clump.hpp"
 #include "clumpkit/shape/fit_clump.hpp"
 #include "clumpkit/shape/mesh_io.hpp"

@@ -100,26 +100,27 @@ TEST(FitRobustness, AGivenRadiusIsKeptAndTheRefusalNamesIt) {
 }
 
 // Bug 2: a sphere held at the minimum radius stuck out past the tolerance, silently.
-TEST(FitRobustness, InsideContainmentIsKeptEvenAtTheMinimumRadius) {
-  struct Case {
-    Mesh mesh;
-    int n;
-    double min_radius;  // 0: default
-  };
-  SeedShape rice = seed_defaults(SeedKind::rice);
-  const std::vector<Case> cases{{make_seed(seed_defaults(SeedKind::sesame), {60, 40}), 28, 0},
-                                {make_seed(rice, {60, 40}), 20, 0},
-                                {tetrahedron(), 12, 0.3 * mm},
-                                {make_seed(seed_defaults(SeedKind::wheat), {60, 40}), 30, 0.9 * mm}};
-  for (const auto& c : cases) {
-    FitOptions o = quick();
-    o.min_radius = c.min_radius;
-    const FitResult r = fit_clump(c.mesh, c.n, o);
-    const double r_eq = mesh_properties(c.mesh).equivalent_diameter / 2;
-    EXPECT_LE(r.max_protrusion, r.containment_tolerance * (1 + 1e-9)) << c.n;
-    EXPECT_LE(protrusion(r, c.mesh) * r_eq, r.containment_tolerance * (1 + 1e-9)) << c.n;
-    for (const auto& s : r.spheres) EXPECT_GE(s.radius, r.min_radius * (1 - 1e-12));
-  }
+namespace {
+void expect_contained(const Mesh& mesh, int n, double min_radius /* 0: default */) {
+  FitOptions o = quick();
+  o.min_radius = min_radius;
+  const FitResult r = fit_clump(mesh, n, o);
+  const double r_eq = mesh_properties(mesh).equivalent_diameter / 2;
+  EXPECT_LE(r.max_protrusion, r.containment_tolerance * (1 + 1e-9)) << n;
+  EXPECT_LE(protrusion(r, mesh) * r_eq, r.containment_tolerance * (1 + 1e-9)) << n;
+  for (const auto& s : r.spheres) EXPECT_GE(s.radius, r.min_radius * (1 - 1e-12));
+}
+}  // namespace
+
+TEST(FitRobustness, InsideContainmentIsKeptInATetrahedronAtAGivenMinimumRadius) {
+  expect_contained(tetrahedron(), 12, 0.3 * mm);
+}
+
+// The seeds at 20-30 spheres: the thin rims hold spheres at the minimum radius.
+TEST(FitRobustness, InsideContainmentIsKeptInSeedsEvenAtTheMinimumRadius) {
+  expect_contained(make_seed(seed_defaults(SeedKind::sesame), {60, 40}), 28, 0);
+  expect_contained(make_seed(seed_defaults(SeedKind::rice), {60, 40}), 20, 0);
+  expect_contained(make_seed(seed_defaults(SeedKind::wheat), {60, 40}), 30, 0.9 * mm);
 }
 
 // Bug 3: two separate solids are two particles; a cavity is part of its solid.

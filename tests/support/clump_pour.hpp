@@ -1,6 +1,6 @@
 #pragma once
 // A small pour for libdem's thread and ordering tests: three-sphere clumps inserted at random
-// into an 8 mm box (five planes) up to 30 mm, friction 0.5, cdt rolling friction 0.05, gravity,
+// into an 8 mm box (five planes) up to `height` (30 mm), friction 0.5, cdt rolling friction 0.05, gravity,
 // dt 2 us; not yet stepped. Header-only: tests that use it link clumpkit::dem.
 #include "clumpkit/dem/insertion.hpp"
 #include "clumpkit/dem/world.hpp"
@@ -9,7 +9,7 @@
 
 namespace clumpkit::test {
 
-inline dem::World clump_pour(int count, std::uint64_t seed, int threads) {
+inline dem::World clump_pour(int count, std::uint64_t seed, int threads, double height = 30e-3) {
   using namespace dem;
   World w;
   w.materials = {{{5e6, 0.3}, 2500}};  // E 5 MPa, nu 0.3
@@ -28,7 +28,7 @@ inline dem::World clump_pour(int count, std::uint64_t seed, int threads) {
   t.inertia = {2e-14, 3e-14, 4e-14};
   Insertion how;
   how.lo = {0, 0, 0};
-  how.hi = {L, L, 30e-3};
+  how.hi = {L, L, height};
   how.count = count;
   how.seed = seed;
   insert_bodies(w, t, how);

@@ -50,6 +50,16 @@ struct PairParameters {
   double rolling_damping = 0;   // eta_r (EPSD)
 };
 
+// The geometry of one contact, computed once by the caller and handed to the laws.
+struct ContactGeometry {
+  double delta = 0;          // overlap
+  Eigen::Vector3d n;         // unit normal, from j (or the wall) to i
+  Eigen::Vector3d point;     // contact point
+  double r_eff = 0, m_eff = 0;  // R*, m* (harmonic means; a wall or a fixed body: infinite)
+  double r_i = 0, r_j = 0;   // sphere radii (r_j = 0 for a wall)
+  Eigen::Vector3d v_rel;     // velocity of i's material point relative to j's, at the contact
+};
+
 struct NormalForce {
   double kn = 0;       // 4/3 E* sqrt(R* delta)
   double elastic = 0;  // k_n delta_n = 4/3 E* sqrt(R*) delta^(3/2)
@@ -61,18 +71,19 @@ struct NormalForce {
 // Hertz normal force on i along n (n from j to i): delta overlap, vn = (v_i - v_j).n
 // F_n = 4/3 E* sqrt(R* delta) delta - gamma_n vn, gamma_n = -2 sqrt(5/6) beta sqrt(S_n m*),
 // S_n = 2 E* sqrt(R* delta).
-inline NormalForce hertz_normal(const PairParameters& p, double r_eff, double m_eff, double delta, double vn) {
-  const double sqrtval = std::sqrt(r_eff * delta);
+inline NormalForce hertz_normal(const PairParameters& p, const ContactGeometry& g) {
+  const double vn = g.v_rel.dot(g.n);
+  const double sqrtval = std::sqrt(g.r_eff * g.delta);
   const double sn = 2 * p.youngs * sqrtval, st = 8 * p.shear * sqrtval;
   const double kn = 4.0 / 3.0 * p.youngs * sqrtval;
   const double c = 2 * std::sqrt(5.0 / 6.0);
-  const double gamma_n = -c * p.beta * std::sqrt(sn * m_eff);
+  const double gamma_n = -c * p.beta * std::sqrt(sn * g.m_eff);
   NormalForce f;
   f.kn = kn;
-  f.elastic = kn * delta;
+  f.elastic = kn * g.delta;
   f.total = f.elastic - gamma_n * vn;
   f.stiffness_t = st;
-  f.damping_t = -c * p.beta * std::sqrt(st * m_eff);
+  f.damping_t = -c * p.beta * std::sqrt(st * g.m_eff);
   return f;
 }
 
@@ -114,26 +125,33 @@ inline Eigen::Vector3d rolling_standard(double mu_r, double fn, double lever, co
 }
 
 // LIGGGHTS cdt: w_r = w_i - w_j on the tangent plane; tau_i = -mu_r k_n delta R* w_r_hat.
-inline Eigen::Vector3d rolling_cdt(double mu_r, double fn_elastic, double r_eff, const Eigen::Vector3d& omega_rel,
-                                   const Eigen::Vector3d& n) {
-  const Eigen::Vector3d wr = omega_rel - omega_rel.dot(n) * n;
+inline Eigen::Vector3d rolling_cdt(double mu_r, const NormalForce& fn, const ContactGeometry& g,
+                                   const Eigen::Vector3d& omega_rel) {
+  const Eigen::Vector3d wr = omega_rel - omega_rel.dot(g.n) * g.n;
   const double w = wr.norm();
-  return w > 0 ? Eigen::Vector3d(-mu_r * fn_elastic * r_eff * wr / w) : Eigen::Vector3d::Zero();
+  return w > 0 ? Eigen::Vector3d(-mu_r * fn.elastic * g.r_eff * wr / w) : Eigen::Vector3d::Zero();
+}
+
+// EPSD's rolling inertia: I_r = 1.4 (m_i R_i^2)(m_j R_j^2)/(m_i R_i^2 + m_j R_j^2); a wall
+// (a_j infinite): 1.4 m_i R_i^2.
+inline double epsd_rolling_inertia(double a_i, double a_j) {
+  return std::isinf(a_j) ? 1.4 * a_i : 1.4 * a_i * a_j / (a_i + a_j);
 }
 
 // Ai et al. 2011 type C, elastic-plastic spring-dashpot (LIGGGHTS rolling_model_epsd.h):
 // k_r = 2.25 k_n mu_r^2 R*^2 (k_n = 4/3 E* sqrt(R* delta)); M_k += k_r w_r,t dt; limited to
-// mu_r R* |F_n| (no damping when fully mobilised), else the dashpot eta_r 2 sqrt(I_r k_r) w_r,t;
-// I_r = 1.4 (m_i R_i^2)(m_j R_j^2)/(m_i R_i^2 + m_j R_j^2). Returns the torque on i; updates
-// the spring torque `spring` (per contact, reset when it opens).
-inline Eigen::Vector3d rolling_epsd(Eigen::Vector3d& spring, double mu_r, double eta_r, double kn, double fn,
-                                    double r_eff, double inertia_r, const Eigen::Vector3d& omega_rel,
-                                    const Eigen::Vector3d& n, double dt) {
-  const Eigen::Vector3d wr = omega_rel - omega_rel.dot(n) * n;
-  const double kr = 2.25 * kn * mu_r * mu_r * r_eff * r_eff;
-  spring -= spring.dot(n) * n;  // keep the spring torque in the tangent plane
+// mu_r R* |F_n| (no damping when fully mobilised), else the dashpot eta_r 2 sqrt(I_r k_r) w_r,t
+// (mu_r, eta_r: p.rolling_friction, p.rolling_damping; I_r: epsd_rolling_inertia). Returns the
+// torque on i; updates the spring torque `spring` (per contact, reset when it opens).
+inline Eigen::Vector3d rolling_epsd(Eigen::Vector3d& spring, const PairParameters& p, const NormalForce& fn,
+                                    const ContactGeometry& g, double inertia_r, const Eigen::Vector3d& omega_rel,
+                                    double dt) {
+  const double mu_r = p.rolling_friction, eta_r = p.rolling_damping;
+  const Eigen::Vector3d wr = omega_rel - omega_rel.dot(g.n) * g.n;
+  const double kr = 2.25 * fn.kn * mu_r * mu_r * g.r_eff * g.r_eff;
+  spring -= spring.dot(g.n) * g.n;  // keep the spring torque in the tangent plane
   spring += kr * wr * dt;
-  const double limit = mu_r * r_eff * std::abs(fn);
+  const double limit = mu_r * g.r_eff * std::abs(fn.total);
   if (spring.norm() > limit) {
     spring *= limit / spring.norm();
     return -spring;

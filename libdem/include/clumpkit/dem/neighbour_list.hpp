@@ -1,0 +1,26 @@
+#pragma once
+// What the Verlet neighbour list (libdem/src/neighbours.cpp) tells and does to a world: its
+// contacts and their histories, its memory, and the body edits that must keep the list right
+// (removal, reordering by place).
+#include "clumpkit/dem/world.hpp"
+
+#include <cstddef>
+#include <vector>
+
+namespace clumpkit::dem {
+
+std::size_t contact_count(const World& w);  // touching pairs and wall contacts, last evaluation
+// Every contact's history, sorted, independent of the neighbour-list layout (checkpoints).
+std::vector<HistoryRecord> contact_histories(const World& w);
+// Drops the neighbour list; the next force evaluation rebuilds it with these histories.
+void restore_contact_histories(World& w, const std::vector<HistoryRecord>& records);
+std::size_t memory_bytes(const World& w);
+// Removes the flagged bodies (one flag per body) and their spheres; the others keep their
+// order and their contact histories.
+void remove_bodies(World& w, const std::vector<char>& drop);  // bodies, spheres, neighbour list and work arrays
+// Reorders the bodies (and their spheres) by place, cells of a few clump sizes, x slowest, with
+// their forces and contact histories: neighbours end up near in memory and on the same thread.
+// step() calls it every w.sort_every steps in worlds of sort_min_spheres spheres or more.
+void sort_bodies(World& w);
+
+}  // namespace clumpkit::dem
