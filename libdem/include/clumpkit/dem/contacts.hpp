@@ -2,7 +2,7 @@
 // The contact bookkeeping of a World: a Verlet neighbour list with a skin over linked cells
 // (rebuilt only when some sphere or wall has moved far enough to close the skin), the tangential
 // and rolling-spring history carried on its entries across rebuilds, and a few wall-contact
-// slots per sphere. Plain data owned by World; step.cpp fills it.
+// slots per sphere. Plain data owned by World; neighbours.cpp and forces.cpp fill it.
 #include "clumpkit/dem/contact_laws.hpp"
 
 #include <Eigen/Dense>

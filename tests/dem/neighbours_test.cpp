@@ -1,0 +1,116 @@
+// The Verlet neighbour list (libdem/src/neighbours.cpp, neighbour_list.hpp): it finds every
+// touching pair a brute-force search finds, across rebuilds; a rebuild carries the contact
+// histories so that a run does not notice it; removing bodies keeps the others' histories.
+#include "clumpkit/dem/neighbour_list.hpp"
+#include "clumpkit/dem/step.hpp"
+#include "support/clump_pour.hpp"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+using namespace clumpkit::dem;
+
+namespace {
+
+// Sphere-sphere pairs of different bodies that overlap, and spheres overlapping a plane, by
+// brute force over the world's current sphere centres.
+std::size_t touching_by_brute_force(const World& w) {
+  std::vector<Eigen::Vector3d> c;
+  for (const auto& s : w.spheres) c.push_back(w.bodies[s.body].x + w.bodies[s.body].q * s.offset);
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < c.size(); ++i) {
+    for (std::size_t j = i + 1; j < c.size(); ++j)
+      if (w.spheres[i].body != w.spheres[j].body && (c[i] - c[j]).norm() < w.spheres[i].radius + w.spheres[j].radius) ++n;
+    for (const auto& p : w.planes)
+      if ((c[i] - p.point).dot(p.normal) < w.spheres[i].radius) ++n;
+  }
+  return n;
+}
+
+// A pour stepped into a loose bed: contacts forming and breaking, several rebuilds.
+World bed(int steps) {
+  World w = clumpkit::test::clump_pour(300, 5, 1, 10e-3);
+  w.sort_every = 0;
+  for (int s = 0; s < steps; ++s) step(w);
+  return w;
+}
+
+}  // namespace
+
+TEST(NeighbourList, FindsEveryTouchingPairThatABruteForceSearchFinds) {
+  World w = clumpkit::test::clump_pour(300, 5, 1, 10e-3);
+  w.sort_every = 0;
+  long checked = 0;
+  for (int s = 1; s <= 12000; ++s) {
+    step(w);
+    if (s % 1500 == 0) {
+      EXPECT_EQ(contact_count(w), touching_by_brute_force(w)) << "step " << s;
+      ++checked;
+    }
+  }
+  EXPECT_GT(contact_count(w), 100u);  // a bed, not a gas
+  EXPECT_GT(w.contacts.builds, 3);    // and the list was rebuilt on the way
+  EXPECT_EQ(checked, 8);
+}
+
+TEST(NeighbourList, ARebuildCarriesTheHistoriesSoTheRunDoesNotNoticeIt) {
+  World a = bed(8000);
+  World b = a;
+  ASSERT_GT(contact_count(a), 50u);
+  double carried = 0;
+  for (const auto& h : contact_histories(a)) carried += h.shear.norm();
+  ASSERT_GT(carried, 0);  // histories worth carrying
+  restore_contact_histories(b, contact_histories(b));  // b rebuilds its list at the next evaluation
+  const long builds = b.contacts.builds;
+  for (int s = 0; s < 500; ++s) step(a), step(b);
+  EXPECT_GT(b.contacts.builds, builds);
+  for (std::size_t k = 0; k < a.bodies.size(); ++k) {
+    EXPECT_EQ(a.bodies[k].x, b.bodies[k].x) << k;
+    EXPECT_EQ(a.bodies[k].L, b.bodies[k].L) << k;
+  }
+}
+
+TEST(NeighbourList, RemovingBodiesKeepsTheOthersHistories) {
+  World w = bed(8000);
+  // Each evaluation moves the shear springs on by v_t dt: compare one more evaluation of the
+  // whole world with one of the world without the removed bodies.
+  World whole = w;
+  compute_forces(whole);
+  const std::vector<HistoryRecord> before = contact_histories(whole);
+  // Drop the last 30 bodies: the others keep their sphere indices, so their records must come back unchanged.
+  std::vector<char> drop(w.bodies.size(), 0);
+  for (std::size_t b = w.bodies.size() - 30; b < w.bodies.size(); ++b) drop[b] = 1;
+  std::uint64_t first_dropped = w.spheres.size();
+  for (std::size_t i = 0; i < w.spheres.size(); ++i)
+    if (drop[w.spheres[i].body]) first_dropped = std::min<std::uint64_t>(first_dropped, i);
+  const std::size_t bodies = w.bodies.size();
+  remove_bodies(w, drop);
+  ASSERT_EQ(w.bodies.size(), bodies - 30);
+  ASSERT_EQ(w.spheres.size(), 3 * (bodies - 30));
+  compute_forces(w);
+  const std::vector<HistoryRecord> after = contact_histories(w);
+  std::size_t kept = 0;
+  for (const auto& h : before) {
+    const bool wall = h.a & HistoryRecord::wall_bit;
+    const std::uint64_t i = h.a & ~HistoryRecord::wall_bit;
+    if (i >= first_dropped || (!wall && h.b >= first_dropped)) continue;
+    ++kept;
+    bool found = false;
+    for (const auto& g : after)
+      if (g.a == h.a && g.b == h.b) found = g.shear == h.shear && g.roll == h.roll;
+    EXPECT_TRUE(found) << "pair " << h.a << "-" << h.b;
+  }
+  EXPECT_GT(kept, 20u);
+}
+
+TEST(NeighbourList, MemoryGrowsWithTheSpheres) {
+  const World small = bed(10), large = [] {
+    World w = clumpkit::test::clump_pour(600, 5, 1, 20e-3);
+    w.sort_every = 0;
+    for (int s = 0; s < 10; ++s) step(w);
+    return w;
+  }();
+  EXPECT_GT(memory_bytes(small), 900 * sizeof(Sphere));
+  EXPECT_GT(memory_bytes(large), memory_bytes(small));
+}
