@@ -59,15 +59,15 @@ PilingConfig piling_config_from(const toml::table& root, const Reader& r, const 
 }  // namespace
 
 PilingConfig load_piling_config(const std::filesystem::path& path, const PilingConfig& base) {
-  return piling_config_from(parse_toml(path.string()), Reader{path.string()}, base);
+  return config_from_file(piling_config_from, path, base);
 }
 
 PilingConfig parse_piling_config(const std::string& text, const std::string& origin, const PilingConfig& base) {
-  return piling_config_from(parse_toml_text(text, origin), Reader{origin}, base);
+  return config_from_text(piling_config_from, text, origin, base);
 }
 
 PilingConfig with_piling_value(const PilingConfig& base, const std::string& key, double value, const std::string& origin) {
-  return parse_piling_config(single_value_toml(key, value, origin, "piling-config", "as in docs/piling.md: seed_seed.friction"), origin, base);
+  return config_with_value(piling_config_from, base, key, value, origin, "piling-config", "as in docs/piling.md: seed_seed.friction");
 }
 
 std::string piling_config_toml(const PilingConfig& c) {

@@ -132,15 +132,15 @@ std::string meter_fingerprint(const MeterConfig& c, const shape::Clump& clump) {
 }
 
 MeterConfig load_meter_config(const std::filesystem::path& path, const MeterConfig& base) {
-  return meter_config_from(parse_toml(path.string()), Reader{path.string()}, base);
+  return config_from_file(meter_config_from, path, base);
 }
 
 MeterConfig parse_meter_config(const std::string& text, const std::string& origin, const MeterConfig& base) {
-  return meter_config_from(parse_toml_text(text, origin), Reader{origin}, base);
+  return config_from_text(meter_config_from, text, origin, base);
 }
 
 MeterConfig with_meter_value(const MeterConfig& base, const std::string& key, double value, const std::string& origin) {
-  return parse_meter_config(single_value_toml(key, value, origin, "meter-config", "as in docs/seed-meter.md: device.clearance"), origin, base);
+  return config_with_value(meter_config_from, base, key, value, origin, "meter-config", "as in docs/seed-meter.md: device.clearance");
 }
 
 }  // namespace clumpkit::dem

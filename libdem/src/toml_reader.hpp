@@ -235,4 +235,26 @@ inline toml::table parse_toml(const std::string& path) {
   return parse_toml_text(read_input_file(path, 1u << 20, "TOML file"), path);
 }
 
+// The ways into a config of kind `Config`, each read by its reader `from` over `base`: a file,
+// a text (`origin` names it in errors), and `base` with one SECTION.KEY set to a value (a design
+// point of a campaign; `kind` and `example` for the error of a malformed key).
+template <class Config>
+using ConfigReader = Config (*)(const toml::table& root, const Reader& r, const Config& base);
+
+template <class Config>
+Config config_from_file(ConfigReader<Config> from, const std::filesystem::path& path, const Config& base) {
+  return from(parse_toml(path.string()), Reader{path.string()}, base);
+}
+
+template <class Config>
+Config config_from_text(ConfigReader<Config> from, const std::string& text, const std::string& origin, const Config& base) {
+  return from(parse_toml_text(text, origin), Reader{origin}, base);
+}
+
+template <class Config>
+Config config_with_value(ConfigReader<Config> from, const Config& base, const std::string& key, double value,
+                         const std::string& origin, const std::string& kind, const std::string& example) {
+  return config_from_text(from, single_value_toml(key, value, origin, kind, example), origin, base);
+}
+
 }  // namespace clumpkit::dem

@@ -33,8 +33,7 @@ RunCursor cursor() {
 }  // namespace
 
 TEST(Checkpoint, AResumedRunGoesOnBitForBit) {
-  World whole = pour();
-  for (int s = 0; s < 10000; ++s) step(whole);  // a settling bed: contacts with history
+  World whole = test::stepped_pour(200, 7, 10e-3, 10000);  // a settling bed: contacts with history
   ASSERT_GT(contact_count(whole), 30u);
   const auto file = test::scratch_dir() / "cp.bin";
   write_checkpoint(file, whole, cursor(), "pour 7");
@@ -62,8 +61,7 @@ TEST(Checkpoint, AResumedRunGoesOnBitForBit) {
 
 TEST(Checkpoint, ABadFileIsRefusedWithItsNameAndTheFix) {
   const auto dir = test::scratch_dir();
-  World w = pour();
-  for (int s = 0; s < 200; ++s) step(w);
+  const World w = test::stepped_pour(200, 7, 10e-3, 200);
   const auto good = dir / "cp.bin";
   write_checkpoint(good, w, cursor(), "pour 7");
   const std::string bytes = test::read_text(good);

@@ -29,12 +29,7 @@ std::size_t touching_by_brute_force(const World& w) {
 }
 
 // A pour stepped into a loose bed: contacts forming and breaking, several rebuilds.
-World bed(int steps) {
-  World w = clumpkit::test::clump_pour(300, 5, 1, 10e-3);
-  w.sort_every = 0;
-  for (int s = 0; s < steps; ++s) step(w);
-  return w;
-}
+World bed(int steps) { return clumpkit::test::stepped_pour(300, 5, 10e-3, steps); }
 
 }  // namespace
 
@@ -105,12 +100,7 @@ TEST(NeighbourList, RemovingBodiesKeepsTheOthersHistories) {
 }
 
 TEST(NeighbourList, MemoryGrowsWithTheSpheres) {
-  const World small = bed(10), large = [] {
-    World w = clumpkit::test::clump_pour(600, 5, 1, 20e-3);
-    w.sort_every = 0;
-    for (int s = 0; s < 10; ++s) step(w);
-    return w;
-  }();
+  const World small = bed(10), large = clumpkit::test::stepped_pour(600, 5, 20e-3, 10);
   EXPECT_GT(memory_bytes(small), 900 * sizeof(Sphere));
   EXPECT_GT(memory_bytes(large), memory_bytes(small));
 }

@@ -21,12 +21,7 @@ using namespace clumpkit::dem;
 
 namespace {
 
-World moving_bed() {
-  World w = test::clump_pour(120, 3, 1, 10e-3);
-  w.sort_every = 0;
-  for (int s = 0; s < 8000; ++s) step(w);
-  return w;
-}
+World moving_bed() { return test::stepped_pour(120, 3, 10e-3, 8000); }
 
 std::vector<std::string> fields(const std::string& line) {
   std::vector<std::string> f;

@@ -3,6 +3,7 @@
 // into an 8 mm box (five planes) up to `height` (30 mm), friction 0.5, cdt rolling friction 0.05, gravity,
 // dt 2 us; not yet stepped. Header-only: tests that use it link clumpkit::dem.
 #include "clumpkit/dem/insertion.hpp"
+#include "clumpkit/dem/step.hpp"
 #include "clumpkit/dem/world.hpp"
 
 #include <cstdint>
@@ -33,6 +34,15 @@ inline dem::World clump_pour(int count, std::uint64_t seed, int threads, double 
   how.seed = seed;
   insert_bodies(w, t, how);
   w.dt = 2e-6;
+  return w;
+}
+
+// The same pour on one thread, never reordered, stepped `steps` times: a bed forming, with
+// contacts and their histories (about 230 contacts after 12,500 steps from 10 mm).
+inline dem::World stepped_pour(int count, std::uint64_t seed, double height, int steps) {
+  dem::World w = clump_pour(count, seed, 1, height);
+  w.sort_every = 0;
+  for (int s = 0; s < steps; ++s) dem::step(w);
   return w;
 }
 
