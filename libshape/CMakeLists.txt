@@ -22,6 +22,7 @@ add_library(clumpkit_shape
   src/fit/fit_objective.cpp
   src/fit/fit_clump.cpp
   src/fit/fit_auto.cpp
+  src/fit/fit_record.cpp
   src/clump_file.cpp
   src/clump_document.cpp
   src/preview_svg.cpp

@@ -147,42 +147,16 @@ void run_fit(const FitArgs& a) {
                                     "time step)",
                                     result.min_radius / s, a.units, result.default_min_radius / s, a.units, n,
                                     100 * fit_defaults.min_reach));
-  if (result.reach < 0.97)
-    doc.notes.push_back(fmt::format("spheres of the minimum radius {:.4g} {} inside the mesh can reach only {:.1f} % of its "
-                                    "volume: the rest (thin rims, tips) stays empty whatever N, which lowers the precision "
-                                    "and the mass-matched moments most (the missing volume lies far from the centre); a "
-                                    "smaller --min-radius reaches more at a shorter time step, --containment free trades "
-                                    "it against spheres sticking out",
-                                    result.min_radius / s, a.units, 100 * result.reach));
-  if (result.centres_moved > 0)
-    doc.notes.push_back(fmt::format("{} sphere centres moved inward so that spheres of the minimum radius stay inside "
-                                    "the tolerance",
-                                    result.centres_moved));
-
-  const MeshProperties props = mesh_properties(mesh);
-  doc.source_mesh = {{"path", a.mesh},
-                     {"hash_fnv1a64", file_hash(a.mesh)},
-                     {"file_units", a.units},
-                     {"properties", to_json(props)}};
-  doc.fit = {{"spheres", n},
-             {"settings",
-              {{"n", a.count},
-               {"target_precision", a.target},
-               {"target_reached", search ? nlohmann::json(search->reached) : nlohmann::json(nullptr)},
-               {"allow_components", a.allow_components},
-               {"min_radius", result.min_radius},
-               {"containment", a.containment},
-               {"containment_tolerance", result.containment_tolerance},
-               {"waviness_weight", a.waviness},
-               {"inertia_weight", a.inertia},
-               {"seed", a.seed},
-               {"volume_samples", a.volume_samples},
-               {"surface_samples", a.surface_samples}}},
-             {"algorithm", result.algorithm},
-             {"max_protrusion", result.max_protrusion},
-             {"centres_moved", result.centres_moved},
-             {"reach", result.reach},
-             {"history", fit_history_json(result)}};
+  for (const std::string& note : fit_notes(result)) doc.notes.push_back(note);
+  doc.source_mesh.path = a.mesh;
+  doc.source_mesh.hash_fnv1a64 = file_hash(a.mesh);
+  doc.source_mesh.file_units = a.units;
+  doc.source_mesh.properties = mesh_properties(mesh);
+  FitRecord record = fit_record(result, opt);
+  record.n = a.count;
+  record.target_precision = a.target;
+  if (search) record.target_reached = search->reached;
+  doc.fit = record;
   write_clump_file(out, doc);
   std::string preview;
   if (!a.no_preview) {

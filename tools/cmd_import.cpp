@@ -39,7 +39,9 @@ void run_import(const ImportArgs& a) {
     doc.notes.push_back(format == ImportFormat::lammps ? stated.note + "; no --density given: 1000 kg/m^3 assumed"
                                                        : "no --density given: 1000 kg/m^3 assumed on the union volume");
   }
-  doc.source_mesh = {{"imported_from", a.file}, {"format", a.from}, {"file_units", a.units}};
+  doc.source_mesh.imported_from = a.file;
+  doc.source_mesh.format = a.from;
+  doc.source_mesh.file_units = a.units;
   write_clump_file(a.output, doc);
   print_clump_summary(doc, LengthUnit::mm);
   fmt::print("wrote {} (union properties computed; metrics: clumpkit info {} --against MESH)\n", a.output, a.output);

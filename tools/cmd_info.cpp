@@ -2,6 +2,7 @@
 #include "cli.hpp"
 #include "clumpkit/shape/clump_document.hpp"
 #include "clumpkit/shape/clump_file.hpp"
+#include "clumpkit/shape/clump_json.hpp"
 #include "clumpkit/shape/mesh_health.hpp"
 #include "clumpkit/shape/mesh_io.hpp"
 #include "clumpkit/shape/mesh_properties.hpp"

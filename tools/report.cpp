@@ -8,14 +8,6 @@ namespace clumpkit::cli {
 
 using namespace clumpkit::shape;
 
-nlohmann::json fit_history_json(const FitResult& r) {
-  nlohmann::json stages = nlohmann::json::array();
-  for (const auto& s : r.stages)
-    stages.push_back({{"eps", s.eps}, {"evaluations", s.evaluations}, {"objective", s.objective}, {"seconds", s.seconds}});
-  return {{"evaluations", r.evaluations}, {"final_objective", r.objective}, {"seconds", r.seconds},
-          {"start_kept", r.start == 1 ? "greedy" : "k-means"}, {"stages", stages}};
-}
-
 void print_clump_summary(const ClumpDocument& doc, LengthUnit unit) {
   const Clump& c = doc.clump;
   const double k = 1.0 / metres_per(unit);

@@ -1,4 +1,5 @@
 #include "clumpkit/shape/clump_file.hpp"
+#include "clumpkit/shape/clump_json.hpp"
 
 #include "clumpkit/atomic_file.hpp"
 #include "clumpkit/bounds.hpp"
@@ -40,6 +41,54 @@ nlohmann::json to_json(const ClumpMetrics& m) {
 
 // FNV-1a of the spheres as the file writes them: what the metrics were computed for.
 std::string spheres_hash(const nlohmann::json& spheres) { return hex(fnv1a(spheres.dump())); }
+
+namespace {
+
+nlohmann::json source_mesh_json(const SourceMesh& m) {
+  nlohmann::json j = nlohmann::json::object();
+  const auto text = [&](const char* key, const std::string& v) {
+    if (!v.empty()) j[key] = v;
+  };
+  text("path", m.path);
+  text("hash_fnv1a64", m.hash_fnv1a64);
+  text("imported_from", m.imported_from);
+  text("format", m.format);
+  text("file_units", m.file_units);
+  if (m.properties) j["properties"] = to_json(*m.properties);
+  return j;
+}
+
+nlohmann::json fit_json(const FitRecord& f) {
+  nlohmann::json stages = nlohmann::json::array();
+  for (const auto& s : f.stages)
+    stages.push_back({{"eps", s.eps}, {"evaluations", s.evaluations}, {"objective", s.objective}, {"seconds", s.seconds}});
+  return {{"spheres", f.spheres},
+          {"settings",
+           {{"n", f.n},
+            {"target_precision", f.target_precision},
+            {"target_reached", f.target_reached ? nlohmann::json(*f.target_reached) : nlohmann::json(nullptr)},
+            {"allow_components", f.allow_components},
+            {"min_radius", f.min_radius},
+            {"containment", containment_name(f.containment)},
+            {"containment_tolerance", f.containment_tolerance},
+            {"waviness_weight", f.waviness_weight},
+            {"inertia_weight", f.inertia_weight},
+            {"seed", f.seed},
+            {"volume_samples", f.volume_samples},
+            {"surface_samples", f.surface_samples}}},
+          {"algorithm", f.algorithm},
+          {"max_protrusion", f.max_protrusion},
+          {"centres_moved", f.centres_moved},
+          {"reach", f.reach},
+          {"history",
+           {{"evaluations", f.evaluations},
+            {"final_objective", f.final_objective},
+            {"seconds", f.seconds},
+            {"start_kept", f.start_kept == 1 ? "greedy" : "k-means"},
+            {"stages", stages}}}};
+}
+
+}  // namespace
 
 nlohmann::json to_json(const ClumpDocument& doc) {
   const Clump& c = doc.clump;
@@ -84,8 +133,8 @@ nlohmann::json to_json(const ClumpDocument& doc) {
     j["metrics"]["spheres_hash"] = spheres_hash(spheres);  // a hand edit of the spheres makes them stale
   }
   j["notes"] = doc.notes;
-  j["source_mesh"] = doc.source_mesh;
-  j["fit"] = doc.fit;
+  j["source_mesh"] = source_mesh_json(doc.source_mesh);
+  j["fit"] = doc.fit ? fit_json(*doc.fit) : nlohmann::json::object();
   return j;
 }
 
@@ -94,6 +143,84 @@ void write_clump_file(const std::filesystem::path& path, const ClumpDocument& do
 }
 
 namespace {
+
+// A string, a number or a flag of a record block, `fallback` when absent; a value of another
+// type is an error naming the key (a hand edit), not a crash.
+template <class T>
+T record_value(const nlohmann::json& j, const char* key, const T& fallback, const std::string& block) {
+  if (!j.is_object() || !j.contains(key) || j[key].is_null()) return fallback;
+  try {
+    return j[key].get<T>();
+  } catch (const nlohmann::json::exception&) {
+    throw Error(fmt::format("{}.{} has the wrong type ({}); re-run `clumpkit fit` to rewrite the file", block, key,
+                            j[key].type_name()));
+  }
+}
+
+SourceMesh source_mesh_from_json(const nlohmann::json& j) {
+  SourceMesh m;
+  m.path = record_value<std::string>(j, "path", "", "source_mesh");
+  m.hash_fnv1a64 = record_value<std::string>(j, "hash_fnv1a64", "", "source_mesh");
+  m.file_units = record_value<std::string>(j, "file_units", "", "source_mesh");
+  m.imported_from = record_value<std::string>(j, "imported_from", "", "source_mesh");
+  m.format = record_value<std::string>(j, "format", "", "source_mesh");
+  if (j.is_object() && j.contains("properties")) {
+    const nlohmann::json& p = j["properties"];
+    const std::string b = "source_mesh.properties";
+    MeshProperties q;
+    q.volume = record_value(p, "volume", 0.0, b);
+    q.area = record_value(p, "area", 0.0, b);
+    q.centroid = vector3_from_json(p.at("centroid"), b + ".centroid");
+    q.inertia = matrix3_from_json(p.at("inertia_unit_density"), b + ".inertia_unit_density");
+    q.principal.moments = vector3_from_json(p.at("principal_moments"), b + ".principal_moments");
+    q.principal.axes = matrix3_from_json(p.at("principal_axes"), b + ".principal_axes").transpose();
+    if (p.contains("dimensions")) {
+      q.dimensions.length = record_value(p["dimensions"], "length", 0.0, b + ".dimensions");
+      q.dimensions.width = record_value(p["dimensions"], "width", 0.0, b + ".dimensions");
+      q.dimensions.thickness = record_value(p["dimensions"], "thickness", 0.0, b + ".dimensions");
+    }
+    q.equivalent_diameter = record_value(p, "equivalent_diameter", 0.0, b);
+    q.sphericity = record_value(p, "sphericity", 0.0, b);
+    m.properties = q;
+  }
+  return m;
+}
+
+std::optional<FitRecord> fit_from_json(const nlohmann::json& j) {
+  if (!j.is_object() || j.empty()) return std::nullopt;
+  FitRecord f;
+  f.spheres = record_value(j, "spheres", 0, "fit");
+  const nlohmann::json none = nlohmann::json::object();
+  const nlohmann::json& s = j.contains("settings") ? j["settings"] : none;
+  f.n = record_value<std::string>(s, "n", std::to_string(f.spheres), "fit.settings");
+  f.target_precision = record_value(s, "target_precision", 0.0, "fit.settings");
+  if (s.contains("target_reached") && !s["target_reached"].is_null())
+    f.target_reached = record_value(s, "target_reached", false, "fit.settings");
+  f.allow_components = record_value(s, "allow_components", false, "fit.settings");
+  f.min_radius = record_value(s, "min_radius", 0.0, "fit.settings");
+  f.containment = record_value<std::string>(s, "containment", "inside", "fit.settings") == "free" ? Containment::free
+                                                                                                  : Containment::inside;
+  f.containment_tolerance = record_value(s, "containment_tolerance", 0.0, "fit.settings");
+  f.waviness_weight = record_value(s, "waviness_weight", 0.0, "fit.settings");
+  f.inertia_weight = record_value(s, "inertia_weight", 0.0, "fit.settings");
+  f.seed = record_value<std::uint64_t>(s, "seed", 0, "fit.settings");
+  f.volume_samples = record_value(s, "volume_samples", 0, "fit.settings");
+  f.surface_samples = record_value(s, "surface_samples", 0, "fit.settings");
+  f.algorithm = record_value<std::string>(j, "algorithm", "", "fit");
+  f.max_protrusion = record_value(j, "max_protrusion", 0.0, "fit");
+  f.centres_moved = record_value(j, "centres_moved", 0, "fit");
+  f.reach = record_value(j, "reach", 1.0, "fit");
+  const nlohmann::json& h = j.contains("history") ? j["history"] : none;
+  f.evaluations = record_value(h, "evaluations", 0, "fit.history");
+  f.final_objective = record_value(h, "final_objective", 0.0, "fit.history");
+  f.seconds = record_value(h, "seconds", 0.0, "fit.history");
+  f.start_kept = record_value<std::string>(h, "start_kept", "", "fit.history") == "greedy" ? 1 : 2;
+  if (h.contains("stages") && h["stages"].is_array())
+    for (const auto& st : h["stages"])
+      f.stages.push_back({record_value(st, "eps", 0.0, "fit.history.stages"), record_value(st, "evaluations", 0, "fit.history.stages"),
+                          record_value(st, "objective", 0.0, "fit.history.stages"), record_value(st, "seconds", 0.0, "fit.history.stages")});
+  return f;
+}
 
 ClumpMetrics metrics_from_json(const nlohmann::json& j) {
   ClumpMetrics m;
@@ -197,8 +324,8 @@ ClumpDocument document_from_json(const nlohmann::json& j, const std::string& whe
   if (j.contains("notes") && j["notes"].is_array())
     for (const auto& n : j["notes"])
       if (n.is_string()) doc.notes.push_back(n.get<std::string>());
-  if (j.contains("source_mesh")) doc.source_mesh = j["source_mesh"];
-  if (j.contains("fit")) doc.fit = j["fit"];
+  if (j.contains("source_mesh")) doc.source_mesh = source_mesh_from_json(j["source_mesh"]);
+  if (j.contains("fit")) doc.fit = fit_from_json(j["fit"]);
   return doc;
 }
 

@@ -13,12 +13,18 @@
 namespace clumpkit::study {
 
 shape::ClumpDocument fit_study_clump(const StudySpec& spec, const shape::Mesh& mesh, int n, double* seconds) {
-  const shape::ClumpFitter fitter(mesh, shape::FitOptions{});
+  const shape::FitOptions options;
+  const shape::ClumpFitter fitter(mesh, options);
   shape::MassSpec mass;
   mass.mass = spec.seed_mass;
   const shape::FitResult fit = fitter.fit(n);
   if (seconds) *seconds = fit.seconds;
-  return shape::make_clump_document(mesh, fit.spheres, mass, shape::TimeStepMaterial{spec.config.seed_shear_modulus, spec.config.seed_poisson});
+  shape::ClumpDocument doc = shape::make_clump_document(
+      mesh, fit.spheres, mass, shape::TimeStepMaterial{spec.config.seed_shear_modulus, spec.config.seed_poisson});
+  doc.fit = shape::fit_record(fit, options);  // what `clumpkit fit -n N` records
+  for (const std::string& note : shape::fit_notes(fit)) doc.notes.push_back(note);
+  doc.source_mesh.properties = shape::mesh_properties(mesh);
+  return doc;
 }
 
 std::vector<StudyRow> run_study(const StudySpec& spec, const shape::Mesh& mesh,

@@ -1,5 +1,9 @@
 #include "clumpkit/error.hpp"
+#include "clumpkit/shape/clump_document.hpp"
 #include "clumpkit/shape/clump_file.hpp"
+#include "clumpkit/shape/fit_record.hpp"
+#include "clumpkit/shape/mesh_properties.hpp"
+#include "clumpkit/shape/seed_shapes.hpp"
 #include "support/test_meshes.hpp"
 
 #include <gtest/gtest.h>
@@ -11,6 +15,9 @@ using namespace clumpkit::shape;
 
 namespace {
 using test::expect_error;
+using test::read_text;
+using test::scratch_dir;
+using test::write_text;
 
 ClumpDocument reference_body() {
   ClumpDocument d;
@@ -67,4 +74,52 @@ TEST(ClumpFile, UnwritableDirectoryLeavesNothing) {
   for (const auto& e : std::filesystem::directory_iterator(dir)) left.push_back(e.path().filename().string());
   EXPECT_EQ(left, std::vector<std::string>{"c.json"});
   EXPECT_TRUE(std::filesystem::is_empty(dir / "c.json"));
+}
+
+// A fit through the library records what `clumpkit fit` records, and the file gives it back.
+TEST(ClumpFile, AFitsRecordAndItsMeshComeBackFromTheFile) {
+  const Mesh m = make_seed(seed_defaults(SeedKind::sesame), {40, 24});
+  FitOptions o;
+  o.volume_samples = 8000;
+  o.surface_samples = 800;
+  o.seed = 7;
+  const FitResult r = ClumpFitter(m, o).fit(6);
+  ClumpDocument doc = make_clump_document(m, r.spheres, {}, {});
+  doc.fit = fit_record(r, o);
+  doc.source_mesh.path = "meshes/sesame.stl";
+  doc.source_mesh.properties = mesh_properties(m);
+  const auto file = scratch_dir() / "fit.json";
+  write_clump_file(file, doc);
+  const ClumpDocument back = read_clump_file(file);
+  ASSERT_TRUE(back.fit.has_value());
+  const FitRecord& f = *back.fit;
+  EXPECT_EQ(f.spheres, 6);
+  EXPECT_EQ(f.n, "6");
+  EXPECT_EQ(f.seed, 7u);
+  EXPECT_EQ(f.volume_samples, 8000);
+  EXPECT_EQ(f.containment, Containment::inside);
+  EXPECT_EQ(f.min_radius, r.min_radius);
+  EXPECT_EQ(f.max_protrusion, r.max_protrusion);
+  EXPECT_EQ(f.evaluations, r.evaluations);
+  EXPECT_EQ(f.start_kept, r.start);
+  ASSERT_EQ(f.stages.size(), r.stages.size());
+  EXPECT_EQ(f.stages.back().objective, r.stages.back().objective);
+  EXPECT_FALSE(f.target_reached.has_value());
+  EXPECT_EQ(back.source_mesh.path, "meshes/sesame.stl");
+  ASSERT_TRUE(back.source_mesh.properties.has_value());
+  EXPECT_EQ(back.source_mesh.properties->volume, mesh_properties(m).volume);
+  EXPECT_EQ(back.source_mesh.properties->principal.axes, mesh_properties(m).principal.axes);
+  // A clump made by hand has neither.
+  const auto hand = file.parent_path() / "hand.json";  // (files read are inputs: never written again)
+  write_clump_file(hand, reference_body());
+  EXPECT_FALSE(read_clump_file(hand).fit.has_value());
+  EXPECT_TRUE(read_clump_file(hand).source_mesh.path.empty());
+  // A hand edit that breaks a record's type is named, not a crash.
+  const auto edited = file.parent_path() / "edited.json";
+  std::string text = read_text(file);
+  const std::size_t at = text.find("\"volume_samples\": 8000");
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, 22, "\"volume_samples\": \"many\"");
+  write_text(edited, text);
+  expect_error([&] { read_clump_file(edited); }, "fit.settings.volume_samples has the wrong type (string)");
 }

@@ -3,8 +3,7 @@
 #include "clumpkit/shape/clump.hpp"
 #include "clumpkit/shape/time_step_material.hpp"
 #include "clumpkit/shape/clump_metrics.hpp"
-
-#include <nlohmann/json.hpp>
+#include "clumpkit/shape/fit_record.hpp"
 
 #include <filesystem>
 #include <optional>
@@ -21,12 +20,10 @@ struct ClumpDocument {
   std::optional<ClumpMetrics> metrics;   // against the source mesh
   TimeStepMaterial material;
   std::vector<std::string> notes;        // inconsistencies and warnings, said in full
-  nlohmann::json source_mesh = nlohmann::json::object();
-  nlohmann::json fit = nlohmann::json::object();
+  SourceMesh source_mesh;                // empty for a clump made by hand
+  std::optional<FitRecord> fit;          // how clumpkit fitted it, if it did
 };
 
-nlohmann::json to_json(const ClumpDocument& doc);
-nlohmann::json to_json(const ClumpMetrics& m);
 void write_clump_file(const std::filesystem::path& path, const ClumpDocument& doc);
 
 // Reads and checks a clump file; mass properties are recomputed from the spheres (and the
