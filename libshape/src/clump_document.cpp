@@ -11,9 +11,9 @@ namespace clumpkit::shape {
 
 void apply_mass(ClumpDocument& doc, double mesh_volume, const MassSpec& spec) {
   constexpr double mg = 1e-6, mm3 = 1e-9;
-  if (spec.mass && !(*spec.mass > 0 && std::isfinite(*spec.mass))) throw Error("--mass must be a positive number");
+  if (spec.mass && !(*spec.mass > 0 && std::isfinite(*spec.mass))) throw Error("the particle mass must be a positive number (kg)");
   if (spec.density && !(*spec.density > 0 && std::isfinite(*spec.density)))
-    throw Error("--density must be a positive number (kg/m^3)");
+    throw Error("the particle density must be a positive number (kg/m^3)");
   const double vc = doc.clump.union_unit.volume;
   double mass = 0;
   if (spec.mass) {
@@ -32,7 +32,7 @@ void apply_mass(ClumpDocument& doc, double mesh_volume, const MassSpec& spec) {
     }
   } else {
     const double rho = spec.density.value_or(1000.0);
-    if (!spec.density) doc.notes.push_back("no --mass or --density given: density 1000 kg/m^3 assumed");
+    if (!spec.density) doc.notes.push_back("no particle mass or density given: density 1000 kg/m^3 assumed");
     mass = rho * mesh_volume;
   }
   doc.particle_mass = mass;

@@ -108,17 +108,17 @@ void check_repair_options(const RepairOptions& o, double diag) {
   const auto finite_non_negative = [](double x, const char* what) {
     if (!std::isfinite(x) || x < 0) throw Error(fmt::format("{} must be a finite distance >= 0 (got {})", what, x));
   };
-  finite_non_negative(o.weld_tolerance, "the weld distance (--weld)");
-  finite_non_negative(o.alpha, "the alpha-wrap radius (--alpha)");
-  finite_non_negative(o.offset, "the alpha-wrap offset (--offset)");
+  finite_non_negative(o.weld_tolerance, "the weld distance");
+  finite_non_negative(o.alpha, "the alpha-wrap radius");
+  finite_non_negative(o.offset, "the alpha-wrap offset");
   if (o.alpha > 0 && o.alpha < diag / max_wrap_ratio)
-    throw Error(fmt::format("the alpha-wrap radius (--alpha) {:g} m is below the mesh's diagonal / {:.0f} ({:g} m): "
-                            "the wrap would need about {:.0e} triangles; use {:g} m or more (--alpha is in the mesh's units)",
+    throw Error(fmt::format("the alpha-wrap radius {:g} m is below the mesh's diagonal / {:.0f} ({:g} m): "
+                            "the wrap would need about {:.0e} triangles; use {:g} m or more (in the mesh's units)",
                             o.alpha, max_wrap_ratio, diag / max_wrap_ratio, std::pow(diag / o.alpha, 2),
                             diag / max_wrap_ratio));
   if (o.offset > 0 && o.offset < diag / max_offset_ratio)
-    throw Error(fmt::format("the alpha-wrap offset (--offset) {:g} m is below the mesh's diagonal / {:.0e} ({:g} m), "
-                            "finer than the wrap can resolve; use {:g} m or more (--offset is in the mesh's units)",
+    throw Error(fmt::format("the alpha-wrap offset {:g} m is below the mesh's diagonal / {:.0e} ({:g} m), "
+                            "finer than the wrap can resolve; use {:g} m or more (in the mesh's units)",
                             o.offset, max_offset_ratio, diag / max_offset_ratio, diag / max_offset_ratio));
 }
 
@@ -134,14 +134,14 @@ void check_change(const RepairReport& rep, const RepairOptions& o) {
   std::string cause;
   if (rep.wrapped && dv < 0 && da > 0)
     cause = fmt::format("the wrap (alpha {:g} m) went in through the holes and wrapped both sides of the surface, a thin "
-                        "double-sided shell: use a larger --alpha (wider than the holes)", rep.alpha);
+                        "double-sided shell: use a larger alpha-wrap radius (wider than the holes)", rep.alpha);
   else if (rep.wrapped && dv > 0)
     cause = fmt::format("the wrap (alpha {:g} m) bridged the shape's concavities: use a smaller --alpha", rep.alpha);
   else
     cause = "if the input's volume counts overlapping parts twice (a self-intersecting mesh) or its area counts duplicate "
             "faces, the change is the repair's: check the result";
   throw Error(fmt::format("the repair changed the shape, not only its defects: volume {:g} -> {:g} m^3 ({:+.1f} %, limit "
-                          "{:.0f} %), area {:g} -> {:g} m^2 ({:+.1f} %, limit {:.0f} %); {}; nothing written (--force "
+                          "{:.0f} %), area {:g} -> {:g} m^2 ({:+.1f} %, limit {:.0f} %); {}; nothing written (forcing "
                           "writes it anyway)",
                           v0, rep.volume_after, 100 * dv, 100 * o.max_volume_change, rep.area_before,
                           rep.area_after, 100 * da, 100 * o.max_area_change, cause));
@@ -162,7 +162,7 @@ Mesh repair_mesh(const Mesh& input, const RepairOptions& options, RepairReport* 
 
   Mesh mesh = welded(input, options.weld_tolerance);
   if (const auto collapsed = collapsed_faces(mesh); collapsed > 0)
-    throw Error(fmt::format("the weld distance (--weld) {:g} m joins both ends of an edge in {} faces (shortest edge "
+    throw Error(fmt::format("the weld distance {:g} m joins both ends of an edge in {} faces (shortest edge "
                             "{:g} m): it would collapse the mesh, not close its cracks; use a weld distance below the "
                             "shortest edge",
                             options.weld_tolerance, collapsed, shortest_edge(input)));

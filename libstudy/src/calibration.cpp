@@ -21,14 +21,14 @@ double parse_number(const std::string& s, const std::string& what) {
 
 // A factor's range, and both its ends as the config reader checks its key.
 void check_factor(const Factor& f, const dem::PilingConfig& base) {
-  if (!(f.lo < f.hi)) throw Error(fmt::format("--factor {}: the low end must be below the high end", f.key));
-  dem::with_piling_value(base, f.key, f.lo, "--factor");
-  dem::with_piling_value(base, f.key, f.hi, "--factor");
+  if (!(f.lo < f.hi)) throw Error(fmt::format("factor {}: the low end must be below the high end", f.key));
+  dem::with_piling_value(base, f.key, f.lo, "factor");
+  dem::with_piling_value(base, f.key, f.hi, "factor");
 }
 
 dem::PilingConfig with_factors(const dem::PilingConfig& base, const std::vector<Factor>& factors, const std::vector<double>& natural) {
   dem::PilingConfig c = base;
-  for (std::size_t i = 0; i < factors.size(); ++i) c = dem::with_piling_value(c, factors[i].key, natural[i], "--factor");
+  for (std::size_t i = 0; i < factors.size(); ++i) c = dem::with_piling_value(c, factors[i].key, natural[i], "factor");
   return c;
 }
 
@@ -103,11 +103,11 @@ std::vector<Factor> default_calibration_factors() {
 Factor parse_factor(const std::string& text, const dem::PilingConfig& base) {
   const std::size_t eq = text.find('='), colon = text.find(':', eq == std::string::npos ? 0 : eq);
   if (eq == std::string::npos || colon == std::string::npos)
-    throw Error(fmt::format("--factor '{}': write KEY=LO:HI, a piling-config key and its range (seed_seed.friction=0.34:0.67)", text));
+    throw Error(fmt::format("factor '{}': write KEY=LO:HI, a piling-config key and its range (seed_seed.friction=0.34:0.67)", text));
   Factor f;
   f.key = text.substr(0, eq);
-  f.lo = parse_number(text.substr(eq + 1, colon - eq - 1), "--factor " + f.key + " low end");
-  f.hi = parse_number(text.substr(colon + 1), "--factor " + f.key + " high end");
+  f.lo = parse_number(text.substr(eq + 1, colon - eq - 1), "factor " + f.key + " low end");
+  f.hi = parse_number(text.substr(colon + 1), "factor " + f.key + " high end");
   check_factor(f, base);
   return f;
 }
@@ -123,13 +123,13 @@ CalibrationResult run_calibration(const CalibrationSpec& spec, const shape::Clum
   const int k = static_cast<int>(out.factors.size());
   std::set<std::string> keys;
   for (const Factor& f : out.factors) {
-    if (!keys.insert(f.key).second) throw Error(fmt::format("--factor {} is given twice", f.key));
+    if (!keys.insert(f.key).second) throw Error(fmt::format("factor {} is given twice", f.key));
     check_factor(f, spec.config);
   }
-  for (const auto& [m, what] : {std::pair{spec.internal, "--measured-internal"}, std::pair{spec.external, "--measured-external"}})
+  for (const auto& [m, what] : {std::pair{spec.internal, "the measured internal angle"}, std::pair{spec.external, "the measured external angle"}})
     if (!(m.mean >= 0 && m.mean <= 90)) throw Error(fmt::format("{} must be an angle in [0, 90] degrees", what));
   const bool with_bulk = std::isfinite(spec.bulk.mean);
-  if (with_bulk && !(spec.bulk.mean > 0)) throw Error("--measured-bulk must be a positive density in kg/m^3");
+  if (with_bulk && !(spec.bulk.mean > 0)) throw Error("the measured bulk density must be positive, in kg/m^3");
   if (spec.confirmations < 2) throw Error("use at least 2 confirmation piles (a CI needs two)");
   if (!(spec.tolerance > 0)) throw Error("the tolerance must be positive");
   const auto coded = design_points(spec.design, k);  // throws for a design too small for the surface

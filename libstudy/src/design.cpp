@@ -21,9 +21,9 @@ DesignSpec parse_design(const std::string& text) {
       used = 0;
     }
     if (used == 0 || used != text.size() - 4 || d.points < 2 || d.points > 1000)
-      throw Error(fmt::format("--design '{}': a Latin hypercube needs its point count, 2 to 1000 (lhs:20)", text));
+      throw Error(fmt::format("design '{}': a Latin hypercube needs its point count, 2 to 1000 (lhs:20)", text));
   } else {
-    throw Error(fmt::format("--design '{}' is unknown; use bbd (Box-Behnken), ccd (face-centred central composite) or "
+    throw Error(fmt::format("design '{}' is unknown; use bbd (Box-Behnken), ccd (face-centred central composite) or "
                             "lhs:K (a Latin hypercube of K points)",
                             text));
   }

@@ -81,7 +81,7 @@ dem::MeterConfig with_meter_factor(const dem::MeterConfig& base, const MeterFact
 MeterSweep parse_meter_sweep(const std::string& text) {
   const auto eq = text.find('=');
   if (eq == std::string::npos || eq == 0)
-    throw Error(fmt::format("--sweep '{}': write FACTOR=FROM:TO:STEP or FACTOR=V1,V2,... (e.g. clearance=-10:30:5)", text));
+    throw Error(fmt::format("sweep '{}': write FACTOR=FROM:TO:STEP or FACTOR=V1,V2,... (e.g. clearance=-10:30:5)", text));
   MeterSweep s;
   s.factor = meter_factor(text.substr(0, eq));
   const std::string rest = text.substr(eq + 1);
@@ -90,19 +90,19 @@ MeterSweep parse_meter_sweep(const std::string& text) {
   std::stringstream ss(rest);
   for (std::string item; std::getline(ss, item, sep);) {
     const auto x = finite_number(item);
-    if (!x) throw Error(fmt::format("--sweep '{}': '{}' is not a finite number", text, item));
+    if (!x) throw Error(fmt::format("sweep '{}': '{}' is not a finite number", text, item));
     parts.push_back(*x);
   }
   if (sep == ':') {
     if (parts.size() != 3 || !(parts[2] > 0) || parts[1] < parts[0])
-      throw Error(fmt::format("--sweep '{}': FROM:TO:STEP needs FROM <= TO and a positive STEP", text));
+      throw Error(fmt::format("sweep '{}': FROM:TO:STEP needs FROM <= TO and a positive STEP", text));
     const long n = std::lround(std::floor((parts[1] - parts[0]) / parts[2] + 1e-9)) + 1;
-    if (n > 200) throw Error(fmt::format("--sweep '{}': {} values; give at most 200", text, n));
+    if (n > 200) throw Error(fmt::format("sweep '{}': {} values; give at most 200", text, n));
     for (long k = 0; k < n; ++k) s.values.push_back(parts[0] + k * parts[2]);
   } else {
     s.values = parts;
   }
-  if (s.values.size() < 2) throw Error(fmt::format("--sweep '{}': a sweep needs at least 2 values", text));
+  if (s.values.size() < 2) throw Error(fmt::format("sweep '{}': a sweep needs at least 2 values", text));
   for (double v : s.values) with_meter_factor(dem::MeterConfig{}, s.factor, v);  // every value a device can be built with
   return s;
 }
@@ -148,12 +148,12 @@ std::vector<MeterRun> run_meter_jobs(const std::vector<MeterJob>& jobs, const sh
 
 MeterCampaign run_meter_sweep(const MeterCampaignSpec& spec, const MeterSweep& sweep, const shape::Clump& clump,
                               const std::function<void(const std::string&)>& say) {
-  if (spec.repeats < 1 || spec.repeats > 1000) throw Error(fmt::format("--repeats {}: give 1 to 1000", spec.repeats));
+  if (spec.repeats < 1 || spec.repeats > 1000) throw Error(fmt::format("repeats {}: give 1 to 1000", spec.repeats));
   MeterCampaign c;
   c.factors = {sweep.factor};
   for (double v : sweep.values) c.points.push_back({{v}, {}, {}, {}, {}});
   run_points(c, spec, clump, say);
-  if (spec.repeats < 2) c.notes.push_back("one run per value: the flow rates have no confidence intervals (--repeats 3 gives them)");
+  if (spec.repeats < 2) c.notes.push_back("one run per value: the flow rates have no confidence intervals (3 repeats give them)");
   return c;
 }
 
@@ -164,7 +164,7 @@ std::vector<std::pair<MeterFactor, std::pair<double, double>>> paper_meter_facto
 MeterCampaign run_meter_design(const MeterCampaignSpec& spec, const std::vector<std::pair<MeterFactor, std::pair<double, double>>>& factors,
                                const DesignSpec& design, double target, const shape::Clump& clump,
                                const std::function<void(const std::string&)>& say) {
-  if (!(target > 0)) throw Error(fmt::format("--target-flow {:g}: give a flow rate in g/min above 0", target));
+  if (!(target > 0)) throw Error(fmt::format("target flow {:g}: give a flow rate in g/min above 0", target));
   MeterCampaign c;
   c.design = design;
   c.target = target;
@@ -211,7 +211,7 @@ MeterCampaign run_meter_design(const MeterCampaignSpec& spec, const std::vector<
     c.notes.push_back(fmt::format("no point of the box reaches {:g} g/min: the nearest predicts {:.2f} g/min", target, c.best_flow));
   if (std::isfinite(c.surface.adjusted_r2) && c.surface.adjusted_r2 < 0.5)
     c.notes.push_back(fmt::format("the flow surface explains little of the runs (adjusted R² {:.2f}): its optimum is not to be trusted; "
-                                  "more repeats (--repeats) or more oscillations per run would steady the points",
+                                  "more repeats or more oscillations per run would steady the points",
                                   c.surface.adjusted_r2));
   return c;
 }

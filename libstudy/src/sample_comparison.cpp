@@ -108,9 +108,9 @@ MeanTest t_test(const Sample& a, const Sample& b, double alpha, bool welch) {
 }
 
 Comparison compare_samples(Sample a, Sample b, double alpha, int bins) {
-  if (!(alpha > 0 && alpha < 0.5)) throw Error(fmt::format("--alpha {:g}: give a significance level in (0, 0.5), e.g. 0.05", alpha));
+  if (!(alpha > 0 && alpha < 0.5)) throw Error(fmt::format("significance level alpha {:g}: give one in (0, 0.5), e.g. 0.05", alpha));
   if (bins < 4 || bins > 1000)
-    throw Error(fmt::format("--bins {}: give 4 to 1000 sections (the normality test needs bins - 3 >= 1 degrees of freedom)", bins));
+    throw Error(fmt::format("normality test bins {}: give 4 to 1000 sections (the normality test needs bins - 3 >= 1 degrees of freedom)", bins));
   Comparison c;
   c.alpha = alpha;
   c.f = f_test(a, b, alpha);

@@ -37,7 +37,7 @@ TEST(CliCompare, FilesAndSummariesGiveTheTestsAndBadInputIsNamed) {
   EXPECT_NE(r.out.find("the means are statistically equal"), std::string::npos) << r.out;
   for (const auto& [args, says] : std::vector<std::pair<std::string, std::string>>{
            {q(dir / "sim.csv") + " nothing.csv", "neither a file nor a summary"},
-           {q(dir / "sim.csv") + " " + q(dir / "lab.txt") + " --alpha 0.9", "--alpha"},
+           {q(dir / "sim.csv") + " " + q(dir / "lab.txt") + " --alpha 0.9", "significance level alpha 0.9"},
            {q(dir / "sim.csv") + " 3:0:10", "variance"}}) {
     r = run_clumpkit("compare " + args);
     EXPECT_EQ(r.status, 1) << args;

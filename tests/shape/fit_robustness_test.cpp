@@ -96,7 +96,7 @@ TEST(FitRobustness, AGivenRadiusIsKeptAndTheRefusalNamesIt) {
   o.min_radius = 0.45 * mm;
   const ClumpFitter fitter(tetrahedron(), o);
   EXPECT_EQ(fitter.min_radius_for(10), o.min_radius);
-  test::expect_error([&] { fitter.fit(200); }, "--min-radius 0.45 mm");
+  test::expect_error([&] { fitter.fit(200); }, "the minimum radius 0.45 mm");
 }
 
 // Bug 2: a sphere held at the minimum radius stuck out past the tolerance, silently.

@@ -256,7 +256,7 @@ TEST(Calibration, BadFactorsAndMeasurementsFailBeforeAnyPile) {
     return std::vector<dem::ReposeResult>(jobs.size());
   };
   const shape::Clump clump = test::asymmetric_clump().clump;
-  test::expect_error([&] { run_calibration(spec, clump, count); }, "--measured-external must be an angle");
+  test::expect_error([&] { run_calibration(spec, clump, count); }, "the measured external angle must be an angle");
   spec.external = {46.8};
   test::expect_error([&] { run_calibration(spec, clump, count); }, "use --design ccd");  // BBD, two factors
   spec.design = {DesignKind::latin_hypercube, 3, 0};

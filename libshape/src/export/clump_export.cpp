@@ -80,9 +80,9 @@ std::vector<std::filesystem::path> write_export(const ExportResult& result, cons
 namespace exporter {
 
 Scaled scaled_clump(const ClumpDocument& doc, const ExportOptions& o) {
-  if (!(o.scale > 0 && std::isfinite(o.scale))) throw Error(fmt::format("--scale must be positive (got {})", o.scale));
+  if (!(o.scale > 0 && std::isfinite(o.scale))) throw Error(fmt::format("the export scale must be positive (got {})", o.scale));
   if (o.density && !(*o.density > 0 && std::isfinite(*o.density)))
-    throw Error(fmt::format("--density must be positive, kg/m^3 (got {})", *o.density));
+    throw Error(fmt::format("the export density must be positive, kg/m^3 (got {})", *o.density));
   const Clump& k = doc.clump;
   Scaled c;
   c.name = o.name;

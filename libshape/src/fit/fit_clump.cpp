@@ -164,7 +164,7 @@ ClumpFitter::ClumpFitter(const Mesh& mesh, const FitOptions& options) : impl_(st
   if (I.options.containment_tolerance <= 0) I.options.containment_tolerance = 0.01 * r_eq;
   if (I.radius_given && I.options.min_radius > 0.5 * T)
     throw Error(fmt::format("minimum radius {:.4g} mm is more than half the mesh thickness (T = {:.4g} mm): no such "
-                            "sphere fits; use --min-radius below {:.4g} mm",
+                            "sphere fits; use a minimum radius below {:.4g} mm",
                             I.options.min_radius / mm, T / mm, 0.5 * T / mm));
   if (!(I.options.min_reach >= 0 && I.options.min_reach <= 1))
     throw Error(fmt::format("the minimum reach must lie in [0, 1] (got {})", I.options.min_reach));
@@ -392,12 +392,12 @@ FitResult ClumpFitter::fit(int n) const {
   if (const std::size_t room = I.candidates_from(r_min); static_cast<std::size_t>(n) > room)
     throw Error(I.radius_given
                     ? fmt::format("{} spheres do not fit: only {} candidate positions inside the mesh hold a sphere of "
-                                  "--min-radius {:.4g} mm; use fewer spheres or a smaller --min-radius (leave it out "
-                                  "to have it chosen for N)",
+                                  "the minimum radius {:.4g} mm; use fewer spheres or a smaller minimum radius (0, "
+                                  "the default, has it chosen for N)",
                                   n, room, r_min / mm)
                     : fmt::format("{} spheres do not fit: only {} candidate positions inside the mesh even at the "
-                                  "smallest radius the samples resolve ({:.4g} mm); use fewer spheres or raise "
-                                  "--volume-samples",
+                                  "smallest radius the samples resolve ({:.4g} mm); use fewer spheres or more "
+                                  "volume samples",
                                   n, room, r_min / mm));
   const auto t0 = Clock::now();
   FitResult result;

@@ -37,7 +37,7 @@ std::vector<std::string> fit_notes(const FitResult& r) {
     notes.push_back(fmt::format("spheres of the minimum radius {:.4g} mm inside the mesh can reach only {:.1f} % of its "
                                 "volume: the rest (thin rims, tips) stays empty whatever N, which lowers the precision "
                                 "and the mass-matched moments most (the missing volume lies far from the centre); a "
-                                "smaller --min-radius reaches more at a shorter time step, --containment free trades "
+                                "smaller minimum radius reaches more at a shorter time step, free containment trades "
                                 "it against spheres sticking out",
                                 r.min_radius * 1e3, 100 * r.reach));
   if (r.centres_moved > 0)
