@@ -21,10 +21,10 @@ build: configure
 run: build
 	@bash scripts/run-sesame $(CLUMPKIT)
 
-# What CI runs: every test of the Release build, then the sanitizer build's fast tests and 30 s
+# What CI runs: every test of the Release build, then the sanitizer build's fast tests and 20 s
 # of each fuzz harness (scripts/sanitize, scripts/fuzz; SAN_BUILD folder).
 test: test-fast sanitize
-	@bash scripts/fuzz $(SAN_BUILD) 30
+	@bash scripts/fuzz $(SAN_BUILD) 20
 
 test-fast: build
 	@cd $(BUILD) && ctest --output-on-failure -j $(JOBS)

@@ -197,7 +197,8 @@ TEST(ElasticGas, EnergyIsConservedWithoutDampingOrFriction) {
 namespace {
 // A sphere (r 1 mm) rolling without slip on a plane at v0 under rolling friction mu_r.
 // (m + I/R^2) a = -mu_r N gives a = -(5/7) mu_r g and the stop distance v0^2 / (2 |a|).
-double rolling_stop_distance(RollingModel model, double mu_r, double v0) {
+// How far a sphere rolling at v0 on a plane goes before it stops (or `give_up`, when it is that far).
+double rolling_stop_distance(RollingModel model, double mu_r, double v0, double give_up = INFINITY) {
   World w = world_with(0.3, 0.8);
   set_interaction(w, 0, 0, {0.3, 0.8, mu_r});
   w.rolling = model;
@@ -217,6 +218,7 @@ double rolling_stop_distance(RollingModel model, double mu_r, double v0) {
     step(w);
     if (w.bodies[b].v.x() <= 1e-5) break;
     last = w.bodies[b].x.x();
+    if (last - x0 > give_up) break;
   }
   return last - x0;
 }
@@ -230,7 +232,7 @@ TEST(RollingFriction, RollingSphereStopsWhereTheModelPredicts) {
     // EPSD: the spring first loads elastically, then slides at the same limit torque.
     EXPECT_NEAR(d / predicted, 1, m == RollingModel::epsd ? 0.05 : 0.03) << static_cast<int>(m) << ": " << d << " m";
   }
-  EXPECT_GT(rolling_stop_distance(RollingModel::none, mu_r, v0), 5 * predicted);  // without it, it rolls on
+  EXPECT_GT(rolling_stop_distance(RollingModel::none, mu_r, v0, 6 * predicted), 5 * predicted);  // without it, it rolls on
 }
 
 TEST(Packing, SettledEqualSpheresReachARandomPackingFraction) {
