@@ -26,8 +26,11 @@ run: build
 test: test-fast sanitize
 	@bash scripts/fuzz $(SAN_BUILD) 20
 
+# ctest runs two tests at once on two cores, so a two-thread test shares a core: OpenMP's spinning
+# barriers then cost 2-4x (Threads.PourOfClumps... 12.4 s against 6.7 s passive beside a busy core;
+# 5.2 against 7.2 s on an idle machine). The tests wait passively; users' runs keep the default.
 test-fast: build
-	@cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
+	@cd $(BUILD) && OMP_WAIT_POLICY=PASSIVE ctest --output-on-failure -j $(JOBS)
 
 sanitize: deps
 	@bash scripts/sanitize $(SAN_BUILD) $(JOBS)
