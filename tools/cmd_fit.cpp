@@ -6,7 +6,6 @@
 #include "clumpkit/shape/clump_document.hpp"
 #include "clumpkit/shape/fit_auto.hpp"
 #include "clumpkit/shape/fit_clump.hpp"
-#include "clumpkit/shape/json_eigen.hpp"
 #include "clumpkit/shape/mesh_health.hpp"
 #include "clumpkit/shape/mesh_io.hpp"
 #include "clumpkit/shape/mesh_properties.hpp"

@@ -2,7 +2,6 @@
 #include "cli.hpp"
 #include "clumpkit/shape/clump_document.hpp"
 #include "clumpkit/shape/clump_file.hpp"
-#include "clumpkit/shape/clump_json.hpp"
 #include "clumpkit/shape/mesh_health.hpp"
 #include "clumpkit/shape/mesh_io.hpp"
 #include "clumpkit/shape/mesh_properties.hpp"
@@ -34,7 +33,7 @@ void run_info(const InfoArgs& a) {
     doc.metrics = clump_metrics(doc.clump, mesh);
   }
   if (a.json) {
-    std::cout << to_json(doc).dump(2) << "\n";
+    std::cout << clump_file_text(doc);
     return;
   }
   fmt::print("{}{}\n", a.clump, a.against.empty() ? "" : fmt::format("  (metrics against {})", a.against));

@@ -3,11 +3,11 @@
 #include "clumpkit/atomic_file.hpp"
 #include "clumpkit/bounds.hpp"
 #include "clumpkit/error.hpp"
-#include "clumpkit/shape/json_eigen.hpp"
 #include "clumpkit/shape/mesh_health.hpp"
 #include "clumpkit/shape/mesh_io.hpp"
 #include "clumpkit/shape/mesh_properties.hpp"
 #include "clumpkit/shape/mesh_repair.hpp"
+#include "clumpkit/shape/mesh_report.hpp"
 #include "clumpkit/shape/mesh_split.hpp"
 #include "clumpkit/shape/seed_shapes.hpp"
 
@@ -71,14 +71,7 @@ void mesh_info(const MeshArgs& a) {
   MeshProperties p = mesh_properties(open ? closed_by_fans(m) : m);
   if (open) p.area = surface_area(m);
   if (a.json) {
-    nlohmann::json j = to_json(p);
-    j["units"] = "SI (m, m^2, m^3; inertia in kg m^2 at density 1 kg/m^3)";
-    j["file"] = a.file;
-    j["file_units"] = a.units;
-    j["health"] = to_json(h);
-    j["watertight"] = h.watertight();
-    if (open) j["volume_note"] = "open mesh: volume, centroid and inertia with its border closed by a fan to its centroid";
-    std::cout << j.dump(2) << "\n";
+    std::cout << mesh_info_json(p, h, a.file, a.units, open);
     return;
   }
   const double k = 1.0 / metres_per(parse_length_unit(a.units));

@@ -38,9 +38,8 @@ inline Eigen::Vector3d point_velocity(const Body& b, const Eigen::Vector3d& omeg
 inline ContactResponse respond(const World& w, const ContactGeometry& g, const PairParameters& p,
                                Eigen::Vector3d& shear, Eigen::Vector3d& spring, const BodySide& i,
                                const BodySide& j) {
-  const double vn = g.v_rel.dot(g.n);
-  const Eigen::Vector3d vt = g.v_rel - vn * g.n;
   const NormalForce fn = hertz_normal(p, g);
+  const Eigen::Vector3d vt = g.v_rel - fn.vn * g.n;
   const Eigen::Vector3d ft = tangential_history(shear, vt, g.n, w.dt, fn, p.friction);
   ContactResponse r;
   r.f = fn.total * g.n + ft;

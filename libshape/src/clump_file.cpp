@@ -1,12 +1,11 @@
 #include "clumpkit/shape/clump_file.hpp"
-#include "clumpkit/shape/clump_json.hpp"
 
 #include "clumpkit/atomic_file.hpp"
 #include "clumpkit/bounds.hpp"
 #include "clumpkit/error.hpp"
 #include "clumpkit/hash.hpp"
 #include "clumpkit/input_file.hpp"
-#include "clumpkit/shape/json_eigen.hpp"
+#include "json_eigen.hpp"
 
 #include <fmt/format.h>
 
@@ -15,8 +14,9 @@
 #include <sstream>
 
 namespace clumpkit::shape {
+namespace {
 
-nlohmann::json to_json(const ClumpMetrics& m) {
+nlohmann::json metrics_json(const ClumpMetrics& m) {
   return {{"precision", m.precision},
           {"dice", m.dice},
           {"iou", m.iou},
@@ -42,8 +42,6 @@ nlohmann::json to_json(const ClumpMetrics& m) {
 // FNV-1a of the spheres as the file writes them: what the metrics were computed for.
 std::string spheres_hash(const nlohmann::json& spheres) { return hex(fnv1a(spheres.dump())); }
 
-namespace {
-
 nlohmann::json source_mesh_json(const SourceMesh& m) {
   nlohmann::json j = nlohmann::json::object();
   const auto text = [&](const char* key, const std::string& v) {
@@ -62,35 +60,35 @@ nlohmann::json fit_json(const FitRecord& f) {
   nlohmann::json stages = nlohmann::json::array();
   for (const auto& s : f.stages)
     stages.push_back({{"eps", s.eps}, {"evaluations", s.evaluations}, {"objective", s.objective}, {"seconds", s.seconds}});
-  return {{"spheres", f.spheres},
-          {"settings",
-           {{"n", f.n},
-            {"target_precision", f.target_precision},
-            {"target_reached", f.target_reached ? nlohmann::json(*f.target_reached) : nlohmann::json(nullptr)},
-            {"allow_components", f.allow_components},
-            {"min_radius", f.min_radius},
-            {"containment", containment_name(f.containment)},
-            {"containment_tolerance", f.containment_tolerance},
-            {"waviness_weight", f.waviness_weight},
-            {"inertia_weight", f.inertia_weight},
-            {"seed", f.seed},
-            {"volume_samples", f.volume_samples},
-            {"surface_samples", f.surface_samples}}},
-          {"algorithm", f.algorithm},
-          {"max_protrusion", f.max_protrusion},
-          {"centres_moved", f.centres_moved},
-          {"reach", f.reach},
-          {"history",
-           {{"evaluations", f.evaluations},
-            {"final_objective", f.final_objective},
-            {"seconds", f.seconds},
-            {"start_kept", f.start_kept == 1 ? "greedy" : "k-means"},
-            {"stages", stages}}}};
+  nlohmann::json j = {{"spheres", f.spheres},
+                     {"settings",
+                      {{"n", f.n},
+                       {"target_precision", f.target_precision},
+                       {"target_reached", f.target_reached ? nlohmann::json(*f.target_reached) : nlohmann::json(nullptr)},
+                       {"allow_components", f.allow_components},
+                       {"min_radius", f.min_radius},
+                       {"containment", containment_name(f.containment)},
+                       {"containment_tolerance", f.containment_tolerance},
+                       {"waviness_weight", f.waviness_weight},
+                       {"inertia_weight", f.inertia_weight},
+                       {"seed", f.seed},
+                       {"volume_samples", f.volume_samples},
+                       {"surface_samples", f.surface_samples}}},
+                     {"algorithm", f.algorithm},
+                     {"history",
+                      {{"evaluations", f.evaluations},
+                       {"final_objective", f.final_objective},
+                       {"seconds", f.seconds},
+                       {"start_kept", f.start_kept == 1 ? "greedy" : f.start_kept == 2 ? "k-means" : ""},
+                       {"stages", stages}}}};
+  if (f.max_protrusion) j["max_protrusion"] = *f.max_protrusion;
+  if (f.centres_moved) j["centres_moved"] = *f.centres_moved;
+  if (f.reach) j["reach"] = *f.reach;
+  return j;
 }
 
-}  // namespace
 
-nlohmann::json to_json(const ClumpDocument& doc) {
+nlohmann::json document_json(const ClumpDocument& doc) {
   const Clump& c = doc.clump;
   nlohmann::json spheres = nlohmann::json::array();
   for (const auto& s : c.spheres) spheres.push_back({s.centre.x(), s.centre.y(), s.centre.z(), s.radius});
@@ -129,7 +127,7 @@ nlohmann::json to_json(const ClumpDocument& doc) {
                                   {"poisson_ratio", doc.material.poisson_ratio}}},
                     {"formula", "T_R = pi R sqrt(rho/G) / (0.1631 nu + 0.8766), R the smallest sphere"}};
   if (doc.metrics) {
-    j["metrics"] = to_json(*doc.metrics);
+    j["metrics"] = metrics_json(*doc.metrics);
     j["metrics"]["spheres_hash"] = spheres_hash(spheres);  // a hand edit of the spheres makes them stale
   }
   j["notes"] = doc.notes;
@@ -138,8 +136,12 @@ nlohmann::json to_json(const ClumpDocument& doc) {
   return j;
 }
 
+}  // namespace
+
+std::string clump_file_text(const ClumpDocument& doc) { return document_json(doc).dump(2) + "\n"; }
+
 void write_clump_file(const std::filesystem::path& path, const ClumpDocument& doc) {
-  write_file_atomically(path, to_json(doc).dump(2) + "\n");
+  write_file_atomically(path, clump_file_text(doc));
 }
 
 namespace {
@@ -207,14 +209,15 @@ std::optional<FitRecord> fit_from_json(const nlohmann::json& j) {
   f.volume_samples = record_value(s, "volume_samples", 0, "fit.settings");
   f.surface_samples = record_value(s, "surface_samples", 0, "fit.settings");
   f.algorithm = record_value<std::string>(j, "algorithm", "", "fit");
-  f.max_protrusion = record_value(j, "max_protrusion", 0.0, "fit");
-  f.centres_moved = record_value(j, "centres_moved", 0, "fit");
-  f.reach = record_value(j, "reach", 1.0, "fit");
+  if (j.contains("max_protrusion")) f.max_protrusion = record_value(j, "max_protrusion", 0.0, "fit");
+  if (j.contains("centres_moved")) f.centres_moved = record_value(j, "centres_moved", 0, "fit");
+  if (j.contains("reach")) f.reach = record_value(j, "reach", 1.0, "fit");
   const nlohmann::json& h = j.contains("history") ? j["history"] : none;
   f.evaluations = record_value(h, "evaluations", 0, "fit.history");
   f.final_objective = record_value(h, "final_objective", 0.0, "fit.history");
   f.seconds = record_value(h, "seconds", 0.0, "fit.history");
-  f.start_kept = record_value<std::string>(h, "start_kept", "", "fit.history") == "greedy" ? 1 : 2;
+  const std::string start = record_value<std::string>(h, "start_kept", "", "fit.history");
+  f.start_kept = start == "greedy" ? 1 : start == "k-means" ? 2 : 0;
   if (h.contains("stages") && h["stages"].is_array())
     for (const auto& st : h["stages"])
       f.stages.push_back({record_value(st, "eps", 0.0, "fit.history.stages"), record_value(st, "evaluations", 0, "fit.history.stages"),

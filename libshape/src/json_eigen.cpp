@@ -1,4 +1,6 @@
-#include "clumpkit/shape/json_eigen.hpp"
+#include "json_eigen.hpp"
+
+#include "clumpkit/shape/mesh_report.hpp"
 
 #include "clumpkit/error.hpp"
 
@@ -56,6 +58,18 @@ nlohmann::json to_json(const MeshHealth& h) {
           {"self_intersecting_pairs", h.self_intersecting_pairs},
           {"components", h.components},
           {"closed_solid", h.closed_solid()}};
+}
+
+std::string mesh_info_json(const MeshProperties& p, const MeshHealth& h, const std::string& file,
+                           const std::string& file_units, bool open) {
+  nlohmann::json j = to_json(p);
+  j["units"] = "SI (m, m^2, m^3; inertia in kg m^2 at density 1 kg/m^3)";
+  j["file"] = file;
+  j["file_units"] = file_units;
+  j["health"] = to_json(h);
+  j["watertight"] = h.watertight();
+  if (open) j["volume_note"] = "open mesh: volume, centroid and inertia with its border closed by a fan to its centroid";
+  return j.dump(2) + "\n";
 }
 
 }  // namespace clumpkit::shape

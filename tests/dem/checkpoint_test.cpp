@@ -16,11 +16,7 @@ using namespace clumpkit::dem;
 
 namespace {
 
-World pour() {
-  World w = test::clump_pour(200, 7, 1, 10e-3);
-  w.sort_every = 0;
-  return w;
-}
+World pour() { return test::stepped_pour(200, 7, 10e-3, 0); }  // the same inputs, not yet stepped
 
 RunCursor cursor() {
   RunCursor c;

@@ -100,6 +100,7 @@ TEST(ClumpFile, AFitsRecordAndItsMeshComeBackFromTheFile) {
   EXPECT_EQ(f.containment, Containment::inside);
   EXPECT_EQ(f.min_radius, r.min_radius);
   EXPECT_EQ(f.max_protrusion, r.max_protrusion);
+  EXPECT_EQ(f.reach, r.reach);
   EXPECT_EQ(f.evaluations, r.evaluations);
   EXPECT_EQ(f.start_kept, r.start);
   ASSERT_EQ(f.stages.size(), r.stages.size());

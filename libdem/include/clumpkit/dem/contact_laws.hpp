@@ -61,6 +61,7 @@ struct ContactGeometry {
 };
 
 struct NormalForce {
+  double vn = 0;       // (v_i - v_j).n, the normal approach speed (negative when closing)
   double kn = 0;       // 4/3 E* sqrt(R* delta)
   double elastic = 0;  // k_n delta_n = 4/3 E* sqrt(R*) delta^(3/2)
   double total = 0;    // elastic - gamma_n v_n (not clamped: LIGGGHTS' default)
@@ -79,6 +80,7 @@ inline NormalForce hertz_normal(const PairParameters& p, const ContactGeometry& 
   const double c = 2 * std::sqrt(5.0 / 6.0);
   const double gamma_n = -c * p.beta * std::sqrt(sn * g.m_eff);
   NormalForce f;
+  f.vn = vn;
   f.kn = kn;
   f.elastic = kn * g.delta;
   f.total = f.elastic - gamma_n * vn;

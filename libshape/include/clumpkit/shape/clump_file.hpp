@@ -24,6 +24,8 @@ struct ClumpDocument {
   std::optional<FitRecord> fit;          // how clumpkit fitted it, if it did
 };
 
+// The file's text (indented JSON, one trailing newline), as write_clump_file writes it.
+std::string clump_file_text(const ClumpDocument& doc);
 void write_clump_file(const std::filesystem::path& path, const ClumpDocument& doc);
 
 // Reads and checks a clump file; mass properties are recomputed from the spheres (and the

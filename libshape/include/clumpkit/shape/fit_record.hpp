@@ -34,13 +34,14 @@ struct FitRecord {
   std::uint64_t seed = 0;
   int volume_samples = 0, surface_samples = 0;
   std::string algorithm;
-  double max_protrusion = 0;  // m
-  int centres_moved = 0;
-  double reach = 1;
+  // What the fitter reports of its containment (absent in files of fitters before they did).
+  std::optional<double> max_protrusion;  // m
+  std::optional<int> centres_moved;
+  std::optional<double> reach;
   // The optimiser's history of the start kept.
   int evaluations = 0;
   double final_objective = 0, seconds = 0;
-  int start_kept = 0;  // 1 greedy, 2 k-means
+  int start_kept = 0;  // 1 greedy, 2 k-means (0: not recorded)
   std::vector<FitStage> stages;
 };
 

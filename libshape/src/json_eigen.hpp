@@ -1,5 +1,6 @@
 #pragma once
-// JSON forms of Eigen vectors and matrices (row lists) and of mesh measurements, SI units.
+// JSON forms of Eigen vectors and matrices (row lists) and of mesh measurements, SI units; private
+// to libshape/src (the public headers carry no JSON).
 #include "clumpkit/shape/mesh_health.hpp"
 #include "clumpkit/shape/mesh_properties.hpp"
 
