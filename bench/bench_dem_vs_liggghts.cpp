@@ -105,7 +105,7 @@ Outcome run_ours(const Setup& s, int threads) {
   o.contacts = contact_count(w);
   o.fingerprint = fingerprint(w);
   std::fprintf(stderr, "  ours, %d thread(s): %ld neighbour-list builds, %.1f list entries and %.2f contacts per sphere at the end\n", threads,
-               w.contacts.builds, double(w.contacts.other.size()) / double(w.spheres.size()), double(o.contacts) / double(w.spheres.size()));
+               neighbour_list_stats(w).builds, double(neighbour_list_stats(w).entries) / double(w.spheres.size()), double(o.contacts) / double(w.spheres.size()));
   return o;
 }
 

@@ -1,5 +1,6 @@
 // clumpkit meter CLUMP.json [--config FILE.toml] [--clearance MM] [--angle DEG] [--opening-time S] [--oscillations K]
-//                [--sweep FACTOR=FROM:TO:STEP | --design bbd [--target-flow G]] [--repeats R] [--jobs J] [-o DIR]
+//                [--sweep FACTOR=FROM:TO:STEP | --design bbd [--target-flow G]] [--repeats R] [--jobs J]
+//                [--engine native|liggghts --np K] [-o DIR]
 // The oscillating seed meter (docs/seed-meter.md): seeds counted per oscillation, the flow rate,
 // factor sweeps and the paper's Box-Behnken design.
 #include "cli.hpp"
@@ -26,7 +27,8 @@ struct MeterArgs {
   std::optional<double> clearance, angle, opening_time, target_flow;
   std::optional<int> oscillations, seeds;
   long seed = -1;
-  int threads = 0, repeats = 1, jobs = 1;
+  int threads = 0, repeats = 1, jobs = 1, processes = 1;
+  std::string engine = "native";
   double frames = 0;
 };
 
@@ -64,7 +66,9 @@ void meter(const MeterArgs& a) {
   if (a.clump.empty()) throw Error("meter needs a clump file (CLUMP.json), or --write-geometry DIR");
   if (!a.sweep.empty() && !a.design.empty()) throw Error("give --sweep or --design, not both");
   const shape::ClumpDocument doc = shape::read_clump_file(a.clump);
-  study::MeterCampaignSpec spec{c, a.repeats, a.jobs, a.dir};
+  const dem::PilingEngine engine = dem::parse_piling_engine(a.engine, "--engine");
+  dem::check_piling_engine(engine, a.processes);
+  const study::MeterCampaignSpec spec{.base = c, .repeats = a.repeats, .jobs = a.jobs, .dir = a.dir, .engine = engine, .processes = a.processes};
   const auto say = [](const std::string& line) { fmt::print("{}\n", line), std::fflush(stdout); };
   fmt::print("{}: {} spheres per seed; {} seeds in the hopper, {} oscillations of {:g}° in {:g} s (period {:g} s), clearance {:g} mm\n", a.clump,
              doc.clump.spheres.size(), c.seeds, c.oscillations, c.oscillation_angle_deg, c.opening_time, c.period, c.clearance * 1e3);
@@ -89,7 +93,7 @@ void meter(const MeterArgs& a) {
     fmt::print("report: {}/{}.md (campaign.json, campaign.csv{})\n", a.dir, a.design.empty() ? "sweep" : "design", a.design.empty() ? ", flow.svg" : "");
     return;
   }
-  study::MeterJob job{c, a.dir, "meter"};
+  const study::MeterJob job{.config = c, .dir = a.dir, .label = "meter", .engine = engine, .processes = a.processes};
   const auto runs = study::run_meter_jobs({job}, doc.clump, 1, {});
   if (runs[0].failed) throw Error(runs[0].error);
   const dem::MeterResult& r = runs[0].result;
@@ -100,6 +104,7 @@ void meter(const MeterArgs& a) {
   fmt::print("mean {:.2f} ± {:.2f} (95 % CI over {} oscillations), variance {:.3f}; flow {:.2f} g/min; seeding rate {:.2f} kg/ha at {:.1f} km/h "
              "and {:.2f} m rows\n",
              e.mean, e.ci95, e.n, r.variance, r.flow_g_per_min, r.seeding_kg_per_ha, c.working_speed * 3.6, c.row_spacing);
+  if (r.cut > 0) fmt::print("seeds cut per oscillation: {} ({} during the fill)\n", fmt::join(r.cut_counts, " "), r.cut_during_fill);
   fmt::print("{} seeds ({} spheres), {} left in the hopper; {:.3f} s simulated at dt {:.3g} s in {:.0f} s{}\n", r.seeds, r.spheres,
              r.left_in_hopper, r.simulated_seconds, r.time_step, r.wall_seconds, runs[0].reused ? " (finished before: reused)" : "");
   fmt::print("meter.json, counts.csv (per oscillation), crossings.csv (every seed counted) and config.toml in {}\n", a.dir);
@@ -124,6 +129,9 @@ void add_meter_command(CLI::App& app, Status&) {
   cmd->add_option("--target-flow", a->target_flow, "g/min the design's optimum aims at (default the paper's 3.58)");
   cmd->add_option("--repeats", a->repeats, "runs per point, with other insertion seeds")->default_val(1);
   cmd->add_option("--jobs", a->jobs, "runs at once")->default_val(1);
+  cmd->add_option("--engine", a->engine, "native (clumpkit's DEM) or liggghts (writes and runs a deck: the path for the full case)")
+      ->default_val("native");
+  cmd->add_option("--np", a->processes, "MPI processes for --engine liggghts")->default_val(1);
   cmd->add_option("--frames", a->frames, "s between VTP frames (default none)");
   cmd->add_option("--write-geometry", a->geometry, "write the device's walls (STL, mm) and its config to DIR, run nothing");
   cmd->add_option("-o,--output", a->dir, "output directory")->default_val("out/meter");

@@ -15,7 +15,7 @@
 namespace clumpkit::dem {
 
 void compute_forces(World& w) {
-  ContactState& cs = w.contacts;
+  ContactState& cs = *w.contacts;
   const std::size_t n = w.spheres.size(), nb = w.bodies.size();
   const int nt = thread_count(w);
   cs.body_rotation.resize(nb);

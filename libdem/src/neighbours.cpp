@@ -3,7 +3,6 @@
 #include "clumpkit/dem/neighbour_list.hpp"
 #include "clumpkit/error.hpp"
 
-
 #include <algorithm>
 #include <cmath>
 #include <numeric>
@@ -63,7 +62,7 @@ CellGrid make_grid(const std::vector<Eigen::Vector4d>& xr, double reach) {
 // centres (contiguous per cell). The rows are sorted, so the list does not depend on nt.
 void pair_list(const World& w, const CellGrid& g, double skin, int nt, std::vector<int>& first, std::vector<int>& other) {
   const std::size_t n = w.spheres.size();
-  const ContactState& cs = w.contacts;
+  const ContactState& cs = *w.contacts;
   std::vector<Eigen::Vector4d> xr(n);  // centre, r + skin / 2, in cell order
   std::vector<int> body(n);
   parallel_for(n, nt, [&](std::size_t k) {
@@ -127,7 +126,7 @@ bool near_triangle(const MeshWall& m, int t, const Eigen::Vector3d& c, double re
 }  // namespace
 
 bool needs_rebuild(const World& w) {
-  const ContactState& cs = w.contacts;
+  const ContactState& cs = *w.contacts;
   const std::size_t n = w.spheres.size();
   if (cs.built_for != n || cs.first.size() != n + 1 || cs.body_first.size() != w.bodies.size() + 1 ||
       cs.mesh_reference.size() != w.meshes.size() || !cs.pending.empty())
@@ -143,7 +142,7 @@ bool needs_rebuild(const World& w) {
 }
 
 void build_neighbours(World& w) {
-  ContactState& cs = w.contacts;
+  ContactState& cs = *w.contacts;
   const std::size_t n = w.spheres.size(), nb = w.bodies.size();
   const int nt = thread_count(w);
   // Bodies own contiguous runs of spheres (add_body appends them so).
@@ -272,15 +271,39 @@ void build_neighbours(World& w) {
 }
 
 std::size_t contact_count(const World& w) {
-  const ContactState& cs = w.contacts;
+  const ContactState& cs = *w.contacts;
   std::size_t c = 0;
   for (auto t : cs.touching) c += t;
   for (int k : cs.wall_count) c += static_cast<std::size_t>(k);
   return c;
 }
 
+NeighbourListStats neighbour_list_stats(const World& w) {
+  return {.builds = w.contacts->builds, .entries = w.contacts->other.size(), .skin = w.contacts->skin};
+}
+
+std::vector<DeepOverlap> overlaps_beyond(const World& w, double ratio) {
+  const ContactState& cs = *w.contacts;
+  std::vector<DeepOverlap> out;
+  if (!body_spheres_known(w) || cs.sphere_xr.size() != w.spheres.size()) return out;  // no evaluation since the last edit
+  for (std::size_t i = 0; i + 1 < cs.first.size(); ++i)
+    for (int e = cs.first[i]; e < cs.first[i + 1]; ++e) {
+      if (!cs.touching[e]) continue;
+      const int j = cs.other[e];
+      const double ri = cs.sphere_xr[i][3], rj = cs.sphere_xr[j][3];
+      const double delta = ri + rj - (cs.centre(i) - cs.centre(j)).norm();  // as forces.cpp measures it
+      if (delta / std::min(ri, rj) > ratio) out.push_back({.sphere = static_cast<int>(i), .partner = j, .ratio = delta / std::min(ri, rj)});
+    }
+  for (int i : cs.wall_spheres)
+    for (int s = 0; s < cs.wall_count[i]; ++s) {
+      const WallContact& c = cs.wall[static_cast<std::size_t>(i) * ContactState::wall_slots + s];
+      if (c.overlap > ratio) out.push_back({.sphere = i, .wall = c.wall, .ratio = c.overlap});
+    }
+  return out;
+}
+
 std::vector<HistoryRecord> contact_histories(const World& w) {
-  const ContactState& cs = w.contacts;
+  const ContactState& cs = *w.contacts;
   std::vector<HistoryRecord> out;
   for (std::size_t i = 0; i + 1 < cs.first.size(); ++i)
     for (int e = cs.first[i]; e < cs.first[i + 1]; ++e)
@@ -296,17 +319,17 @@ std::vector<HistoryRecord> contact_histories(const World& w) {
 }
 
 void restore_contact_histories(World& w, const std::vector<HistoryRecord>& records) {
-  const double skin = w.contacts.skin;  // a setting, not state
-  const long builds = w.contacts.builds;  // a diagnostic count
-  w.contacts = ContactState{};
-  w.contacts.skin = skin;
-  w.contacts.builds = builds;
-  w.contacts.pending = records;
-  std::sort(w.contacts.pending.begin(), w.contacts.pending.end(), by_key);
+  const double skin = w.contacts->skin;  // a setting, not state
+  const long builds = w.contacts->builds;  // a diagnostic count
+  *w.contacts = ContactState{};
+  w.contacts->skin = skin;
+  w.contacts->builds = builds;
+  w.contacts->pending = records;
+  std::sort(w.contacts->pending.begin(), w.contacts->pending.end(), by_key);
 }
 
 std::size_t memory_bytes(const World& w) {
-  const ContactState& cs = w.contacts;
+  const ContactState& cs = *w.contacts;
   const auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
   std::size_t m = bytes(w.bodies) + bytes(w.spheres);
   m += bytes(cs.reference) + bytes(cs.first) + bytes(cs.other) + bytes(cs.shear) + bytes(cs.roll) + bytes(cs.touching) +
@@ -334,7 +357,7 @@ void keep_bodies(World& w, const std::vector<int>& order) {
   for (int b : order) body_map[b] = static_cast<int>(bodies.size()), bodies.push_back(w.bodies[b]);
   std::vector<Sphere> spheres;
   spheres.reserve(w.spheres.size());
-  const ContactState& cs = w.contacts;
+  const ContactState& cs = *w.contacts;
   std::vector<int> first(w.bodies.size() + 1, 0);
   if (body_spheres_known(w)) {
     first = cs.body_first;

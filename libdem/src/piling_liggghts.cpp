@@ -3,6 +3,7 @@
 #include "clumpkit/atomic_file.hpp"
 #include "clumpkit/dem/piling_readout.hpp"
 #include "clumpkit/error.hpp"
+#include "liggghts_deck.hpp"
 
 #include <fmt/format.h>
 
@@ -17,51 +18,14 @@ namespace clumpkit::dem {
 namespace {
 
 using P = PilingProtocol;
-// Primes above 10000, as LIGGGHTS requires of its seeds: one per size class (their Monte Carlo,
-// skipped by use_density).
-constexpr long primes[] = {15485863, 15485867, 32452843, 32452867, 49979687, 49979693, 67867967, 67867979};
-constexpr int max_classes = 8;
-
-bool is_prime(long n) {
-  if (n < 2) return false;
-  for (long d = 2; d * d <= n; ++d)
-    if (n % d == 0) return false;
-  return true;
-}
-
-// The smallest prime >= n (trial division: n stays below ~1e9 here).
-long prime_at_least(long n) {
-  while (!is_prime(n)) ++n;
-  return n;
-}
-
-// The distribution's and the insertion's seeds from the config's insertion seed: distinct primes
-// above 10000 for every seed, so repeats with other seeds are other piles.
-std::pair<long, long> insertion_primes(std::uint64_t seed) {
-  const long base = 10007 + 1000 * static_cast<long>(seed % 1000000);
-  const long distribution = prime_at_least(base);
-  return {distribution, prime_at_least(distribution + 1)};
-}
 
 bool on_path(const std::string& program) {
   return std::system(fmt::format("command -v '{}' >/dev/null 2>&1", program).c_str()) == 0;
 }
 
+// A rectangle in the plane z, x from x0 to x1, y from 0 to W, normal up.
 std::string rectangle_stl(const std::string& name, double x0, double x1, double W, double z) {
-  std::string s = "solid " + name + "\n";
-  const auto facet = [&](Eigen::Vector3d a, Eigen::Vector3d b, Eigen::Vector3d c) {
-    s += fmt::format(" facet normal 0 0 1\n  outer loop\n   vertex {:.17g} {:.17g} {:.17g}\n   vertex {:.17g} {:.17g} {:.17g}\n"
-                     "   vertex {:.17g} {:.17g} {:.17g}\n  endloop\n endfacet\n",
-                     a.x(), a.y(), a.z(), b.x(), b.y(), b.z(), c.x(), c.y(), c.z());
-  };
-  facet({x0, 0, z}, {x1, 0, z}, {x1, W, z});
-  facet({x0, 0, z}, {x1, W, z}, {x0, W, z});
-  return s + "endsolid " + name + "\n";
-}
-
-// A 3 x 3 per-type-pair matrix (1 seed, 2 glass, 3 steel); wall-wall pairs never touch.
-std::string pair_matrix(double ss, double sg, double st) {
-  return fmt::format("{0} {1} {2} {1} {0} {0} {2} {0} {0}", ss, sg, st);
+  return deck::stl(name, {{x0, 0, z}, {x1, 0, z}, {x1, W, z}, {x0, W, z}}, {{{0, 1, 2}}, {{0, 2, 3}}});
 }
 
 }  // namespace
@@ -74,54 +38,32 @@ void write_piling_deck(const PilingConfig& c, const shape::Clump& clump, const L
   write_file_atomically(o.dir / "plateR.stl", rectangle_stl("plateR", L - a, L, W, z));
   write_file_atomically(o.dir / "panelL.stl", rectangle_stl("panelL", a, 0.5 * L, W, z - c.panel_gap));
   write_file_atomically(o.dir / "panelR.stl", rectangle_stl("panelR", 0.5 * L, L - a, W, z - c.panel_gap));
-  std::string spheres;
-  for (const auto& s : clump.spheres)
-    spheres += fmt::format("{:.17g} {:.17g} {:.17g} {:.17g}\n", s.centre.x(), s.centre.y(), s.centre.z(), s.radius);
-  write_file_atomically(o.dir / "clump.multisphere", spheres);
+  write_file_atomically(o.dir / "clump.multisphere", deck::multisphere_file(clump));
 
-  const auto E = youngs_modulus;
   const std::vector<double> scales = size_class_scales(c);  // the native engine's classes
-  const int classes = static_cast<int>(scales.size());
-  if (classes > max_classes)
-    throw Error(fmt::format("the LIGGGHTS deck takes at most {} size classes (seed.size_classes is {})", max_classes, classes));
+  const deck::SizeClasses sizes = deck::size_classes(clump, scales, c.seed);
+  // Atom types: 1 the seed, 2 glass, 3 steel.
+  const deck::ContactModel contacts =
+      deck::contact_model({{youngs_modulus(c.seed_shear_modulus, c.seed_poisson), c.seed_poisson},
+                           {youngs_modulus(c.glass_shear_modulus, c.glass_poisson), c.glass_poisson},
+                           {youngs_modulus(c.steel_shear_modulus, c.steel_poisson), c.steel_poisson}},
+                          {c.seed_seed, c.seed_glass, c.seed_steel}, c.rolling);
+  const std::string& model = contacts.model;
   std::string d = "# clumpkit piling test (docs/piling.md): the paper's two-compartment box, SI units\n"
                   "atom_style sphere\natom_modify map array\nboundary f f f\nnewton off\ncommunicate single vel yes\nunits si\n";
   d += fmt::format("region domain block -0.001 {} -0.001 {} -0.001 {} units box\ncreate_box 3 domain\n", L + 0.001, W + 0.001,
                    std::max(c.H(), plan.insert_top) + 0.002);
   d += fmt::format("neighbor {:.6g} bin\nneigh_modify delay 0\nhard_particles yes  # the glass and steel walls are stiffer than 1 GPa\n", 0.5 * clump.max_radius());
-  d += fmt::format("fix m1 all property/global youngsModulus peratomtype {:.9g} {:.9g} {:.9g}\n",
-                   E(c.seed_shear_modulus, c.seed_poisson), E(c.glass_shear_modulus, c.glass_poisson),
-                   E(c.steel_shear_modulus, c.steel_poisson));
-  d += fmt::format("fix m2 all property/global poissonsRatio peratomtype {} {} {}\n", c.seed_poisson, c.glass_poisson, c.steel_poisson);
-  d += "fix m3 all property/global coefficientRestitution peratomtypepair 3 " +
-       pair_matrix(c.seed_seed.restitution, c.seed_glass.restitution, c.seed_steel.restitution) + "\n";
-  d += "fix m4 all property/global coefficientFriction peratomtypepair 3 " +
-       pair_matrix(c.seed_seed.friction, c.seed_glass.friction, c.seed_steel.friction) + "\n";
-  const char* rolling = c.rolling == RollingModel::none ? "" : c.rolling == RollingModel::epsd ? " rolling_friction epsd" : " rolling_friction cdt";
-  if (c.rolling == RollingModel::standard)
-    throw Error("LIGGGHTS has no EDEM 'standard' rolling model; use simulation.rolling_model = \"cdt\" or \"epsd\" with the LIGGGHTS engine");
-  if (*rolling) {
-    d += "fix m5 all property/global coefficientRollingFriction peratomtypepair 3 " +
-         pair_matrix(c.seed_seed.rolling_friction, c.seed_glass.rolling_friction, c.seed_steel.rolling_friction) + "\n";
-    if (c.rolling == RollingModel::epsd)
-      d += "fix m6 all property/global coefficientRollingViscousDamping peratomtypepair 3 " +
-           pair_matrix(c.seed_seed.rolling_damping, c.seed_glass.rolling_damping, c.seed_steel.rolling_damping) + "\n";
-  }
-  const std::string model = std::string("model hertz tangential history") + rolling;
-  d += fmt::format("pair_style gran {}\npair_coeff * *\nfix gravi all gravity {} vector 0.0 0.0 -1.0\n", model, P::gravity);
+  d += contacts.lines;
+  d += fmt::format("fix gravi all gravity {} vector 0.0 0.0 -1.0\n", P::gravity);
   d += fmt::format("fix w1 all wall/gran {0} primitive type 2 zplane 0.0\nfix w2 all wall/gran {0} primitive type 2 xplane 0.0\n"
                    "fix w3 all wall/gran {0} primitive type 2 xplane {1:.17g}\nfix w4 all wall/gran {0} primitive type 2 yplane 0.0\n"
                    "fix w5 all wall/gran {0} primitive type 2 yplane {2:.17g}\n",
                    model, L, W);
   for (const char* m : {"plateL", "plateR", "panelL", "panelR"}) d += fmt::format("fix {0} all mesh/surface file {0}.stl type 3\n", m);
   d += "fix meshes all wall/gran " + model + " mesh n_meshes 4 meshes plateL plateR panelL panelR\n";
-  std::string dist;
-  for (int k = 0; k < classes; ++k) {
-    d += liggghts_template_fix(fmt::format("pts{}", k + 1), primes[k], clump, scales[k], k + 1);
-    dist += fmt::format(" pts{} {:g}", k + 1, 1.0 / classes);
-  }
-  const auto [distribution_seed, insertion_seed] = insertion_primes(c.seed);
-  d += fmt::format("fix pdd1 all particledistribution/discrete {} {}{}\n", distribution_seed, classes, dist);
+  d += sizes.lines;
+  const long insertion_seed = sizes.insertion_seed;
   d += fmt::format("region ins block 0 {:.17g} 0 {:.17g} {:.17g} {:.17g} units box\n", L, W, z + P::insert_gap, plan.insert_top);
   d += fmt::format("fix ins all insert/pack seed {} distributiontemplate pdd1 insert_every once overlapcheck yes orientation random "
                    "all_in yes particles_in_region {} region ins ntry_mc 100000\n",
@@ -130,11 +72,8 @@ void write_piling_deck(const PilingConfig& c, const shape::Clump& clump, const L
   const long check = std::max(1L, std::lround(P::deck_rest_check_every / plan.time_step));
   const double fall = std::sqrt(2 * (plan.insert_top - z) / P::gravity);
   const long max_steps = std::lround(c.max_time / plan.time_step);
-  d += fmt::format("timestep {:.9g}\nvariable vrms equal sqrt(2*ke/(mass(all)+1e-30))\nvariable st equal step\n"
-                   "thermo_style custom step atoms ke v_vrms\nthermo {}\n",
-                   plan.time_step, check);
-  d += fmt::format("run {}\nlabel fill\nrun {}\nif \"${{vrms}} > {} && ${{st}} < {}\" then \"jump SELF fill\"\n",
-                   std::lround((fall + P::settle_min) / plan.time_step), check, c.rest_speed, max_steps / 2);
+  d += deck::rest_thermo(plan.time_step, check);
+  d += fmt::format("run {}\n", std::lround((fall + P::settle_min) / plan.time_step)) + deck::rest_loop("fill", check, c.rest_speed, max_steps / 2);
   d += fmt::format("region above block INF INF INF INF {:.17g} INF units box\ndelete_atoms region above\n", z + c.fill());
   // The rest of a struck body's spheres go on the following steps: dump the fill after them.
   d += "run 10\ndump fill all custom 1 fill.dump id id_multisphere x y z radius\nrun 1\nundump fill\n";
@@ -143,8 +82,7 @@ void write_piling_deck(const PilingConfig& c, const shape::Clump& clump, const L
                    "run {2}\nunfix movL\nunfix movR\n",
                    -c.panel_speed, c.panel_speed, std::lround(open / plan.time_step));
   if (c.drain_end == DrainEnd::rest) {
-    d += fmt::format("run {}\nlabel drain\nrun {}\nif \"${{vrms}} > {} && ${{st}} < {}\" then \"jump SELF drain\"\n",
-                     std::lround(P::drain_min / plan.time_step), check, c.rest_speed, max_steps);
+    d += fmt::format("run {}\n", std::lround(P::drain_min / plan.time_step)) + deck::rest_loop("drain", check, c.rest_speed, max_steps);
   } else {
     // LIGGGHTS cannot read the angles while it runs: the drain ends when fewer than
     // moving_fraction of the spheres move faster than moving_speed, at least converge_window
@@ -184,11 +122,7 @@ ReposeResult run_piling_liggghts(const PilingConfig& c, const shape::Clump& clum
   for (const char* f : {"fill.dump", "final.dump"}) std::filesystem::remove(o.dir / f);
   write_piling_deck(c, clump, o);
   const auto t0 = std::chrono::steady_clock::now();
-  const std::string cmd = fmt::format("cd '{}' && OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 mpirun --oversubscribe -np {} "
-                                      "'{}' -in in.piling -log log.liggghts > run.out 2>&1",
-                                      o.dir.string(), o.processes, o.executable);
-  if (std::system(cmd.c_str()) != 0)
-    throw Error(fmt::format("LIGGGHTS failed; see {} and {}", (o.dir / "log.liggghts").string(), (o.dir / "run.out").string()));
+  deck::run_deck(o, "in.piling");
   ReposeResult r;
   r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   // The struck fill: whole bodies (delete_atoms takes a body with any of its spheres), and a
@@ -207,15 +141,9 @@ ReposeResult run_piling_liggghts(const PilingConfig& c, const shape::Clump& clum
   r.time_step = plan.time_step;
   read_out(c, final_rows, equivalent_diameter(clump), r);
   // Simulated time and rest from the log's last thermo line.
-  std::ifstream log(o.dir / "log.liggghts");
-  long last_step = 0;
-  double last_v = NAN;
-  for (std::string line; std::getline(log, line);) {
-    std::stringstream ss(line);
-    long step, atoms;
-    double ke, v;
-    if (ss >> step >> atoms >> ke >> v) last_step = step, last_v = v;
-  }
+  const deck::ThermoTail tail = deck::read_thermo_tail(o.dir / "log.liggghts");
+  const long last_step = tail.last_step;
+  const double last_v = tail.last_vrms;
   r.simulated_seconds = last_step * plan.time_step;
   r.came_to_rest = last_step < std::lround(c.max_time / plan.time_step);
   r.drain_end = r.came_to_rest ? (c.drain_end == DrainEnd::rest ? "rest" : "moving_fraction") : "max_time";

@@ -38,27 +38,62 @@ double window_phase(const std::vector<CountEvent>& events, double start, double 
   return (static_cast<double>(quiet) + 0.5) * period / bins;
 }
 
+clumpkit::Error blow_up(const World& w, const std::string& what, const MeterConfig& c) {
+  return Error(fmt::format("the meter run blew up at t = {:.4g} s ({}); lower run.time_step_fraction (now {:g}) or raise the seed's "
+                           "shear modulus (seed.shear_modulus)", w.time, what, c.time_step_fraction));
+}
+
+// A seed crushed beyond the overlap limit, where Hertz's law no longer holds, is cut: the plate
+// closing a hole on the seeds in it presses them against the hole's edge and each other, and
+// shears them, as the paper's seeds were ("some sesame seeds were cut while falling from the seed
+// exit hole"). Every seed in such a contact (with a wall or with another seed: a chain of caught
+// seeds) leaves the world, uncounted, at the time it is cut.
+void cut_crushed_seeds(World& w, double limit, std::vector<double>& cut_times, const MeterConfig& c) {
+  const std::vector<DeepOverlap> crushed = overlaps_beyond(w, limit);
+  if (crushed.empty()) throw blow_up(w, fmt::format("an overlap beyond {:.0f} % of a radius that no contact shows", 100 * limit), c);
+  std::vector<char> cut(w.bodies.size(), 0);
+  for (const DeepOverlap& o : crushed) {
+    cut[static_cast<std::size_t>(w.spheres[o.sphere].body)] = 1;
+    if (o.partner >= 0) cut[static_cast<std::size_t>(w.spheres[o.partner].body)] = 1;
+  }
+  for (char k : cut)
+    if (k) cut_times.push_back(w.time);
+  remove_bodies(w, cut);
+}
+
 }  // namespace
 
-MeterResult run_meter(const MeterConfig& c, const shape::Clump& clump, const MeterControl& control) {
+MeterPlan plan_meter(const MeterConfig& c, const shape::Clump& clump) {
   check_meter_config(c, "the meter config");
   if (clump.spheres.empty() || !(clump.union_unit.volume > 0)) throw Error("the clump has no spheres");
+  MeterPlan p;
+  p.scales = size_class_scales(c.size_sd, c.size_classes);  // the piling test's classes
+  const double s_max = *std::max_element(p.scales.begin(), p.scales.end()), s_min = *std::min_element(p.scales.begin(), p.scales.end());
+  p.reach = body_template(clump).bounding_radius() * s_max;
+  // A hole narrower than a third of the seed's longest extent passes no seed (sesame: W/L = 0.57).
+  if (c.hole_width < 2 * p.reach * 0.3)
+    throw Error(fmt::format("the holes ({:.2f} mm wide) are narrower than a third of the seed's length ({:.2f} mm): no seed passes; widen "
+                            "design.hole_width", c.hole_width * 1e3, 2 * p.reach * 1e3));
+  const double area = c.plate_width * c.pivot_to_wall, v = clump.union_unit.volume;
+  p.insert_top = P::insert_gap + 2 * p.reach + c.seeds * v / (c.insert_fraction * area);
+  if (p.insert_top > 1.0)
+    throw Error(fmt::format("{} seeds need an insertion region {:.0f} mm tall over the hopper's {:.0f} x {:.0f} mm; use fewer seeds "
+                            "(run.seeds) or a larger hopper", c.seeds, p.insert_top * 1e3, c.plate_width * 1e3, c.pivot_to_wall * 1e3));
+  p.geometry = meter_geometry(c, p.reach, p.insert_top);
+  p.time_step = c.time_step_fraction * shape::rayleigh_time_step(clump.min_radius() * s_min, clump.density, c.seed_shear_modulus, c.seed_poisson);
+  p.fall_time = std::sqrt(2 * p.insert_top / g);
+  return p;
+}
+
+MeterResult run_meter(const MeterConfig& c, const shape::Clump& clump, const MeterControl& control) {
   const auto t0 = std::chrono::steady_clock::now();
   const auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
-  const auto scales = size_class_scales(c.size_sd, c.size_classes);  // the piling test's classes
-  const double s_max = *std::max_element(scales.begin(), scales.end()), s_min = *std::min_element(scales.begin(), scales.end());
+  const MeterPlan plan = plan_meter(c, clump);
+  const auto& scales = plan.scales;
+  const double s_min = *std::min_element(scales.begin(), scales.end());
   const BodyTemplate tpl = body_template(clump);
-  const double reach = tpl.bounding_radius() * s_max;
-  // A hole narrower than a third of the seed's longest extent passes no seed (sesame: W/L = 0.57).
-  if (c.hole_width < 2 * reach * 0.3)
-    throw Error(fmt::format("the holes ({:.2f} mm wide) are narrower than a third of the seed's length ({:.2f} mm): no seed passes; widen "
-                            "design.hole_width", c.hole_width * 1e3, 2 * reach * 1e3));
-  const double area = c.plate_width * c.pivot_to_wall, v = clump.union_unit.volume;
-  const double insert_top = P::insert_gap + 2 * reach + c.seeds * v / (c.insert_fraction * area);
-  if (insert_top > 1.0)
-    throw Error(fmt::format("{} seeds need an insertion region {:.0f} mm tall over the hopper's {:.0f} x {:.0f} mm; use fewer seeds "
-                            "(run.seeds) or a larger hopper", c.seeds, insert_top * 1e3, c.plate_width * 1e3, c.pivot_to_wall * 1e3));
-  const MeterGeometry geo = meter_geometry(c, reach, insert_top);
+  const double reach = plan.reach, insert_top = plan.insert_top;
+  const MeterGeometry& geo = plan.geometry;
 
   World w;
   w.threads = c.threads;
@@ -84,7 +119,7 @@ MeterResult run_meter(const MeterConfig& c, const shape::Clump& clump, const Met
   if (got < c.seeds) r.notes.push_back(fmt::format("only {} of {} seeds fitted the insertion region", got, c.seeds));
   r.seeds = got;
   r.spheres = static_cast<int>(w.spheres.size());
-  w.dt = c.time_step_fraction * shape::rayleigh_time_step(clump.min_radius() * s_min, clump.density, c.seed_shear_modulus, c.seed_poisson);
+  w.dt = plan.time_step;
   r.time_step = w.dt;
 
   std::vector<Counter> counters(1);
@@ -105,13 +140,15 @@ MeterResult run_meter(const MeterConfig& c, const shape::Clump& clump, const Met
   const double limit = overlap_limit(P::overlap_limit, tpl.mass * s_min * s_min * s_min, clump.min_radius() * s_min,
                                      w.materials[seed_material].elastic, impact);
   double max_overlap = 0;
-  const double fall = std::sqrt(2 * (insert_top) / g);
+  std::vector<double> cut_times;  // one per seed cut
+  const double fall = plan.fall_time;
   double quiet_since = -1, start = -1, end = INFINITY;
   const double expected = fall + 0.15 + (c.oscillations + 1) * c.period;
   for (long n = 1;; ++n) {
     if (frames && w.time >= next_frame - 0.5 * w.dt) frames->write(w), next_frame += c.frame_every;
     step(w);
     r.sphere_steps += static_cast<long>(w.spheres.size());
+    if (w.max_overlap_ratio > limit) cut_crushed_seeds(w, limit, cut_times, c);
     update_counters(w, counters, seen);
     while (masses.size() < seen.events.size()) {  // the mass of each seed as it is counted (it leaves the world later)
       const std::uint64_t id = seen.events[masses.size()].body;
@@ -121,12 +158,7 @@ MeterResult run_meter(const MeterConfig& c, const shape::Clump& clump, const Met
     if (n % check_every) continue;
     bool finite = true;
     for (const auto& b : w.bodies) finite = finite && b.x.allFinite() && b.v.allFinite();
-    if (!finite || w.max_overlap_ratio > limit)
-      throw Error(fmt::format("the meter run blew up at t = {:.4g} s ({}); lower run.time_step_fraction (now {:g}) or raise the seed's "
-                              "shear modulus (seed.shear_modulus); at a clearance of {:g} mm the rising plate can also crush seeds caught "
-                              "in a hole (its stroke is prescribed: it cannot yield as the paper's spring does; docs/seed-meter.md)",
-                              w.time, finite ? fmt::format("overlap beyond {:.0f} % of a radius", 100 * limit) : "a non-finite state",
-                              c.time_step_fraction, c.clearance * 1e3));
+    if (!finite) throw blow_up(w, "a non-finite state", c);
     max_overlap = std::max(max_overlap, w.max_overlap_ratio);
     // Seeds past the sensor are done: they leave the world (they would fall for ever).
     std::vector<char> gone(w.bodies.size(), 0);
@@ -156,29 +188,41 @@ MeterResult run_meter(const MeterConfig& c, const shape::Clump& clump, const Met
     if (w.time >= end) break;
   }
   if (frames) frames->write(w);
+  if (!control.dir.empty()) write_file_atomically(control.dir / "crossings.csv", count_events_csv(counters, seen));
+  tally_meter(c, {.start = start, .crossings = seen.events, .masses = masses, .cut_times = cut_times, .cut_limit = limit}, r);
+  r.left_in_hopper = 0;
+  for (const auto& b : w.bodies)
+    ++(b.x.y() < 0 ? r.left_in_hopper : r.outside);
+  if (max_overlap > P::overlap_limit)
+    r.notes.push_back(fmt::format("the largest overlap was {:.0f} % of a sphere's radius (impacts up to {:.2f} m/s): Hertz's law is rough "
+                                  "there; a stiffer seed (seed.shear_modulus) keeps contacts smaller", 100 * max_overlap, impact));
+  r.simulated_seconds = w.time;
+  r.wall_seconds = elapsed();
+  return r;
+}
+
+void tally_meter(const MeterConfig& c, const MeterRecord& record, MeterResult& r) {
   // Counts per oscillation: the seeds of one stroke reach the sensor as a burst some time after it
   // (they slide off the tongue and fall), so each oscillation's window starts at the quietest phase
   // of the period: the crossing times folded modulo the period into 5 ms bins, the emptiest bin
   // (the first of equals). A crossing at t belongs to oscillation floor((t - start - phase) / period).
+  const double start = record.start;
   r.oscillation_start = start;
-  r.window_phase = window_phase(seen.events, start, c.period);
+  r.window_phase = window_phase(record.crossings, start, c.period);
   r.counts.assign(c.oscillations, 0);
   r.masses.assign(c.oscillations, 0);
-  r.passed = static_cast<int>(seen.events.size());
+  r.passed = static_cast<int>(record.crossings.size());
+  r.leaked_during_fill = 0;
   double counted_mass = 0;
-  for (std::size_t i = 0; i < seen.events.size(); ++i) {
-    const double k = std::floor((seen.events[i].time - start - r.window_phase) / c.period);
+  for (std::size_t i = 0; i < record.crossings.size(); ++i) {
+    const double k = std::floor((record.crossings[i].time - start - r.window_phase) / c.period);
     if (k < 0) ++r.leaked_during_fill;
     else if (k < c.oscillations) {
       ++r.counts[static_cast<std::size_t>(k)];
-      r.masses[static_cast<std::size_t>(k)] += masses[i];
-      counted_mass += masses[i];
+      r.masses[static_cast<std::size_t>(k)] += record.masses[i];
+      counted_mass += record.masses[i];
     }
   }
-  if (!control.dir.empty()) write_file_atomically(control.dir / "crossings.csv", count_events_csv(counters, seen));
-  r.left_in_hopper = 0;
-  for (const auto& b : w.bodies)
-    ++(b.x.y() < 0 ? r.left_in_hopper : r.outside);
   double sum = 0;
   for (int k : r.counts) sum += k;
   r.mean = sum / c.oscillations;
@@ -188,15 +232,23 @@ MeterResult run_meter(const MeterConfig& c, const shape::Clump& clump, const Met
   const double flow = counted_mass / (c.oscillations * c.period);  // kg/s
   r.flow_g_per_min = flow * 1e3 * 60;
   r.seeding_kg_per_ha = flow / (c.working_speed * c.row_spacing) * 1e4;  // kg/m^2 -> kg/ha
+  r.cut = static_cast<int>(record.cut_times.size());
+  r.cut_counts.assign(c.oscillations, 0);
+  r.cut_during_fill = 0;
+  for (double t : record.cut_times) {  // by the stroke that cut them
+    const double k = std::floor((t - start) / c.period);
+    if (start < 0 || k < 0) ++r.cut_during_fill;
+    else if (k < c.oscillations) ++r.cut_counts[static_cast<std::size_t>(k)];
+  }
+  if (r.cut > 0)
+    r.notes.push_back(fmt::format("{} {} cut ({} during the fill): pressed into a wall or another seed by more than {:.0f} % of a "
+                                  "radius, where Hertz's law no longer holds (the plate closing a hole on the seeds in it), they left the "
+                                  "world uncounted; the paper's seeds were cut at the holes too", r.cut, r.cut == 1 ? "seed was" : "seeds were", r.cut_during_fill,
+                                  100 * record.cut_limit));
   if (r.leaked_during_fill > 0)
-    r.notes.push_back(fmt::format("{} seeds passed the sensor during the fill (the holes stand open {:.1f} mm above the plate at rest): "
-                                  "not counted in any oscillation", r.leaked_during_fill, c.clearance * 1e3));
-  if (max_overlap > P::overlap_limit)
-    r.notes.push_back(fmt::format("the largest overlap was {:.0f} % of a sphere's radius (impacts up to {:.2f} m/s): Hertz's law is rough "
-                                  "there; a stiffer seed (seed.shear_modulus) keeps contacts smaller", 100 * max_overlap, impact));
-  r.simulated_seconds = w.time;
-  r.wall_seconds = elapsed();
-  return r;
+    r.notes.push_back(fmt::format("{} {} the sensor during the fill (the holes stand open {:.1f} mm above the plate at rest): "
+                                  "not counted in any oscillation", r.leaked_during_fill, r.leaked_during_fill == 1 ? "seed passed" : "seeds passed",
+                                  c.clearance * 1e3));
 }
 
 std::string meter_result_json(const MeterResult& r, const MeterConfig& c) {
@@ -210,6 +262,9 @@ std::string meter_result_json(const MeterResult& r, const MeterConfig& c) {
   j["flow_g_per_min"] = r.flow_g_per_min;
   j["seeding_kg_per_ha"] = r.seeding_kg_per_ha;
   j["leaked_during_fill"] = r.leaked_during_fill;
+  j["cut_per_oscillation"] = r.cut_counts;
+  j["cut"] = r.cut;
+  j["cut_during_fill"] = r.cut_during_fill;
   j["passed"] = r.passed;
   j["seeds"] = r.seeds;
   j["spheres"] = r.spheres;
@@ -238,6 +293,8 @@ MeterResult read_meter_result(const std::filesystem::path& path) {
     r.mean = j.at("mean"), r.variance = j.at("variance"), r.flow_g_per_min = j.at("flow_g_per_min");
     r.seeding_kg_per_ha = j.at("seeding_kg_per_ha"), r.leaked_during_fill = j.at("leaked_during_fill");
     r.passed = j.at("passed");
+    r.cut_counts = j.value("cut_per_oscillation", std::vector<int>(r.counts.size(), 0));  // absent before the cut rule
+    r.cut = j.value("cut", 0), r.cut_during_fill = j.value("cut_during_fill", 0);
     r.seeds = j.at("seeds"), r.spheres = j.at("spheres"), r.left_in_hopper = j.at("left_in_hopper");
     r.outside = j.at("outside");
     r.oscillation_start = j.at("oscillation_start_s"), r.window_phase = j.at("window_phase_s"), r.simulated_seconds = j.at("simulated_seconds");

@@ -29,7 +29,7 @@ std::uint64_t mesh_feature_key(std::size_t k, const MeshContact& mc) {
 }  // namespace
 
 void wall_contacts(World& w, const std::vector<PairParameters>& table, std::size_t i, double& max_overlap) {
-  ContactState& cs = w.contacts;
+  ContactState& cs = *w.contacts;
   const std::uint64_t planes_near = cs.plane_mask[i];
   const Sphere& si = w.spheres[i];
   const Body& b = w.bodies[si.body];
@@ -45,7 +45,7 @@ void wall_contacts(World& w, const std::vector<PairParameters>& table, std::size
       throw Error(fmt::format("sphere {} touches more than {} wall features at t = {:.6g} s; coarsen the wall mesh "
                               "or check for a crushed particle", i, ContactState::wall_slots, w.time));
     WallContact c;
-    c.key = key, c.wall = wall, c.shear.setZero(), c.roll.setZero();
+    c.key = key, c.wall = wall, c.overlap = static_cast<float>(g.delta / si.radius), c.shear.setZero(), c.roll.setZero();
     for (int s = 0; s < old_count; ++s)
       if (slots[s].key == key) c.shear = slots[s].shear, c.roll = slots[s].roll;
     ContactGeometry gg = g;

@@ -2,6 +2,7 @@
 // A sphere's contacts with the plane walls near it and the triangles of the mesh walls the
 // neighbour list found for it, each carrying its history in the sphere's wall slots.
 #include "clumpkit/dem/world.hpp"
+#include "contact_state.hpp"
 
 #include <cstddef>
 #include <vector>

@@ -1,6 +1,7 @@
 #include "clumpkit/study/meter_campaign.hpp"
 
 #include "clumpkit/atomic_file.hpp"
+#include "clumpkit/dem/seed_meter_liggghts.hpp"
 #include "clumpkit/error.hpp"
 #include "clumpkit/study/job_pool.hpp"
 #include "report_format.hpp"
@@ -27,17 +28,21 @@ std::string values_text(const std::vector<MeterFactor>& f, const std::vector<dou
 // The points' estimates from their runs: flow (g/min) and seeds per oscillation over the repeats.
 void summarise_points(MeterCampaign& c) {
   for (auto& p : c.points) {
-    std::vector<double> flow, count;
+    std::vector<double> flow, count, cut;
     for (std::size_t i : p.runs) {
       const MeterRun& run = c.runs[i];
       if (run.failed) {
-        flow.push_back(NAN), count.push_back(NAN);
+        flow.push_back(NAN), count.push_back(NAN), cut.push_back(NAN);
         continue;
       }
-      flow.push_back(run.result.flow_g_per_min), count.push_back(run.result.mean);
-      for (int k : run.result.counts) p.all_counts.push_back(k);
+      const auto& r = run.result;
+      flow.push_back(r.flow_g_per_min), count.push_back(r.mean);
+      double cut_sum = 0;
+      for (int k : r.cut_counts) cut_sum += k;
+      cut.push_back(r.counts.empty() ? NAN : cut_sum / static_cast<double>(r.counts.size()));
+      for (int k : r.counts) p.all_counts.push_back(k);
     }
-    p.flow = estimate(flow), p.count = estimate(count);
+    p.flow = estimate(flow), p.count = estimate(count), p.cut = estimate(cut);
   }
 }
 
@@ -51,7 +56,8 @@ void run_points(MeterCampaign& c, const MeterCampaignSpec& spec, const shape::Cl
       cfg.seed = spec.base.seed + static_cast<std::uint64_t>(r);
       c.points[p].runs.push_back(jobs.size());
       jobs.push_back({cfg, spec.dir / fmt::format("point{:02d}", p + 1) / fmt::format("run{}", r + 1),
-                      fmt::format("{} run {}/{}", values_text(c.factors, c.points[p].values), r + 1, spec.repeats)});
+                      fmt::format("{} run {}/{}", values_text(c.factors, c.points[p].values), r + 1, spec.repeats), spec.engine,
+                      spec.processes});
     }
   c.runs = run_meter_jobs(jobs, clump, spec.jobs, say);
   summarise_points(c);
@@ -108,8 +114,8 @@ MeterSweep parse_meter_sweep(const std::string& text) {
 }
 
 std::string meter_line(const std::string& label, const dem::MeterResult& r) {
-  return fmt::format("{}: {:.2f} seeds per oscillation (variance {:.2f}), {:.2f} g/min, {:.2f} kg/ha, {:.0f} s", label, r.mean, r.variance,
-                     r.flow_g_per_min, r.seeding_kg_per_ha, r.wall_seconds);
+  return fmt::format("{}: {:.2f} seeds per oscillation (variance {:.2f}), {:.2f} g/min, {:.2f} kg/ha, {} cut, {:.0f} s", label, r.mean,
+                     r.variance, r.flow_g_per_min, r.seeding_kg_per_ha, r.cut, r.wall_seconds);
 }
 
 std::vector<MeterRun> run_meter_jobs(const std::vector<MeterJob>& jobs, const shape::Clump& clump, int at_once,
@@ -121,7 +127,9 @@ std::vector<MeterRun> run_meter_jobs(const std::vector<MeterJob>& jobs, const sh
     MeterRun run;
     dem::MeterConfig cfg = job.config;
     if (cfg.threads == 0) cfg.threads = std::max(1, static_cast<int>(std::thread::hardware_concurrency()) / std::max(1, at_once));
-    const std::string fingerprint = dem::meter_fingerprint(cfg, clump);
+    // A LIGGGHTS run is another run than a native one of the same config.
+    const std::string fingerprint =
+        dem::meter_fingerprint(cfg, clump) + (job.engine == dem::PilingEngine::native ? "" : std::string("-") + dem::piling_engine_name(job.engine));
     try {
       std::filesystem::create_directories(job.dir);
       if (std::filesystem::exists(job.dir / "meter.json") && read_stamp(job.dir / "fingerprint.txt") == fingerprint) {
@@ -131,7 +139,9 @@ std::vector<MeterRun> run_meter_jobs(const std::vector<MeterJob>& jobs, const sh
         write_file_atomically(job.dir / "config.toml", dem::meter_config_toml(cfg));
         dem::MeterControl control;
         control.dir = job.dir;
-        run.result = dem::run_meter(cfg, clump, control);
+        run.result = job.engine == dem::PilingEngine::native
+                         ? dem::run_meter(cfg, clump, control)
+                         : dem::run_meter_liggghts(cfg, clump, {.dir = job.dir / "liggghts", .processes = job.processes}, control);
         write_file_atomically(job.dir / "counts.csv", dem::meter_counts_csv(run.result));
         write_file_atomically(job.dir / "meter.json", dem::meter_result_json(run.result, cfg));
       }
@@ -151,7 +161,11 @@ MeterCampaign run_meter_sweep(const MeterCampaignSpec& spec, const MeterSweep& s
   if (spec.repeats < 1 || spec.repeats > 1000) throw Error(fmt::format("repeats {}: give 1 to 1000", spec.repeats));
   MeterCampaign c;
   c.factors = {sweep.factor};
-  for (double v : sweep.values) c.points.push_back({{v}, {}, {}, {}, {}});
+  for (double v : sweep.values) {
+    MeterPoint p;
+    p.values = {v};
+    c.points.push_back(p);
+  }
   run_points(c, spec, clump, say);
   if (spec.repeats < 2) c.notes.push_back("one run per value: the flow rates have no confidence intervals (3 repeats give them)");
   return c;
@@ -223,29 +237,30 @@ void write_meter_campaign_report(const MeterCampaign& c, const MeterCampaignSpec
   for (const auto& f : c.factors) j["factors"].push_back({{"name", f.name}, {"key", f.key}, {"unit", f.unit}});
   std::string csv;
   for (const auto& f : c.factors) csv += f.name + ",";
-  csv += "flow_g_per_min,flow_ci95,seeds_per_oscillation,seeds_ci95,runs\n";
+  csv += "flow_g_per_min,flow_ci95,seeds_per_oscillation,seeds_ci95,cut_per_oscillation,runs\n";
   std::string md = fmt::format("# Seed meter: {}\n\n{} run(s) per point (insertion seeds {} to {}), {} oscillations each; mean ± the half-width "
                                "of the 95 % confidence interval (Student t over the runs).\n\n| ",
                                design ? design_name(c.design) + " design" : "sweep of " + c.factors[0].name, spec.repeats, spec.base.seed,
                                spec.base.seed + spec.repeats - 1, spec.base.oscillations);
   for (const auto& f : c.factors) md += fmt::format("{} ({}) | ", f.name, f.unit);
-  md += "flow g/min | seeds per oscillation | kg/ha |\n|";
-  for (std::size_t i = 0; i < c.factors.size() + 3; ++i) md += "---|";
+  md += "flow g/min | seeds per oscillation | kg/ha | seeds cut per oscillation |\n|";
+  for (std::size_t i = 0; i < c.factors.size() + 4; ++i) md += "---|";
   md += "\n";
   for (const auto& p : c.points) {
     nlohmann::json pj;
     pj["values"] = p.values;
     pj["flow_g_per_min"] = {{"mean", num(p.flow.mean)}, {"ci95", num(p.flow.ci95)}, {"n", p.flow.n}};
     pj["seeds_per_oscillation"] = {{"mean", num(p.count.mean)}, {"ci95", num(p.count.ci95)}, {"n", p.count.n}};
+    pj["cut_per_oscillation"] = {{"mean", num(p.cut.mean)}, {"ci95", num(p.cut.ci95)}, {"n", p.cut.n}};
     pj["counts"] = p.all_counts;
     j["points"].push_back(pj);
     md += "| ";
     for (double v : p.values) md += fmt::format("{:g} | ", v);
     const double ha = p.flow.mean / 60e3 / (spec.base.working_speed * spec.base.row_spacing) * 1e4;
-    md += fmt::format("{} | {} | {} |\n", report::ci(p.flow, 2, "one run"), report::ci(p.count, 2, "one run"),
-                      std::isfinite(ha) ? fmt::format("{:.2f}", ha) : "—");
+    md += fmt::format("{} | {} | {} | {} |\n", report::ci(p.flow, 2, "one run"), report::ci(p.count, 2, "one run"),
+                      std::isfinite(ha) ? fmt::format("{:.2f}", ha) : "—", report::ci(p.cut, 2, "one run"));
     for (double v : p.values) csv += fmt::format("{:g},", v);
-    csv += fmt::format("{},{},{},{},{}\n", p.flow.mean, p.flow.ci95, p.count.mean, p.count.ci95, p.flow.n);
+    csv += fmt::format("{},{},{},{},{},{}\n", p.flow.mean, p.flow.ci95, p.count.mean, p.count.ci95, p.cut.mean, p.flow.n);
   }
   if (design) {
     const std::vector<std::string> names = [&] {

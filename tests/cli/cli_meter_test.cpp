@@ -1,6 +1,6 @@
 // The real binary: `clumpkit compare` on files and on the paper's published summary, its bad
 // input; `clumpkit meter --write-geometry` (walls that assimp reads back, a config that reads
-// back), and a tiny clearance sweep with its report, reused on a second run.
+// back, the shipped examples/seed-meter the same), and a tiny clearance sweep with its report, reused on a second run.
 #include "clumpkit/dem/seed_meter.hpp"
 #include "clumpkit/shape/mesh_io.hpp"
 #include "support/run_command.hpp"
@@ -55,6 +55,12 @@ TEST(CliMeter, WritesItsGeometryAndSweepsTheClearanceWithReuse) {
   EXPECT_EQ(front.faces.size(), 8u);  // the strip above the holes and three pillars
   const dem::MeterConfig back = dem::load_meter_config(dir / "geo" / "meter.toml");
   EXPECT_DOUBLE_EQ(back.clearance, 0.005);
+  // The device shipped in examples/seed-meter is the one the default config builds.
+  r = run_clumpkit("meter --write-geometry " + q(dir / "default"));
+  ASSERT_EQ(r.status, 0) << r.err;
+  for (const char* f : {"plate.stl", "front_wall.stl", "meter.toml"})
+    EXPECT_EQ(test::read_text(dir / "default" / f), test::read_text(test::source_path(std::string("examples/seed-meter/") + f)))
+        << f << " in examples/seed-meter is not what `clumpkit meter --write-geometry` writes now: write it again";
   const std::string clump = test::source_path("examples/sesame9.json");
   const std::string sweep = "meter " + clump + " --seeds 120 --oscillations 2 --sweep clearance=8,13 --jobs 2 -o " + q(dir / "sweep");
   r = run_clumpkit(sweep);
@@ -74,4 +80,11 @@ TEST(CliMeter, WritesItsGeometryAndSweepsTheClearanceWithReuse) {
   r = run_clumpkit("meter " + clump + " --sweep clearance=-30:30:5 -o " + q(dir / "bad"));
   EXPECT_EQ(r.status, 1);
   EXPECT_NE(r.err.find("never open"), std::string::npos) << r.err;
+  r = run_clumpkit("meter " + clump + " --engine warp -o " + q(dir / "bad-engine"));
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("--engine"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "bad-engine"));
+  r = run_clumpkit("meter " + clump + " --engine liggghts --np 0 -o " + q(dir / "bad"));
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("at least 1"), std::string::npos) << r.err;
 }

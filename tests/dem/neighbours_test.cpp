@@ -45,7 +45,7 @@ TEST(NeighbourList, FindsEveryTouchingPairThatABruteForceSearchFinds) {
     }
   }
   EXPECT_GT(contact_count(w), 100u);  // a bed, not a gas
-  EXPECT_GT(w.contacts.builds, 3);    // and the list was rebuilt on the way
+  EXPECT_GT(neighbour_list_stats(w).builds, 3);    // and the list was rebuilt on the way
   EXPECT_EQ(checked, 8);
 }
 
@@ -57,9 +57,9 @@ TEST(NeighbourList, ARebuildCarriesTheHistoriesSoTheRunDoesNotNoticeIt) {
   for (const auto& h : contact_histories(a)) carried += h.shear.norm();
   ASSERT_GT(carried, 0);  // histories worth carrying
   restore_contact_histories(b, contact_histories(b));  // b rebuilds its list at the next evaluation
-  const long builds = b.contacts.builds;
+  const long builds = neighbour_list_stats(b).builds;
   for (int s = 0; s < 500; ++s) step(a), step(b);
-  EXPECT_GT(b.contacts.builds, builds);
+  EXPECT_GT(neighbour_list_stats(b).builds, builds);
   for (std::size_t k = 0; k < a.bodies.size(); ++k) {
     EXPECT_EQ(a.bodies[k].x, b.bodies[k].x) << k;
     EXPECT_EQ(a.bodies[k].L, b.bodies[k].L) << k;
@@ -103,4 +103,41 @@ TEST(NeighbourList, MemoryGrowsWithTheSpheres) {
   const World small = bed(10), large = clumpkit::test::stepped_pour(600, 5, 20e-3, 10);
   EXPECT_GT(memory_bytes(small), 900 * sizeof(Sphere));
   EXPECT_GT(memory_bytes(large), memory_bytes(small));
+}
+
+TEST(NeighbourList, NamesTheContactsOverlappingBeyondARatio) {
+  World w;
+  w.materials = {{{1e7, 0.3}, 1000}};
+  set_interaction(w, 0, 0, {});
+  w.planes = {Plane{}};  // z = 0, normal up
+  const double r = 1e-3;
+  add_sphere(w, r, 1000, 0, {0, 0, 0.7 * r});       // overlap 0.3 r
+  add_sphere(w, r, 1000, 0, {5 * r, 0, 0.9 * r});   // overlap 0.1 r
+  add_sphere(w, r, 1000, 0, {10 * r, 0, 1.5 * r});  // clear of the plane
+  add_sphere(w, 0.5 * r, 1000, 0, {10 * r, 0, 2.75 * r});  // into the sphere below by 0.25 r: 0.5 of its own radius
+  compute_forces(w);
+  const std::vector<DeepOverlap> deep = overlaps_beyond(w, 0.2);
+  ASSERT_EQ(deep.size(), 2u);
+  EXPECT_EQ(deep[0].sphere, 2);  // the pair first
+  EXPECT_EQ(deep[0].partner, 3);
+  EXPECT_EQ(deep[0].wall, -1);
+  EXPECT_NEAR(deep[0].ratio, 0.5, 1e-9);  // over the smaller radius
+  EXPECT_EQ(deep[1].sphere, 0);
+  EXPECT_EQ(deep[1].partner, -1);
+  EXPECT_EQ(deep[1].wall, 0);
+  EXPECT_NEAR(deep[1].ratio, 0.3, 1e-6);  // stored as a float
+  EXPECT_EQ(overlaps_beyond(w, 0.05).size(), 3u);
+  EXPECT_EQ(overlaps_beyond(w, 0.35).size(), 1u);
+  EXPECT_TRUE(overlaps_beyond(w, 0.6).empty());
+}
+
+TEST(NeighbourList, ACopiedWorldHasContactsOfItsOwn) {
+  World a = bed(200);
+  World b = a;  // a deep copy of the neighbour list and its histories
+  for (int s = 0; s < 200; ++s) step(b);
+  EXPECT_EQ(contact_histories(a), contact_histories(bed(200)));  // a is where it was
+  World c = std::move(b);
+  EXPECT_GT(neighbour_list_stats(c).builds, 0);
+  b = a;  // a moved-from world can be assigned again
+  EXPECT_EQ(contact_histories(b), contact_histories(a));
 }

@@ -1,8 +1,10 @@
 // The oscillating seed meter: its config (round trip, bad values named), its walls (the holes
 // open to the clearance at rest and by pivot_to_wall tan(angle) more at the bottom of the
 // stroke; the plate turns about its hinge), its stroke, and real runs: a gap thinner than a
-// seed passes nothing, an open one passes seeds, and every seed is accounted for.
+// seed passes nothing, an open one passes seeds, every seed is accounted for, a clearance below
+// zero runs and cuts the seeds the plate catches; and the LIGGGHTS dump reader's counting rule.
 #include "clumpkit/dem/seed_meter.hpp"
+#include "clumpkit/dem/seed_meter_liggghts.hpp"
 #include "clumpkit/error.hpp"
 #include "clumpkit/shape/clump_file.hpp"
 #include "support/run_command.hpp"
@@ -11,6 +13,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fmt/format.h>
+#include <fstream>
 #include <numbers>
 
 using namespace clumpkit;
@@ -114,15 +118,58 @@ TEST(SeedMeter, AGapThinnerThanASeedPassesNothingAndAnOpenOnePassesSeeds) {
   const MeterResult shut = run_meter(small_meter(-7.6, 10), clump);
   EXPECT_EQ(shut.passed, 0);
   EXPECT_EQ(shut.mean, 0);
-  EXPECT_EQ(shut.left_in_hopper + shut.outside + shut.passed, shut.seeds);
+  EXPECT_EQ(shut.left_in_hopper + shut.outside + shut.passed + shut.cut, shut.seeds);
   const MeterResult open = run_meter(small_meter(13, 20), clump);
   EXPECT_GT(open.passed, 0) << open.notes.size();
   int counted = 0;
   for (int k : open.counts) counted += k;
   EXPECT_LE(counted + open.leaked_during_fill, open.passed);
-  EXPECT_EQ(open.left_in_hopper + open.outside + open.passed, open.seeds);
+  EXPECT_EQ(open.left_in_hopper + open.outside + open.passed + open.cut, open.seeds);
   double mass = 0;
   for (double m : open.masses) mass += m;
   EXPECT_NEAR(open.flow_g_per_min, mass * 1e3 * 60 / (2 * 0.17), 1e-9);  // counted mass over 2 periods of 0.17 s
   EXPECT_NEAR(open.seeding_kg_per_ha, mass / (2 * 0.17) / ((8 / 3.6) * 0.1) * 1e4, 1e-9);  // kg/m^2 at 8 km/h and 0.1 m rows, x 1e4
+}
+
+TEST(SeedMeter, ABelowZeroClearanceRunsAndTheSeedsThePlateCatchesAreCut) {
+  const shape::Clump clump = shape::read_clump_file(test::source_path("examples/sesame9.json")).clump;
+  // cl -5 mm at 20°: the holes are shut at rest and open by 47 tan 20° - 5 = 12.1 mm at the
+  // bottom; the rising plate closes them on the seeds in them (a prescribed stroke used to stop
+  // the run with an overlap beyond the blow-up limit).
+  MeterConfig c = small_meter(-5, 20);
+  const MeterResult r = run_meter(c, clump);
+  EXPECT_EQ(r.left_in_hopper + r.outside + r.passed + r.cut, r.seeds);
+  ASSERT_EQ(r.cut_counts.size(), 2u);
+  EXPECT_EQ(r.cut_counts[0] + r.cut_counts[1] + r.cut_during_fill, r.cut);
+  EXPECT_EQ(r.cut_during_fill, 0);  // the fill presses nothing into a wall that far
+  EXPECT_GT(r.cut, 0);              // (120 seeds, 2 oscillations: 3 cut, none past the sensor yet)
+}
+
+TEST(SeedMeter, ADumpOfTheSensorCountsEachWholeSeedOnceBelowIt) {
+  shape::Clump clump;  // two equal spheres, 1 mm apart in z
+  clump.spheres = {{{0, 0, -0.5e-3}, 0.5e-3}, {{0, 0, 0.5e-3}, 0.5e-3}};
+  clump.density = 1000;
+  clump.union_unit.volume = 1;  // mass() = 1000 kg: the test reads the mass ratio, not the value
+  const auto dir = test::scratch_dir();
+  const auto frame = [](long step, const std::string& rows, int n) {
+    return fmt::format("ITEM: TIMESTEP\n{}\nITEM: NUMBER OF ATOMS\n{}\nITEM: BOX BOUNDS ff ff ff\n0 1\n0 1\n-1 1\nITEM: ATOMS id id_multisphere z radius\n{}",
+                       step, n, rows);
+  };
+  // Sensor at z = 0. Body 7: whole, centre above (0.0004), then below (-0.0002): counted at step 200.
+  // Body 9: only one sphere in the dump at step 200 (the other above the band), whole at 300.
+  // Body 7 again at 300: counted once. Body 11: scaled 1.1, whole and below at 300.
+  std::string text = frame(100, "1 7 -0.0001 0.0005\n2 7 0.0009 0.0005\n", 2);
+  text += frame(200, "1 7 -0.0007 0.0005\n2 7 0.0003 0.0005\n3 9 -0.0004 0.0005\n", 3);
+  text += frame(300, "1 7 -0.002 0.0005\n2 7 -0.001 0.0005\n3 9 -0.0009 0.0005\n4 9 0.0001 0.0005\n5 11 -0.003 0.00055\n6 11 -0.0019 0.00055\n", 6);
+  std::ofstream(dir / "crossings.dump") << text;
+  const DumpCrossings got = read_dump_crossings(dir / "crossings.dump", clump, 0.0, 1e-5);
+  ASSERT_EQ(got.events.size(), 3u);
+  EXPECT_EQ(got.events[0].body, 7u);
+  EXPECT_DOUBLE_EQ(got.events[0].time, 200 * 1e-5);
+  EXPECT_EQ(got.events[1].body, 9u);
+  EXPECT_DOUBLE_EQ(got.events[1].time, 300 * 1e-5);
+  EXPECT_EQ(got.events[2].body, 11u);
+  EXPECT_NEAR(got.masses[2] / got.masses[0], 1.1 * 1.1 * 1.1, 1e-12);  // m ~ s^3
+  std::ofstream(dir / "bad.dump") << frame(100, "1 7 oops 0.0005\n", 1);
+  EXPECT_THROW(read_dump_crossings(dir / "bad.dump", clump, 0.0, 1e-5), Error);
 }

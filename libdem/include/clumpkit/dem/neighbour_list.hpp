@@ -10,6 +10,22 @@
 namespace clumpkit::dem {
 
 std::size_t contact_count(const World& w);  // touching pairs and wall contacts, last evaluation
+struct NeighbourListStats {
+  long builds = 0;          // builds so far
+  std::size_t entries = 0;  // sphere pairs in the list now
+  double skin = 0;          // m; 0 before the first build
+};
+NeighbourListStats neighbour_list_stats(const World& w);
+// The contacts of the last evaluation whose overlap is beyond `ratio`: a sphere pressed into a
+// wall (overlap / its radius) or into another sphere (overlap / the smaller radius, as
+// World::max_overlap_ratio measures it); sphere pairs first, by sphere, then wall contacts.
+struct DeepOverlap {
+  int sphere = 0;
+  int partner = -1;  // the other sphere of a pair, or -1
+  int wall = -1;     // of a wall contact: plane index, or planes.size() + mesh index; else -1
+  double ratio = 0;
+};
+std::vector<DeepOverlap> overlaps_beyond(const World& w, double ratio);
 // Every contact's history, sorted, independent of the neighbour-list layout (checkpoints).
 std::vector<HistoryRecord> contact_histories(const World& w);
 // Drops the neighbour list; the next force evaluation rebuilds it with these histories.

@@ -98,6 +98,18 @@ MeterGeometry meter_geometry(const MeterConfig& c, double seed_reach, double ins
 // The plate's angle profile for oscillations starting at t0 (0 at rest, -angle at the bottom).
 std::vector<std::pair<double, double>> plate_angle_profile(const MeterConfig& c, double t0);
 
+// What both engines derive from a config and a clump before a run: the size classes, the seed's
+// reach (its largest bounding radius), the insertion region's top, the walls, the time step.
+// Throws clumpkit::Error when the device cannot hold or pass the seeds.
+struct MeterPlan {
+  std::vector<double> scales;
+  double reach = 0, insert_top = 0;  // m
+  MeterGeometry geometry;
+  double time_step = 0;              // s
+  double fall_time = 0;              // s from the insertion region's top to the plate, free fall
+};
+MeterPlan plan_meter(const MeterConfig& c, const shape::Clump& clump);
+
 struct MeterResult {
   std::vector<int> counts;          // seeds per oscillation
   std::vector<double> masses;       // kg per oscillation
@@ -106,6 +118,10 @@ struct MeterResult {
   double seeding_kg_per_ha = 0;     // flow / (working_speed x row_spacing)
   int leaked_during_fill = 0;       // seeds that passed the sensor before the first oscillation's window
   int passed = 0;                   // every seed that passed the sensor (the counted, the leaked, the late)
+  // Seeds cut: pressed into a wall beyond the overlap limit (the plate closing a hole on them);
+  // they leave the world uncounted. Per oscillation by the stroke that cut them.
+  std::vector<int> cut_counts;
+  int cut = 0, cut_during_fill = 0;
   int seeds = 0, spheres = 0;       // inserted
   int left_in_hopper = 0;           // at the end, behind the front wall
   int outside = 0;                  // at the end, in front of it (on the tongue, falling) and not yet past the sensor
@@ -128,8 +144,22 @@ struct MeterControl {
 };
 
 // Throws clumpkit::Error before any step when the device cannot hold or pass the seeds (a hole
-// narrower than a seed, a hopper that cannot take them), or at a blow-up.
+// narrower than a seed, a hopper that cannot take them), or at a blow-up (a non-finite state, two
+// seeds overlapping beyond the limit). A seed pressed into a wall beyond it is cut (MeterResult::cut).
 MeterResult run_meter(const MeterConfig& c, const shape::Clump& clump, const MeterControl& control = {});
+
+// What a run saw, on either engine: the tally's input.
+struct MeterRecord {
+  double start = -1;                  // s: the oscillations' start (the fill's end)
+  std::vector<CountEvent> crossings;  // the sensor's, in time order, each seed once
+  std::vector<double> masses;         // kg: the seed of each crossing
+  std::vector<double> cut_times;      // s: one per seed cut
+  double cut_limit = 0;               // the overlap (a fraction of a radius) beyond which a seed was cut
+};
+// The counting windows (from the quietest phase of the period), the counts and masses per
+// oscillation, mean, variance, flow and seeding rate, the cut seeds per oscillation, and the
+// notes on seeds leaked or cut: r's counting fields from the record.
+void tally_meter(const MeterConfig& c, const MeterRecord& record, MeterResult& r);
 
 // result.json of one meter run, and the counts per oscillation as CSV (oscillation,count,mass_g).
 std::string meter_result_json(const MeterResult& r, const MeterConfig& c);

@@ -67,7 +67,7 @@ struct World {
   double time = 0;
   std::uint64_t next_body_id = 0;  // the id add_body gives next
   RollingModel rolling = RollingModel::none;
-  ContactState contacts;  // neighbour list, contact histories, work arrays
+  ContactStore contacts;  // neighbour list, contact histories, work arrays (libdem/src/contact_state.hpp)
   int threads = 0;        // OpenMP threads for the force loop and the integrator; 0: OpenMP's default
   // Steps between reorderings of the bodies by place (sort_bodies), at the steps whose index
   // round(time / dt) is a multiple, in worlds of sort_min_spheres spheres or more; 0: never.

@@ -5,6 +5,7 @@
 // Each run in a directory of its own (meter.json, counts.csv, config.toml), a finished one with
 // the same fingerprint reused; runs J at a time; repeats with other insertion seeds give each
 // point its mean and 95 % CI.
+#include "clumpkit/dem/pile.hpp"
 #include "clumpkit/dem/seed_meter.hpp"
 #include "clumpkit/shape/clump.hpp"
 #include "clumpkit/study/design.hpp"
@@ -38,6 +39,8 @@ struct MeterJob {
   dem::MeterConfig config;
   std::filesystem::path dir;
   std::string label;
+  dem::PilingEngine engine = dem::PilingEngine::native;  // liggghts: the deck in dir/liggghts
+  int processes = 1;                                     // MPI processes for LIGGGHTS
 };
 
 struct MeterRun {
@@ -56,6 +59,7 @@ struct MeterPoint {
   std::vector<double> values;  // of the factors, in their units
   std::vector<std::size_t> runs;
   Estimate flow, count;        // g/min; seeds per oscillation (over the repeats' run means)
+  Estimate cut;                // seeds cut per oscillation (dem::MeterResult::cut_counts), over the repeats' run means
   std::vector<double> all_counts;  // every oscillation of every repeat
 };
 
@@ -78,6 +82,8 @@ struct MeterCampaignSpec {
   int repeats = 1;          // insertion seeds base.seed, base.seed + 1, ...
   int jobs = 1;
   std::filesystem::path dir;
+  dem::PilingEngine engine = dem::PilingEngine::native;
+  int processes = 1;  // MPI processes per LIGGGHTS run
 };
 
 MeterCampaign run_meter_sweep(const MeterCampaignSpec& spec, const MeterSweep& sweep, const shape::Clump& clump,
