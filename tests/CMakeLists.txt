@@ -38,8 +38,8 @@ clumpkit_test(dem_tests unit dem/contact_validation_test.cpp dem/scenario_test.c
 add_dependencies(dem_tests clumpkit)
 target_link_libraries(dem_tests PRIVATE clumpkit::dem)
 
-clumpkit_test(engine_tests engines engines/engines_test.cpp engines/dem_cross_check_test.cpp engines/piling_engines_test.cpp engines/meter_engines_test.cpp)
-target_link_libraries(engine_tests PRIVATE clumpkit::dem)
+clumpkit_test(engine_tests engines engines/engines_test.cpp engines/dem_cross_check_test.cpp engines/piling_engines_test.cpp engines/meter_engines_test.cpp engines/pile_hand_off_test.cpp)
+target_link_libraries(engine_tests PRIVATE clumpkit::dem clumpkit::study)
 set_tests_properties(${engine_tests_TESTS} PROPERTIES ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
 
 clumpkit_test(cli_tests integration cli/cli_mesh_test.cpp cli/cli_fit_test.cpp cli/cli_export_test.cpp cli/cli_study_test.cpp

@@ -1,5 +1,5 @@
 // clumpkit calibrate CLUMP.json --measured-internal 41.1[:SD[:n]] --measured-external 46.8[:SD[:n]]
-//   [--factor KEY=LO:HI ...] [--design bbd|ccd|lhs:K]
+//   [--factor KEY=LO:HI ...] [--design bbd|ccd|lhs:K] [--engine native|liggghts --np K | --collect DIR]
 // Parses, calls libstudy (design, piles, surfaces, optimum, confirmation, report) and prints.
 #include "cli.hpp"
 #include "clumpkit/error.hpp"
@@ -17,7 +17,7 @@ namespace clumpkit::cli {
 namespace {
 
 struct CalibrateArgs {
-  std::string clump, config, dir = "out/calibration", preset = "study", engine = "native";
+  std::string clump, config, dir = "out/calibration", preset = "study", engine, collect;  // engine "": native, or liggghts with --collect
   std::string measured_internal, measured_external;
   CalibrationOptions calibration;
   double tolerance = 2;
@@ -29,25 +29,41 @@ void calibrate(const CalibrateArgs& a) {
   if (!std::isfinite(a.tolerance) || a.tolerance <= 0 || a.tolerance > 45)
     throw Error(fmt::format("--tolerance {} is out of range; give degrees from 0 to 45", a.tolerance));
   if (a.jobs < 1 || a.jobs > 256) throw Error("--jobs must be 1 to 256");
+  // --collect DIR: the piles are LIGGGHTS decks in DIR that run elsewhere; nothing runs here.
+  const bool hand_off = !a.collect.empty();
+  if (hand_off && !a.engine.empty() && dem::parse_piling_engine(a.engine, "--engine") != dem::PilingEngine::liggghts)
+    throw Error("--collect hands the piles to another machine as LIGGGHTS decks: leave out --engine native");
+  const std::string engine = hand_off ? "liggghts" : a.engine.empty() ? "native" : a.engine;
+  const std::string dir = hand_off ? a.collect : a.dir;
   const dem::PilingConfig base = dem::piling_preset(a.preset, "--preset");
   dem::PilingConfig config = a.config.empty() ? base : dem::load_piling_config(a.config, base);
   apply_scale_option(config, a.scale);
   const study::CalibrationSpec spec =
       calibration_spec(a.calibration, measured_option(a.measured_internal, "--measured-internal"),
                        measured_option(a.measured_external, "--measured-external"), a.tolerance, config,
-                       {dem::parse_piling_engine(a.engine, "--engine"), a.processes, false, a.jobs}, a.dir);
+                       {.engine = dem::parse_piling_engine(engine, "--engine"), .processes = a.processes, .frames = false, .jobs = a.jobs,
+                        .hand_off = hand_off},
+                       dir);
   const shape::Clump clump = shape::read_clump_file(a.clump).clump;
 
   const dem::PilingConfig& c = spec.config;
   fmt::print("box {:.0f} x {:.0f} x {:.0f} mm (scale {:g}), {} at a time, engine {}\n", c.L() * 1e3, c.H() * 1e3, c.W() * 1e3, c.scale,
-             spec.piles.jobs, a.engine);
+             spec.piles.jobs, hand_off ? "liggghts, handed off (--collect)" : engine);
   std::fflush(stdout);
   const study::CalibrationResult r = study::run_calibration(spec, clump, {}, [](const study::CalibrationProgress& p) {
     fmt::print("{}\n", p.message);
     std::fflush(stdout);
   });
+  if (!r.pending.empty()) {
+    study::write_run_decks_script(dir, r.pending, a.processes);
+    fmt::print("\n{} LIGGGHTS deck{} written and not yet run ({}). Run {}/run-decks.sh here, or each deck's directory as a cluster "
+               "job (mpirun -np K liggghts -in in.piling -log log.liggghts), then run this command again to collect them.\n",
+               r.pending.size(), r.pending.size() == 1 ? " is" : "s are", r.confirmations.empty() ? "the design" : "the confirmation at the optimum",
+               dir);
+    return;
+  }
   study::write_calibration_report(spec, r);
-  fmt::print("\n{}\nreport: {}/calibration.md (calibration.json, calibrated.toml, design/run*/, confirm/pile*/)\n", r.verdict, a.dir);
+  fmt::print("\n{}\nreport: {}/calibration.md (calibration.json, calibrated.toml, design/run*/, confirm/pile*/)\n", r.verdict, dir);
 }
 
 }  // namespace
@@ -64,7 +80,10 @@ void add_calibrate_command(CLI::App& app, Status&) {
   cmd->add_option("--scale", a->scale, "box scale (the seeds keep their size)");
   cmd->add_option("--config", a->config, "piling config (TOML) over the preset: every key not a factor");
   cmd->add_option("--preset", a->preset, "study (default), quick or paper")->default_val("study");
-  cmd->add_option("--engine", a->engine, "native or liggghts")->default_val("native");
+  cmd->add_option("--engine", a->engine, "native (the default) or liggghts");
+  cmd->add_option("--collect", a->collect,
+                  "hand the piles to another machine: write each as a LIGGGHTS deck in DIR (with DIR/run-decks.sh), run none here, "
+                  "and read back those that have run; run again until the calibration is complete");
   cmd->add_option("--np", a->processes, "MPI processes per pile for --engine liggghts")->default_val(1);
   cmd->add_option("-o,--output", a->dir, "output directory (run again to pick up where it stopped)")->default_val("out/calibration");
   cmd->callback([a] { calibrate(*a); });

@@ -26,14 +26,42 @@ std::string pile_fingerprint(const PilingConfig& c, const shape::Clump& clump, P
   return piling_fingerprint(c, clump) + "-" + piling_engine_name(e);
 }
 
+namespace {
+
+// What run_pile and collect_pile write beside a pile: result.json and profile.svg.
+ReposeResult finish_pile(ReposeResult r, const PilingConfig& c, const shape::Clump& clump, const PileRequest& request) {
+  r.fingerprint = pile_fingerprint(c, clump, request.engine);
+  write_file_atomically(request.dir / "result.json", repose_json(r, c));
+  write_file_atomically(request.dir / "profile.svg", repose_svg(r, c));
+  return r;
+}
+
+LiggghtsOptions deck_options(const PileRequest& request) {
+  LiggghtsOptions o;
+  o.dir = request.dir / "liggghts";
+  o.processes = request.processes;
+  return o;
+}
+
+}  // namespace
+
+void write_pile_deck(const PilingConfig& c, const shape::Clump& clump, const PileRequest& request) {
+  const LiggghtsOptions o = deck_options(request);
+  for (const char* f : {"fill.dump", "final.dump", "log.liggghts", "run.out"}) std::filesystem::remove(o.dir / f);
+  write_piling_deck(c, clump, o);
+}
+
+bool pile_deck_ran(const PileRequest& request) { return std::filesystem::exists(deck_options(request).dir / "final.dump"); }
+
+ReposeResult collect_pile(const PilingConfig& c, const shape::Clump& clump, const PileRequest& request) {
+  return finish_pile(read_piling_liggghts(c, clump, deck_options(request)), c, clump, request);
+}
+
 ReposeResult run_pile(const PilingConfig& c, const shape::Clump& clump, const PileRequest& request) {
   check_piling_engine(request.engine, request.processes);
   ReposeResult r;
   if (request.engine == PilingEngine::liggghts) {
-    LiggghtsOptions o;
-    o.dir = request.dir / "liggghts";
-    o.processes = request.processes;
-    r = run_piling_liggghts(c, clump, o);
+    r = run_piling_liggghts(c, clump, deck_options(request));
   } else {
     PilingControl control;
     control.dir = request.dir;
@@ -42,10 +70,7 @@ ReposeResult run_pile(const PilingConfig& c, const shape::Clump& clump, const Pi
     control.progress = request.progress;
     r = run_piling(c, clump, control);
   }
-  r.fingerprint = pile_fingerprint(c, clump, request.engine);
-  write_file_atomically(request.dir / "result.json", repose_json(r, c));
-  write_file_atomically(request.dir / "profile.svg", repose_svg(r, c));
-  return r;
+  return finish_pile(std::move(r), c, clump, request);
 }
 
 std::optional<ReposeResult> finished_pile(const PilingConfig& c, const shape::Clump& clump, const PileRequest& request) {

@@ -118,13 +118,22 @@ void require_liggghts(const std::string& executable) {
 ReposeResult run_piling_liggghts(const PilingConfig& c, const shape::Clump& clump, const LiggghtsOptions& o) {
   require_liggghts(o.executable);
   if (o.processes < 1) throw Error(fmt::format("the number of MPI processes must be at least 1 (got {})", o.processes));
-  const PilingPlan plan = plan_piling(c, clump);
-  for (const char* f : {"fill.dump", "final.dump"}) std::filesystem::remove(o.dir / f);
-  write_piling_deck(c, clump, o);
+  for (const char* f : {"fill.dump", "final.dump", "log.liggghts"}) std::filesystem::remove(o.dir / f);
+  write_piling_deck(c, clump, o);  // plans the pile first: a box too small for the seeds throws before any file
   const auto t0 = std::chrono::steady_clock::now();
   deck::run_deck(o, "in.piling");
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  ReposeResult r = read_piling_liggghts(c, clump, o);
+  r.wall_seconds = wall;
+  return r;
+}
+
+ReposeResult read_piling_liggghts(const PilingConfig& c, const shape::Clump& clump, const LiggghtsOptions& o) {
+  const PilingPlan plan = plan_piling(c, clump);
+  for (const char* f : {"fill.dump", "final.dump", "log.liggghts"})
+    if (!std::filesystem::exists(o.dir / f))
+      throw Error(fmt::format("{} is not there: the deck in {} has not run to its end", f, o.dir.string()));
   ReposeResult r;
-  r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   // The struck fill: whole bodies (delete_atoms takes a body with any of its spheres), and a
   // body's mass is m0 s^3 with s^3 = sum r^3 over its spheres / sum r^3 of the template.
   const auto fill = read_final_state(o.dir / "fill.dump");

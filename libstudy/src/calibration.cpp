@@ -159,6 +159,14 @@ CalibrationResult run_calibration(const CalibrationSpec& spec, const shape::Clum
   say(fmt::format("{} over {} factor{}: {} runs ({} at the centre)", design_name(spec.design), k, k > 1 ? "s" : "", coded.size(),
                   spec.design.centre_points));
   auto piles = runner(jobs);
+  const auto pending = [&](const std::vector<PileJob>& js, const std::vector<dem::ReposeResult>& ps) {
+    for (std::size_t r = 0; r < ps.size(); ++r)
+      if (ps[r].pending) out.pending.push_back(js[r].dir / "liggghts");
+    if (!out.pending.empty())
+      say(fmt::format("{} of {} piles are decks not yet run: run them (run-decks.sh), then collect again", out.pending.size(), ps.size()));
+    return !out.pending.empty();
+  };
+  if (pending(jobs, piles)) return out;
   for (std::size_t r = 0; r < piles.size(); ++r) {
     out.runs[r].pile = std::move(piles[r]);
     if (out.runs[r].pile.failed)
@@ -224,6 +232,7 @@ CalibrationResult run_calibration(const CalibrationSpec& spec, const shape::Clum
     confirm.push_back(std::move(job));
   }
   out.confirmations = runner(confirm);
+  if (pending(confirm, out.confirmations)) return out;
   std::vector<double> a, b, rho;
   for (std::size_t c = 0; c < out.confirmations.size(); ++c) {
     const auto& p = out.confirmations[c];

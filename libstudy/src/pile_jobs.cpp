@@ -2,6 +2,7 @@
 
 #include "clumpkit/atomic_file.hpp"
 #include "clumpkit/dem/checkpoint.hpp"
+#include "clumpkit/error.hpp"
 #include "clumpkit/study/job_pool.hpp"
 
 #include <fmt/format.h>
@@ -13,6 +14,20 @@
 
 namespace clumpkit::study {
 
+void write_run_decks_script(const std::filesystem::path& dir, const std::vector<std::filesystem::path>& decks, int processes) {
+  std::string s = "#!/bin/sh\n# The LIGGGHTS decks clumpkit wrote and has not read back: run each here (or as a cluster's jobs,\n"
+                  "# each in its own directory), then run the same clumpkit command again to collect them.\nset -e\ncd \"$(dirname \"$0\")\"\n";
+  s += fmt::format("NP=${{NP:-{}}}\nexport OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1\n", processes);
+  for (const auto& d : decks) {
+    const std::string rel = std::filesystem::relative(d, dir).string();
+    s += fmt::format("echo '{0}' && (cd '{0}' && mpirun --oversubscribe -np \"$NP\" liggghts -in in.piling -log log.liggghts > run.out 2>&1)\n", rel);
+  }
+  write_file_atomically(dir / "run-decks.sh", s);
+  std::filesystem::permissions(dir / "run-decks.sh", std::filesystem::perms::owner_exec | std::filesystem::perms::group_exec |
+                                                          std::filesystem::perms::others_exec,
+                               std::filesystem::perm_options::add);
+}
+
 int threads_per_pile(int configured, int jobs) {
   if (configured > 0) return configured;
   const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
@@ -21,6 +36,7 @@ int threads_per_pile(int configured, int jobs) {
 
 std::string pile_line(const std::string& label, const dem::ReposeResult& r, const std::string& how) {
   if (r.failed) return fmt::format("{}: failed{}", label, how);
+  if (r.pending) return fmt::format("{}: pending{}", label, how);
   return fmt::format("{}: internal {:.1f} ± {:.1f}°, external {:.1f} ± {:.1f}°, bulk {:.0f} kg/m³, {} seeds, {:.0f} s{}", label,
                      r.internal.mean_deg(), r.internal.se_deg(), r.external.mean_deg(), r.external.se_deg(), r.bulk_density,
                      r.particles, r.wall_seconds, how);
@@ -28,7 +44,13 @@ std::string pile_line(const std::string& label, const dem::ReposeResult& r, cons
 
 std::vector<dem::ReposeResult> run_pile_jobs(const std::vector<PileJob>& jobs, const PileJobOptions& o,
                                              const std::function<void(const std::string&)>& say) {
-  dem::check_piling_engine(o.engine, o.processes);
+  if (o.hand_off && o.engine != dem::PilingEngine::liggghts)
+    throw Error("piles are handed to another machine as LIGGGHTS decks: use the liggghts engine");
+  if (o.hand_off) {
+    if (o.processes < 1) throw Error(fmt::format("the number of MPI processes must be at least 1 (got {})", o.processes));
+  } else {
+    dem::check_piling_engine(o.engine, o.processes);  // LIGGGHTS need not be installed where decks are only written
+  }
   std::vector<dem::ReposeResult> results(jobs.size());
   std::mutex io;
   run_job_pool(jobs.size(), o.jobs, [&](std::size_t j) {
@@ -50,6 +72,16 @@ std::vector<dem::ReposeResult> run_pile_jobs(const std::vector<PileJob>& jobs, c
     try {
       if (auto done = dem::finished_pile(job.config, *job.clump, request)) {
         r = std::move(*done), how = " (finished before: reused)";
+      } else if (o.hand_off) {
+        // Read back a deck of this pile's own (its stamp) that has run; else write it afresh.
+        if (read_stamp(stamp) == fingerprint && dem::pile_deck_ran(request)) {
+          r = dem::collect_pile(job.config, *job.clump, request), how = " (collected: its deck ran elsewhere)";
+        } else {
+          std::filesystem::create_directories(request.dir);
+          write_file_atomically(stamp, fingerprint + "\n");
+          dem::write_pile_deck(job.config, *job.clump, request);
+          r.pending = true, how = fmt::format(": its deck is written ({}), not yet run", (request.dir / "liggghts").string());
+        }
       } else {
         std::filesystem::create_directories(request.dir);
         write_file_atomically(stamp, fingerprint + "\n");

@@ -4,6 +4,7 @@
 #include "support/run_command.hpp"
 #include "support/test_meshes.hpp"
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -129,4 +130,34 @@ TEST(CliCalibrate, TinyRealCalibrationWritesItsReportAndReusesItsPiles) {
   std::size_t reused = 0;
   for (std::size_t at = 0; (at = r.out.find("(finished before: reused)", at)) != std::string::npos; ++at) ++reused;
   EXPECT_EQ(reused, 6u) << r.out;
+}
+
+// `--collect DIR`: the design's piles written as LIGGGHTS decks for another machine, none run
+// here, a script to run them, no report yet; the same again writes nothing new (the decks are
+// still pending); `--engine native` with it is refused.
+TEST(CliCalibrate, CollectWritesTheDesignsDecksAndRunsNone) {
+  const auto dir = test::scratch_dir();
+  const std::string base = "calibrate " + test::source_path("examples/sesame9.json") +
+                           " --measured-internal 35 --measured-external 30 --factor seed_seed.rolling_friction=0.02:0.08 "
+                           "--centre-points 2 --confirm 2 --preset quick --scale 0.15";
+  const std::string cmd = base + " --collect " + test::shell_quote(dir / "cal");
+  auto r = run_clumpkit(cmd);
+  ASSERT_EQ(r.status, 0) << r.err << r.out;
+  EXPECT_NE(r.out.find("4 LIGGGHTS decks are written and not yet run (the design)"), std::string::npos) << r.out;
+  for (int k = 1; k <= 4; ++k) {
+    const auto run = dir / "cal" / "design" / fmt::format("run{:02d}", k);
+    EXPECT_TRUE(std::filesystem::exists(run / "liggghts" / "in.piling")) << run;
+    EXPECT_FALSE(std::filesystem::exists(run / "result.json")) << run;
+  }
+  const std::string script = read_text(dir / "cal" / "run-decks.sh");
+  EXPECT_NE(script.find("design/run04/liggghts"), std::string::npos) << script;
+  EXPECT_FALSE(std::filesystem::exists(dir / "cal" / "calibration.md"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "cal" / "confirm"));
+  r = run_clumpkit(cmd);
+  ASSERT_EQ(r.status, 0) << r.err << r.out;
+  EXPECT_NE(r.out.find("4 LIGGGHTS decks are written and not yet run"), std::string::npos) << r.out;
+  r = run_clumpkit(base + " --engine native --collect " + test::shell_quote(dir / "cal2"));
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("leave out --engine native"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "cal2"));
 }

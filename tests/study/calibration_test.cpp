@@ -266,3 +266,42 @@ TEST(Calibration, BadFactorsAndMeasurementsFailBeforeAnyPile) {
   test::expect_error([&] { run_calibration(spec, clump, count); }, "given twice");
   EXPECT_EQ(piles, 0);
 }
+
+// Piles handed to another machine come back pending: the design's stop the calibration before any
+// fit, the confirmation's before any verdict; the result names the decks still to run.
+TEST(Calibration, StopsAtDecksThatHaveNotRunAndNamesThem) {
+  const CalibrationSpec spec = ccd_spec(3, 41.1, 46.8);
+  bool design_ran = false;
+  const auto answer = [&](const std::vector<PileJob>& jobs, bool pending) {
+    std::vector<dem::ReposeResult> out;
+    for (const auto& j : jobs) {
+      dem::ReposeResult r;
+      r.pending = pending;
+      const double mu = j.config.seed_seed.friction, mr = j.config.seed_seed.rolling_friction;
+      r.internal.left.angle_deg = r.internal.right.angle_deg = 25.1 + 20 * mu + 100 * mr + 0.1 * (j.config.seed % 3);
+      r.external.left.angle_deg = r.external.right.angle_deg = 28.6 + 10 * mu + 220 * mr - 0.1 * (j.config.seed % 3);
+      r.bulk_density = 600, r.particles = 100;
+      out.push_back(r);
+    }
+    return out;
+  };
+  const shape::Clump clump = test::asymmetric_clump().clump;
+  // Nothing has run: the design's decks are pending, nothing is fitted.
+  CalibrationResult r = run_calibration(spec, clump, [&](const std::vector<PileJob>& jobs) { return answer(jobs, true); });
+  ASSERT_EQ(r.pending.size(), 11u);  // the 3 x 3 grid and 2 more centre piles
+  EXPECT_EQ(r.pending[0], spec.dir / "design" / "run01" / "liggghts");
+  EXPECT_TRUE(r.responses.empty());
+  EXPECT_TRUE(r.verdict.empty());
+  // The design has run, the confirmation's decks not yet: the optimum is found, not confirmed.
+  r = run_calibration(spec, clump, [&](const std::vector<PileJob>& jobs) {
+    const bool confirmation = design_ran;
+    design_ran = true;
+    return answer(jobs, confirmation);
+  });
+  ASSERT_EQ(r.pending.size(), 3u);
+  EXPECT_EQ(r.pending[0], spec.dir / "confirm" / "pile1" / "liggghts");
+  EXPECT_EQ(r.responses.size(), 2u);
+  EXPECT_NEAR(r.optimum[0], 0.5, 0.05);
+  EXPECT_FALSE(r.confirmed);
+  EXPECT_TRUE(r.verdict.empty());
+}

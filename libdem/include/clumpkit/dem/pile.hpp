@@ -34,6 +34,14 @@ std::string pile_fingerprint(const PilingConfig& c, const shape::Clump& clump, P
 
 ReposeResult run_pile(const PilingConfig& c, const shape::Clump& clump, const PileRequest& request);
 
+// Piles handed to another machine (a cluster): the LIGGGHTS deck written into DIR/liggghts
+// without running it (the dumps and log of an earlier deck there removed), and read back once
+// it has run there (pile_deck_ran: its final.dump is there), into DIR/result.json and
+// DIR/profile.svg as run_pile writes them.
+void write_pile_deck(const PilingConfig& c, const shape::Clump& clump, const PileRequest& request);
+bool pile_deck_ran(const PileRequest& request);
+ReposeResult collect_pile(const PilingConfig& c, const shape::Clump& clump, const PileRequest& request);
+
 // The result of a pile already finished in `dir` with this config, clump and engine (the same
 // fingerprint in its result.json), so that a study picks up where it stopped; else nothing.
 std::optional<ReposeResult> finished_pile(const PilingConfig& c, const shape::Clump& clump, const PileRequest& request);

@@ -156,6 +156,7 @@ struct ReposeResult {
   std::vector<std::string> notes;
   std::string fingerprint;  // of the config and the clump the pile ran with (piling_fingerprint)
   bool failed = false;      // the pile stopped with an error (in notes); no angles
+  bool pending = false;     // a LIGGGHTS deck written for another machine and not yet run there; no angles
 };
 
 // A hash (FNV-1a, 64 bits, hex) of every config value and the clump's spheres and density: two

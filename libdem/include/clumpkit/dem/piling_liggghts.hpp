@@ -31,6 +31,11 @@ void require_liggghts(const std::string& executable = "liggghts");
 // Writes the deck and its files into o.dir without running it.
 void write_piling_deck(const PilingConfig& c, const shape::Clump& clump, const LiggghtsOptions& o);
 
+// Measures a deck that has run in o.dir (its fill.dump, final.dump and log.liggghts), here or on
+// another machine: what run_piling_liggghts does after its run (wall_seconds 0). Throws
+// clumpkit::Error naming what is missing.
+ReposeResult read_piling_liggghts(const PilingConfig& c, const shape::Clump& clump, const LiggghtsOptions& o);
+
 // Writes, runs `mpirun -np K liggghts -in in.piling` and measures. Throws clumpkit::Error when
 // LIGGGHTS or mpirun is missing (before writing anything) or the run fails (naming its log).
 ReposeResult run_piling_liggghts(const PilingConfig& c, const shape::Clump& clump, const LiggghtsOptions& o);

@@ -74,6 +74,10 @@ struct CalibrationResult {
   bool confirmed = false;                      // every confirmed mean within its tolerance of the measured value
   dem::PilingConfig calibrated;                // the base with the optimum
   std::vector<std::string> failed;             // design runs and confirmations that failed, with the reason
+  // LIGGGHTS decks handed to another machine (PileJobOptions::hand_off) and not yet run: the
+  // design's (then nothing is fitted) or the confirmation's (then nothing is confirmed). The
+  // result is then incomplete: no verdict, no report; run the decks and call again.
+  std::vector<std::filesystem::path> pending;
   std::string verdict;
 };
 

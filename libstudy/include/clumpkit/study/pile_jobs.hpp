@@ -26,6 +26,10 @@ struct PileJobOptions {
   int processes = 1;  // MPI processes per LIGGGHTS pile
   bool frames = false;
   int jobs = 1;       // piles at once
+  // LIGGGHTS only: run nothing here; write each pile's deck (DIR/liggghts) and read back the
+  // decks that have run elsewhere (a cluster), their piles then finished as any other. A pile
+  // whose deck has not run comes back pending; a deck of another config is written again.
+  bool hand_off = false;
 };
 
 // One line per pile done: its label, then the angles and bulk density and `how` (" (resumed)"),
@@ -35,6 +39,10 @@ std::string pile_line(const std::string& label, const dem::ReposeResult& r, cons
 // Runs the jobs, `options.jobs` at a time in list order; results in the jobs' order.
 std::vector<dem::ReposeResult> run_pile_jobs(const std::vector<PileJob>& jobs, const PileJobOptions& options,
                                              const std::function<void(const std::string&)>& say = {});
+
+// DIR/run-decks.sh: runs each pending deck in turn with `mpirun -np K liggghts` (or a cluster's
+// jobs do the same), so that the campaign's next invocation reads them back.
+void write_run_decks_script(const std::filesystem::path& dir, const std::vector<std::filesystem::path>& decks, int processes);
 
 // The threads each pile gets when `jobs` run at once on this machine (config.threads 0: all cores shared out).
 int threads_per_pile(int configured, int jobs);
