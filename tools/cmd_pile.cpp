@@ -53,7 +53,7 @@ void pile(const PileArgs& a) {
   if (request.engine == dem::PilingEngine::liggghts)
     fmt::print("result.json, profile.svg and the LIGGGHTS deck with its dumps (liggghts/in.piling) in {}\n", a.dir);
   else
-    fmt::print("result.json, profile.svg, frames/frame.pvd and checkpoint.bin in {}\n", a.dir);
+    fmt::print("result.json, profile.svg, {}checkpoint.bin in {}\n", request.frames ? "frames/frame.pvd and " : "and ", a.dir);
 }
 
 }  // namespace
