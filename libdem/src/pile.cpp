@@ -18,7 +18,7 @@ PilingEngine parse_piling_engine(const std::string& name, const std::string& wha
 }
 
 void check_piling_engine(PilingEngine e, int processes) {
-  if (processes < 1) throw Error(fmt::format("the number of MPI processes must be at least 1 (got {})", processes));
+  check_mpi_processes(processes);
   if (e == PilingEngine::liggghts) require_liggghts();
 }
 

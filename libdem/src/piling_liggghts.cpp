@@ -108,6 +108,10 @@ std::string liggghts_template_fix(const std::string& id, long seed, const shape:
                      I(0, 0) * s5, I(1, 1) * s5, I(2, 2) * s5);
 }
 
+void check_mpi_processes(int processes) {
+  if (processes < 1) throw Error(fmt::format("the number of MPI processes must be at least 1 (got {})", processes));
+}
+
 void require_liggghts(const std::string& executable) {
   if (!on_path(executable))
     throw Error(fmt::format("'{}' is not installed; run scripts/install-deps (Debian package liggghts) or use the native engine",
@@ -117,7 +121,7 @@ void require_liggghts(const std::string& executable) {
 
 ReposeResult run_piling_liggghts(const PilingConfig& c, const shape::Clump& clump, const LiggghtsOptions& o) {
   require_liggghts(o.executable);
-  if (o.processes < 1) throw Error(fmt::format("the number of MPI processes must be at least 1 (got {})", o.processes));
+  check_mpi_processes(o.processes);
   for (const char* f : {"fill.dump", "final.dump", "log.liggghts"}) std::filesystem::remove(o.dir / f);
   write_piling_deck(c, clump, o);  // plans the pile first: a box too small for the seeds throws before any file
   const auto t0 = std::chrono::steady_clock::now();

@@ -11,6 +11,7 @@
 #include <cmath>
 #include <fstream>
 #include <map>
+#include <set>
 #include <sstream>
 
 namespace clumpkit::dem {
@@ -25,6 +26,16 @@ long printed_number(const std::filesystem::path& log, const std::string& mark) {
     if (line.rfind(mark, 0) == 0) return std::stol(line.substr(mark.size()));
   return -1;
 }
+
+// A body's spheres summed as a dump gives them: their count and r^3-weighted centre (r^3: the
+// mass of a size class scales with it, so this is the centre of the spheres' volumes).
+struct BodySpheres {
+  std::size_t n = 0;
+  double r3 = 0;
+  Eigen::Vector3d r3x = Eigen::Vector3d::Zero();
+  void add(const Eigen::Vector3d& x, double r) { ++n, r3 += r * r * r, r3x += r * r * r * x; }
+  Eigen::Vector3d centre() const { return r3x / r3; }
+};
 
 }  // namespace
 
@@ -114,35 +125,27 @@ DumpCrossings read_dump_crossings(const std::filesystem::path& dump, const shape
   for (const auto& s : clump.spheres) r3_template += std::pow(s.radius, 3);
   const std::size_t spheres = clump.spheres.size();
   DumpCrossings out;
-  std::map<long, bool> counted;
+  std::set<long> counted;
   long step = 0;
   for (std::string line; std::getline(in, line);) {
     if (line.rfind("ITEM: TIMESTEP", 0) == 0) {
       in >> step;
-    } else if (line.rfind("ITEM: ATOMS", 0) == 0) {
-      continue;
-    } else if (line.rfind("ITEM: NUMBER OF ATOMS", 0) == 0) {
+    } else if (line.rfind("ITEM: NUMBER OF ATOMS", 0) == 0) {  // then the box and the ATOMS rows, read here
       long n = 0;
       in >> n;
       std::getline(in, line);
       for (int k = 0; k < 4; ++k) std::getline(in, line);  // ITEM: BOX BOUNDS and its three lines
       std::getline(in, line);                               // ITEM: ATOMS ...
-      struct Sum {
-        std::size_t n = 0;
-        double r3 = 0, r3z = 0;
-      };
-      std::map<long, Sum> bodies;
+      std::map<long, BodySpheres> bodies;
       for (long i = 0; i < n && std::getline(in, line); ++i) {
         std::istringstream row(line);
         long id, mol;
         double z, r;
         if (!(row >> id >> mol >> z >> r)) throw Error(fmt::format("{}: a row of step {} is not 'id id_multisphere z radius'", dump.string(), step));
-        Sum& s = bodies[mol];
-        ++s.n, s.r3 += r * r * r, s.r3z += r * r * r * z;
+        bodies[mol].add({0, 0, z}, r);
       }
       for (const auto& [mol, s] : bodies) {
-        if (s.n != spheres || s.r3z / s.r3 >= sensor_z || counted[mol]) continue;
-        counted[mol] = true;
+        if (s.n != spheres || s.centre().z() >= sensor_z || !counted.insert(mol).second) continue;
         out.events.push_back({.time = static_cast<double>(step) * time_step, .counter = 0, .body = static_cast<std::uint64_t>(mol)});
         out.masses.push_back(clump.mass() * s.r3 / r3_template);
       }
@@ -153,7 +156,7 @@ DumpCrossings read_dump_crossings(const std::filesystem::path& dump, const shape
 
 MeterResult run_meter_liggghts(const MeterConfig& c, const shape::Clump& clump, const LiggghtsOptions& o, const MeterControl& control) {
   require_liggghts(o.executable);
-  if (o.processes < 1) throw Error(fmt::format("the number of MPI processes must be at least 1 (got {})", o.processes));
+  check_mpi_processes(o.processes);
   const MeterPlan plan = plan_meter(c, clump);
   for (const char* f : {"crossings.dump", "final.dump", "log.liggghts"}) std::filesystem::remove(o.dir / f);
   write_meter_deck(c, clump, o);
@@ -176,14 +179,10 @@ MeterResult run_meter_liggghts(const MeterConfig& c, const shape::Clump& clump, 
   r.seeds = static_cast<int>(n0 / static_cast<long>(clump.spheres.size()));
   if (r.seeds < c.seeds) r.notes.push_back(fmt::format("only {} of {} seeds fitted the insertion region", r.seeds, c.seeds));
   // Where the others are at the end: behind the front wall (the hopper) or in front, above the sensor.
-  std::map<long, std::pair<double, double>> ys;  // body: (sum r^3 y, sum r^3)
-  std::map<long, double> zs;
-  for (const auto& s : read_final_state(o.dir / "final.dump")) {
-    const double w3 = std::pow(s.xyzr[3], 3);
-    ys[s.body].first += w3 * s.xyzr[1], ys[s.body].second += w3, zs[s.body] += w3 * s.xyzr[2];
-  }
-  for (const auto& [body, y] : ys)
-    if (zs[body] / y.second >= plan.geometry.sensor_z) ++(y.first / y.second < 0 ? r.left_in_hopper : r.outside);
+  std::map<long, BodySpheres> bodies;
+  for (const auto& s : read_final_state(o.dir / "final.dump")) bodies[s.body].add(s.xyzr.head<3>(), s.xyzr[3]);
+  for (const auto& [body, s] : bodies)
+    if (s.centre().z() >= plan.geometry.sensor_z) ++(s.centre().y() < 0 ? r.left_in_hopper : r.outside);
   const deck::ThermoTail tail = deck::read_thermo_tail(o.dir / "log.liggghts");
   r.simulated_seconds = static_cast<double>(tail.last_step) * plan.time_step;
   r.sphere_steps = tail.sphere_steps;

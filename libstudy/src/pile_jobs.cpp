@@ -2,6 +2,7 @@
 
 #include "clumpkit/atomic_file.hpp"
 #include "clumpkit/dem/checkpoint.hpp"
+#include "clumpkit/dem/piling_liggghts.hpp"
 #include "clumpkit/error.hpp"
 #include "clumpkit/study/job_pool.hpp"
 
@@ -46,11 +47,8 @@ std::vector<dem::ReposeResult> run_pile_jobs(const std::vector<PileJob>& jobs, c
                                              const std::function<void(const std::string&)>& say) {
   if (o.hand_off && o.engine != dem::PilingEngine::liggghts)
     throw Error("piles are handed to another machine as LIGGGHTS decks: use the liggghts engine");
-  if (o.hand_off) {
-    if (o.processes < 1) throw Error(fmt::format("the number of MPI processes must be at least 1 (got {})", o.processes));
-  } else {
-    dem::check_piling_engine(o.engine, o.processes);  // LIGGGHTS need not be installed where decks are only written
-  }
+  if (o.hand_off) dem::check_mpi_processes(o.processes);  // LIGGGHTS need not be installed where decks are only written
+  else dem::check_piling_engine(o.engine, o.processes);
   std::vector<dem::ReposeResult> results(jobs.size());
   std::mutex io;
   run_job_pool(jobs.size(), o.jobs, [&](std::size_t j) {

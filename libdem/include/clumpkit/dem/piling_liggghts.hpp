@@ -27,6 +27,8 @@ std::string liggghts_template_fix(const std::string& id, long seed, const shape:
 
 // Throws clumpkit::Error naming the package when `executable` or mpirun is not on the PATH.
 void require_liggghts(const std::string& executable = "liggghts");
+// Throws clumpkit::Error when `processes` (mpirun -np) is below 1.
+void check_mpi_processes(int processes);
 
 // Writes the deck and its files into o.dir without running it.
 void write_piling_deck(const PilingConfig& c, const shape::Clump& clump, const LiggghtsOptions& o);
