@@ -2,6 +2,7 @@
 #include "clumpkit/atomic_file.hpp"
 #include "clumpkit/error.hpp"
 #include "clumpkit/shape/mesh_io.hpp"
+#include "ply_check.hpp"
 
 #include <assimp/Importer.hpp>
 #include <assimp/postprocess.h>
@@ -12,7 +13,6 @@
 #include <cmath>
 #include <fstream>
 #include <map>
-#include <set>
 #include <sstream>
 #include <string>
 
@@ -62,88 +62,22 @@ void check_file(const std::filesystem::path& path, const Assimp::Importer& impor
   }
 }
 
-// One line of a PLY header: "ply" first, then format, comment, obj_info, element NAME COUNT,
-// property TYPE NAME, property list TYPE TYPE NAME, end_header; printable ASCII only.
-bool ply_header_line_ok(std::string line, int n) {
-  if (!line.empty() && line.back() == '\r') line.pop_back();
-  for (const char c : line)
-    if (c < 32 || c > 126) return false;
-  std::stringstream ss(line);
-  std::vector<std::string> w;
-  for (std::string t; ss >> t;) w.push_back(t);
-  if (n == 0) return w.size() == 1 && w[0] == "ply";
-  if (w.empty()) return false;
-  static const std::set<std::string> types = {"char", "uchar", "short", "ushort", "int", "uint", "float", "double",
-                                              "int8", "uint8", "int16", "uint16", "int32", "uint32", "float32", "float64"};
-  const auto count = [](const std::string& t) { return !t.empty() && t.find_first_not_of("0123456789") == std::string::npos; };
-  if (w[0] == "comment" || w[0] == "obj_info") return true;
-  if (w[0] == "end_header") return w.size() == 1;
-  if (w[0] == "format")
-    return w.size() == 3 && (w[1] == "ascii" || w[1] == "binary_little_endian" || w[1] == "binary_big_endian") &&
-           w[2] == "1.0";
-  if (w[0] == "element") return w.size() == 3 && count(w[2]);
-  if (w[0] == "property")
-    return (w.size() == 3 && types.count(w[1])) ||
-           (w.size() == 5 && w[1] == "list" && types.count(w[2]) && types.count(w[3]));
-  return false;
-}
-
-// The element counts a PLY or OFF header states, checked against the bytes the file has: assimp
-// trusts them (a header claiming 1e8 vertices takes minutes, a short file crashes its
-// triangulation). Each vertex needs at least 12 bytes in binary PLY (three floats) and 6 in text
-// ("0 0 0\n"); each face 13 in binary (a count and three ints, or less with smaller types: 4)
-// and 8 in text ("3 0 1 2\n").
-void check_header_counts(const std::filesystem::path& path, std::uintmax_t size, const std::string& ext) {
+// The element counts an OFF header states, checked against the bytes the file has (a short file
+// crashes assimp's triangulation): each vertex needs at least 6 bytes ("0 0 0\n"), each face 8 ("3 0 1 2\n").
+void check_off_counts(const std::filesystem::path& path, std::uintmax_t size) {
   std::ifstream in(path, std::ios::binary);
-  std::string line;
-  double vertices = 0, faces = 0, need = 0;  // the header's counts, and the fewest bytes they take
-  if (ext == ".ply") {
-    bool binary = false, ended = false;
-    for (int n = 0; n < 200 && std::getline(in, line); ++n) {
-      std::stringstream ss(line);
-      std::string word, kind;
-      ss >> word;
-      // The header's grammar is checked before assimp reads the file: found by fuzzing
-      // (fuzz/corpus/mesh/ply-garbled-header.ply), a garbled header line corrupts assimp's heap.
-      if (!ply_header_line_ok(line, n))
-        throw Error(fmt::format("'{}': PLY header line {} ('{}') is not a PLY header line; the file is corrupt",
-                                path.string(), n + 1, line.substr(0, 60)));
-      if (word == "format") binary = line.find("binary") != std::string::npos;
-      if (word == "element") {
-        double count = 0;  // ply_header_line_ok has checked it is a whole number
-        ss >> kind >> count;
-        if (kind == "vertex") vertices = count;
-        if (kind == "face") faces = count;
-      }
-      if (word == "end_header") {
-        ended = true;
-        break;
-      }
-    }
-    // Found by fuzzing (fuzz/corpus/mesh/ply-no-end-header.ply): without its end_header line,
-    // assimp's PLY reader reads on at the end of the file for ever.
-    if (!ended)
-      throw Error(fmt::format("'{}': the PLY header has no end_header line within its first 200 lines; the file is "
-                              "corrupt or not a PLY file", path.string()));
-    need = vertices * (binary ? 12 : 6) + faces * (binary ? 4 : 8);
-  } else if (ext == ".off") {
-    std::string word, tokens;  // OFF (or COFF, NOFF, ...), then the counts; '#' starts a comment
-    for (int n = 0; n < 200 && std::getline(in, line); ++n) {
-      if (const auto cut = line.find('#'); cut != std::string::npos) line.resize(cut);
-      tokens.push_back(' ');
-      tokens.append(line);
-    }
-    std::stringstream ss(tokens);
-    vertices = faces = -1;
-    ss >> word >> vertices >> faces;
-    if (!ss || vertices < 0 || faces < 0)
-      throw Error(fmt::format("'{}': the OFF header has no vertex and face counts after '{}'; the file is corrupt", path.string(), word));
-    need = vertices * 6 + faces * 8;
+  std::string line, word, tokens;  // OFF (or COFF, NOFF, ...), then the counts; '#' starts a comment
+  for (int n = 0; n < 200 && std::getline(in, line); ++n) {
+    if (const auto cut = line.find('#'); cut != std::string::npos) line.resize(cut);
+    tokens.push_back(' ');
+    tokens.append(line);
   }
-  if (need > static_cast<double>(size))
-    throw Error(fmt::format("'{}' is corrupt or truncated: its header states {:.0f} vertices and {:.0f} faces (at least "
-                            "{:.0f} bytes), but the file has {} bytes; re-export it",
-                            path.string(), vertices, faces, need, size));
+  std::stringstream ss(tokens);
+  double vertices = -1, faces = -1;
+  ss >> word >> vertices >> faces;
+  if (!ss || vertices < 0 || faces < 0)
+    throw Error(fmt::format("'{}': the OFF header has no vertex and face counts after '{}'; the file is corrupt", path.string(), word));
+  check_stated_counts(path, vertices, faces, vertices * 6 + faces * 8, size);
 }
 
 }  // namespace
@@ -151,7 +85,9 @@ void check_header_counts(const std::filesystem::path& path, std::uintmax_t size,
 Mesh load_mesh(const std::filesystem::path& path, LengthUnit unit, LoadReport* report) {
   Assimp::Importer importer;
   check_file(path, importer);
-  check_header_counts(path, std::filesystem::file_size(path), lower(path.extension().string()));
+  const std::string ext = lower(path.extension().string());
+  if (ext == ".ply") check_ply(path, std::filesystem::file_size(path));
+  if (ext == ".off") check_off_counts(path, std::filesystem::file_size(path));
   protect_input(path);
   importer.SetPropertyBool(AI_CONFIG_PP_PTV_NORMALIZE, false);
   // ValidateDataStructure runs first: it turns bad indices and short arrays of a broken file into

@@ -69,7 +69,7 @@ TEST(BadInput, BrokenMeshFilesAreRefusedNotCrashedOn) {
                    "0.00000000 1.000000000 0.00000000\n0.0000000 0.0000000 1.0000000\n3 0 2 1\n3 0 1 3\n3 0");
   test::write_text(dir / "good.ply", good);
   ASSERT_EQ(run_clumpkit("mesh info " + q(dir / "good.ply")).status, 0);
-  expect_refused("mesh info " + q(dir / "truncated.ply"), "out of range");
+  expect_refused("mesh info " + q(dir / "truncated.ply"), "corrupt or truncated");
   expect_refused("mesh info " + q(dir / "bad_index.ply"), "out of range");
   expect_refused("mesh check " + q(dir / "claims.ply"), "header states 100000000 vertices");
   expect_refused("mesh info " + q(dir / "truncated.off"), "truncated");
@@ -274,8 +274,12 @@ TEST(BadInput, WhatFuzzingFoundIsRefusedWithTheReason) {
   expect_refused("mesh info " + q(without_first_byte("mesh/ply-no-end-header.ply", "a2.ply")), "is not a PLY header line");
   // A garbled header line corrupted assimp's heap (ASan's own check failed in its quarantine).
   expect_refused("mesh info " + q(without_first_byte("mesh/ply-garbled-header.ply", "a3.ply")), "is not a PLY header line");
-  // A broken face with no vertices made assimp's triangulation abort on an assertion.
-  expect_refused("mesh info " + q(without_first_byte("mesh/assimp-ply-flags.ply", "b.ply")), "has no vertices");
+  // A broken face with no vertices made assimp's triangulation abort on an assertion (the face
+  // line "f2 3 7" is now refused before assimp reads it; mesh_load still checks every format's faces).
+  expect_refused("mesh info " + q(without_first_byte("mesh/assimp-ply-flags.ply", "b.ply")), "'f2' is not a list length");
+  // A face list 888888888 long on a line of three numbers: assimp allocated 7 GB for it.
+  expect_refused("mesh info " + q(without_first_byte("mesh/ply-list-length-beyond-line.ply", "b2.ply")),
+                 "a list of 888888888 items, but the line holds 3 more numbers");
   // A LAMMPS atom id of 399999999999 overflowed an int.
   expect_refused("import --from lammps " + q(without_first_byte("import/lammps-huge-atom-id.mol", "c.mol")) + " -o " +
                      q(dir / "c.json"),

@@ -127,3 +127,88 @@ TEST(MeshIO, UnwritableOutputLeavesNothing) {
   expect_error([&] { save_mesh(test::box(1, 1, 1), dir / "box.abc"); }, "unknown mesh format");
   EXPECT_TRUE(std::filesystem::is_empty(dir));
 }
+
+namespace {
+// The unit tetrahedron as PLY: ASCII (line ends `eol`, vertex colours, a comment) or binary
+// (`big` endian, vertex normals, indices as uint); `count` replaces the last face's list length.
+std::string tetra_ply_ascii(const std::string& eol, const std::string& count = "3") {
+  std::string s = "ply" + eol + "format ascii 1.0" + eol + "comment from another writer" + eol + "element vertex 4" + eol +
+                  "property float x" + eol + "property float y" + eol + "property float z" + eol +
+                  "property uchar red" + eol + "element face 4" + eol + "property list uchar int vertex_indices" + eol +
+                  "end_header" + eol;
+  for (const char* v : {"0 0 0 255", "1.0 0 0 0", "0 1e0 0 7", "0 0 +1 9"}) s += std::string(v) + eol;
+  for (const char* f : {"3 0 2 1", "3 0 1 3", "3 0 3 2"}) s += std::string(f) + eol;
+  return s + count + " 1 2 3" + eol;
+}
+
+// `s` with its first `from` replaced by `to`.
+std::string replaced(std::string s, const std::string& from, const std::string& to) {
+  const auto at = s.find(from);
+  if (at == std::string::npos) throw std::logic_error("no '" + from + "' in the text");
+  return s.replace(at, from.size(), to);
+}
+
+std::string tetra_ply_binary(bool big, std::uint32_t count = 3) {
+  const auto put = [&](std::string& s, const void* p, int n) {
+    const char* b = static_cast<const char*>(p);
+    for (int k = 0; k < n; ++k) s.push_back(b[big ? n - 1 - k : k]);
+  };
+  std::string s = std::string("ply\nformat ") + (big ? "binary_big_endian" : "binary_little_endian") +
+                  " 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\nproperty float nx\n"
+                  "element face 4\nproperty list uint uint vertex_indices\nend_header\n";
+  const float v[4][4] = {{0, 0, 0, 1}, {1, 0, 0, 1}, {0, 1, 0, 1}, {0, 0, 1, 1}};
+  const std::uint32_t f[4][3] = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
+  for (const auto& p : v)
+    for (const float c : p) put(s, &c, 4);
+  for (int k = 0; k < 4; ++k) {
+    const std::uint32_t n = k == 3 ? count : 3;
+    put(s, &n, 4);
+    for (const auto i : f[k]) put(s, &i, 4);
+  }
+  return s;
+}
+}  // namespace
+
+TEST(MeshIO, PlyOfOtherWritersLoads) {
+  const auto dir = test::scratch_dir();
+  const std::vector<std::pair<std::string, std::string>> files = {
+      {"lf.ply", tetra_ply_ascii("\n")}, {"crlf.ply", tetra_ply_ascii("\r\n")},
+      {"little.ply", tetra_ply_binary(false)}, {"big.ply", tetra_ply_binary(true)}};
+  for (const auto& [name, text] : files) {
+    SCOPED_TRACE(name);
+    test::write_text(dir / name, text);
+    const Mesh m = load_mesh(dir / name, LengthUnit::m);
+    EXPECT_EQ(m.faces.size(), 4u);
+    EXPECT_NEAR(std::abs(mesh_properties(m).volume), 1.0 / 6, 1e-7);
+  }
+}
+
+// Found by fuzzing (fuzz/corpus/mesh/ply-list-length-beyond-line.ply): assimp allocates a list's
+// items before reading them, so a face line "888888888 0 1 2" asked for 7 GB.
+TEST(MeshIO, PlyListsLongerThanWhatHoldsThemAreRefused) {
+  const auto dir = test::scratch_dir();
+  test::write_text(dir / "a.ply", tetra_ply_ascii("\n", "888888888"));
+  expect_error([&] { load_mesh(dir / "a.ply"); }, "line 19: a list of 888888888 items, but the line holds 3 more numbers");
+  test::write_text(dir / "b.ply", tetra_ply_ascii("\n", "4"));
+  expect_error([&] { load_mesh(dir / "b.ply"); }, "a list of 4 items, but the line holds 3");
+  // A list of none is a PLY list, but a face of no corners is not (assimp's triangulation asserted on it).
+  test::write_text(dir / "z.ply", tetra_ply_ascii("\n", "0"));
+  expect_error([&] { load_mesh(dir / "z.ply"); }, "face 3 has no vertices");
+  test::write_text(dir / "c.ply", tetra_ply_ascii("\n", "-1"));
+  expect_error([&] { load_mesh(dir / "c.ply"); }, "'-1' is not a list length");
+  for (const bool big : {false, true}) {
+    SCOPED_TRACE(big);
+    test::write_text(dir / "d.ply", tetra_ply_binary(big, 0xAAAAAAA9u));
+    expect_error([&] { load_mesh(dir / "d.ply"); }, "list of 2863311529 items, more than the 3 the rest of the file holds");
+  }
+  // A line short of its properties would make assimp read on into its buffer's stale bytes.
+  test::write_text(dir / "e.ply", replaced(tetra_ply_ascii("\n"), "0 0 +1 9", "0 0 +1"));
+  expect_error([&] { load_mesh(dir / "e.ply"); }, "line 15 holds 3 numbers, fewer than a 'vertex' element's properties need");
+  test::write_text(dir / "f.ply", replaced(tetra_ply_ascii("\n"), "3 0 2 1", "\n3 0 2 1"));
+  expect_error([&] { load_mesh(dir / "f.ply"); }, "line 16 is blank where a 'face' element should be");
+  test::write_text(dir / "g.ply", replaced(tetra_ply_ascii("\n"), "1.0 0 0 0", "1.x 0 0 0"));
+  expect_error([&] { load_mesh(dir / "g.ply"); }, "'1.x' is not a number of the type the header states");
+  const std::string cut = tetra_ply_binary(false);
+  test::write_text(dir / "h.ply", cut.substr(0, cut.size() - 6));
+  expect_error([&] { load_mesh(dir / "h.ply"); }, "list of 3 items, more than the 1 the rest of the file holds");
+}
