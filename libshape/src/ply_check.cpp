@@ -106,7 +106,7 @@ Header read_header(const std::filesystem::path& path, const std::string& text) {
       h.format = w[1] == "ascii" ? Header::Format::ascii
                  : w[1] == "binary_little_endian" ? Header::Format::binary_little_endian
                                                   : Header::Format::binary_big_endian;
-    if (w[0] == "element") h.elements.push_back({w[1], std::stod(w[2]), {}});
+    if (w[0] == "element") h.elements.push_back({w[1], std::strtod(w[2].c_str(), nullptr), {}});  // inf past a double: refused below
     if (w[0] == "property") {
       if (h.elements.empty())
         throw Error(fmt::format("'{}': PLY header line {} states a property before any element; the file is corrupt",

@@ -208,6 +208,9 @@ TEST(MeshIO, PlyListsLongerThanWhatHoldsThemAreRefused) {
   expect_error([&] { load_mesh(dir / "f.ply"); }, "line 16 is blank where a 'face' element should be");
   test::write_text(dir / "g.ply", replaced(tetra_ply_ascii("\n"), "1.0 0 0 0", "1.x 0 0 0"));
   expect_error([&] { load_mesh(dir / "g.ply"); }, "'1.x' is not a number of the type the header states");
+  // A count past what a double holds is read as infinite, not thrown out of the reader.
+  test::write_text(dir / "i.ply", replaced(tetra_ply_ascii("\n"), "element vertex 4", "element vertex " + std::string(400, '9')));
+  expect_error([&] { load_mesh(dir / "i.ply"); }, "its header states inf vertices");
   const std::string cut = tetra_ply_binary(false);
   test::write_text(dir / "h.ply", cut.substr(0, cut.size() - 6));
   expect_error([&] { load_mesh(dir / "h.ply"); }, "list of 3 items, more than the 1 the rest of the file holds");
