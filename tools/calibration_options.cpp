@@ -35,8 +35,8 @@ study::CalibrationSpec calibration_spec(const CalibrationOptions& o, const study
   spec.design.centre_points = o.centre_points;
   study::design_points(spec.design, static_cast<int>(k));  // a design too small for its surface, before the first line
   spec.piles = piles;
-  // Decks handed to another machine need no LIGGGHTS here; run_pile_jobs checks the processes.
-  if (!spec.piles.hand_off) dem::check_piling_engine(spec.piles.engine, spec.piles.processes);
+  // Decks handed to another machine need no LIGGGHTS here, only a process count.
+  study::check_pile_options(spec.piles);
   spec.dir = dir;
   return spec;
 }

@@ -30,36 +30,31 @@ void calibrate(const CalibrateArgs& a) {
     throw Error(fmt::format("--tolerance {} is out of range; give degrees from 0 to 45", a.tolerance));
   if (a.jobs < 1 || a.jobs > 256) throw Error("--jobs must be 1 to 256");
   // --collect DIR: the piles are LIGGGHTS decks in DIR that run elsewhere; nothing runs here.
-  const bool hand_off = !a.collect.empty();
-  if (hand_off && !a.engine.empty() && dem::parse_piling_engine(a.engine, "--engine") != dem::PilingEngine::liggghts)
-    throw Error("--collect hands the piles to another machine as LIGGGHTS decks: leave out --engine native");
-  const std::string engine = hand_off ? "liggghts" : a.engine.empty() ? "native" : a.engine;
-  const std::string dir = hand_off ? a.collect : a.dir;
+  const PileEngineChoice choice = pile_engine_choice(a.engine, a.collect, a.dir);
+  const bool hand_off = choice.hand_off;
+  const std::string& dir = choice.dir;
   const dem::PilingConfig base = dem::piling_preset(a.preset, "--preset");
   dem::PilingConfig config = a.config.empty() ? base : dem::load_piling_config(a.config, base);
   apply_scale_option(config, a.scale);
   const study::CalibrationSpec spec =
       calibration_spec(a.calibration, measured_option(a.measured_internal, "--measured-internal"),
                        measured_option(a.measured_external, "--measured-external"), a.tolerance, config,
-                       {.engine = dem::parse_piling_engine(engine, "--engine"), .processes = a.processes, .frames = false, .jobs = a.jobs,
+                       {.engine = choice.engine, .processes = a.processes, .frames = false, .jobs = a.jobs,
                         .hand_off = hand_off},
                        dir);
   const shape::Clump clump = shape::read_clump_file(a.clump).clump;
 
   const dem::PilingConfig& c = spec.config;
   fmt::print("box {:.0f} x {:.0f} x {:.0f} mm (scale {:g}), {} at a time, engine {}\n", c.L() * 1e3, c.H() * 1e3, c.W() * 1e3, c.scale,
-             spec.piles.jobs, hand_off ? "liggghts, handed off (--collect)" : engine);
+             spec.piles.jobs, hand_off ? "liggghts, handed off (--collect)" : dem::piling_engine_name(choice.engine));
   std::fflush(stdout);
   const study::CalibrationResult r = study::run_calibration(spec, clump, {}, [](const study::CalibrationProgress& p) {
     fmt::print("{}\n", p.message);
     std::fflush(stdout);
   });
   if (!r.pending.empty()) {
-    study::write_run_decks_script(dir, r.pending, a.processes);
-    fmt::print("\n{} LIGGGHTS deck{} written and not yet run ({}). Run {}/run-decks.sh here, or each deck's directory as a cluster "
-               "job (mpirun -np K liggghts -in in.piling -log log.liggghts), then run this command again to collect them.\n",
-               r.pending.size(), r.pending.size() == 1 ? " is" : "s are", r.confirmations.empty() ? "the design" : "the confirmation at the optimum",
-               dir);
+    print_pending_decks(dir, r.pending, a.processes, r.confirmations.empty() ? "the design" : "the confirmation at the optimum",
+                        "calibrate");
     return;
   }
   study::write_calibration_report(spec, r);

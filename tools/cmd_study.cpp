@@ -1,4 +1,5 @@
 // clumpkit study MESH --counts 9,11,15,19,28 --measured-internal 41.1[:SD[:n]] --measured-external 46.8[:SD[:n]]
+//   [--engine native|liggghts --np K | --collect DIR]
 // Parses, calls libstudy (fit, piles, statistics, report) and prints.
 #include "cli.hpp"
 #include "clumpkit/error.hpp"
@@ -14,6 +15,7 @@
 
 #include <algorithm>
 #include <memory>
+#include <optional>
 #include <sstream>
 
 namespace clumpkit::cli {
@@ -21,7 +23,7 @@ namespace {
 
 struct StudyArgs {
   std::string mesh, counts = "9,11,15,19,28", config, dir = "out/study", units = "mm", mass = "2.70mg", preset = "study";
-  std::string measured_internal, measured_external, engine = "native";
+  std::string measured_internal, measured_external, engine, collect;  // engine "": native, or liggghts with --collect
   double tolerance = 2;
   std::optional<double> scale;
   int repeats = 3, jobs = 1, processes = 1, calibrate_at = 0;
@@ -30,12 +32,13 @@ struct StudyArgs {
 };
 
 // `--calibrate`: the contact set fitted at one N first (the paper calibrated before it compared
-// counts); the study then runs with the calibrated config. Returns the line the report carries.
-std::string calibrate_first(const StudyArgs& a, study::StudySpec& spec, const shape::Mesh& mesh) {
+// counts); the study then runs with the calibrated config. Returns the line the report carries,
+// or nothing when the calibration's piles are decks still to run (--collect: said, and the study waits).
+std::optional<std::string> calibrate_first(const StudyArgs& a, study::StudySpec& spec, const shape::Mesh& mesh) {
   const int n = a.calibrate_at > 0 ? a.calibrate_at : *std::max_element(spec.counts.begin(), spec.counts.end());
   const auto dir = spec.dir / "calibration";
   const study::CalibrationSpec cal = calibration_spec(a.calibration, spec.internal, spec.external, spec.tolerance, spec.config,
-                                                      {spec.engine, spec.processes, false, spec.jobs}, dir);
+                                                      {spec.engine, spec.processes, false, spec.jobs, spec.hand_off}, dir);
   double seconds = 0;
   const shape::ClumpDocument doc = study::fit_study_clump(spec, mesh, n, &seconds);
   std::filesystem::create_directories(dir);
@@ -46,6 +49,11 @@ std::string calibrate_first(const StudyArgs& a, study::StudySpec& spec, const sh
     fmt::print("{}\n", p.message);
     std::fflush(stdout);
   });
+  if (!r.pending.empty()) {
+    print_pending_decks(dir, r.pending, spec.processes, r.confirmations.empty() ? "the calibration's design" : "the calibration's confirmation",
+                        "study");
+    return std::nullopt;
+  }
   study::write_calibration_report(cal, r);
   fmt::print("{}\n\n", r.verdict);
   spec.config = r.calibrated;
@@ -86,35 +94,47 @@ void study(const StudyArgs& a) {
     throw Error("--repeats must be 1 to 1000 and --jobs 1 to 256");
   spec.counts = parse_counts(a.counts);
   spec.tolerance = a.tolerance, spec.repeats = a.repeats, spec.jobs = a.jobs, spec.frames = a.frames;
-  spec.engine = dem::parse_piling_engine(a.engine, "--engine");
+  // --collect DIR: the piles are LIGGGHTS decks in DIR that run elsewhere; nothing runs here.
+  const PileEngineChoice choice = pile_engine_choice(a.engine, a.collect, a.dir);
+  spec.engine = choice.engine;
+  spec.hand_off = choice.hand_off;
   spec.processes = a.processes;
-  dem::check_piling_engine(spec.engine, spec.processes);
+  study::check_pile_options({spec.engine, spec.processes, spec.frames, spec.jobs, spec.hand_off});
   const dem::PilingConfig base = dem::piling_preset(a.preset, "--preset");
   spec.quick = a.preset == "quick";
   spec.config = a.config.empty() ? base : dem::load_piling_config(a.config, base);
   apply_scale_option(spec.config, a.scale);
   spec.seed_mass = parse_mass(a.mass);
-  spec.dir = a.dir;
+  spec.dir = choice.dir;
 
   shape::Mesh mesh = shape::load_mesh(a.mesh, shape::parse_length_unit(a.units));
   std::string warning;
   shape::require_closed_solid(mesh, fmt::format("'{}'", a.mesh), &warning);
   if (!warning.empty()) warn(warning);
-  if (a.calibrate) spec.calibration = calibrate_first(a, spec, mesh);
-  else if (a.calibrate_at > 0 || !a.calibration.factors.empty() || !a.calibration.design.empty())
+  if (a.calibrate) {
+    const auto line = calibrate_first(a, spec, mesh);
+    if (!line) return;
+    spec.calibration = *line;
+  } else if (a.calibrate_at > 0 || !a.calibration.factors.empty() || !a.calibration.design.empty())
     throw Error("--calibrate-at, --factor and --design belong to --calibrate; add it, or leave them out");
   const dem::PilingConfig& c = spec.config;
   fmt::print("box {:.0f} x {:.0f} x {:.0f} mm (scale {:g}), {} piles per count, {} at a time, engine {}\n", c.L() * 1e3, c.H() * 1e3,
-             c.W() * 1e3, c.scale, spec.repeats, spec.jobs, a.engine);
+             c.W() * 1e3, c.scale, spec.repeats, spec.jobs,
+             spec.hand_off ? "liggghts, handed off (--collect)" : dem::piling_engine_name(spec.engine));
   std::fflush(stdout);
-  const auto rows = study::run_study(spec, mesh, [](const study::StudyProgress& p) {
-    fmt::print("{}\n", p.message);
-    std::fflush(stdout);
-  });
+  std::vector<std::filesystem::path> pending;
+  const auto rows = study::run_study(
+      spec, mesh,
+      [](const study::StudyProgress& p) {
+        fmt::print("{}\n", p.message);
+        std::fflush(stdout);
+      },
+      &pending);
+  if (!pending.empty()) return print_pending_decks(spec.dir, pending, spec.processes, "the study's piles", "study");
   const study::StudySummary s = study::summarise(spec, rows);
   study::write_study_report(spec, rows, s);
   fmt::print("\n{}\n{}\nreport: {}/study.md (study.json, study.csv, angles.svg, cost.svg, N*/pile*/profile.svg)\n",
-             study::study_table(spec, rows, s), s.verdict, a.dir);
+             study::study_table(spec, rows, s), s.verdict, spec.dir.string());
 }
 
 }  // namespace
@@ -134,7 +154,10 @@ void add_study_command(CLI::App& app, Status&) {
   cmd->add_option("--preset", a->preset, "study (the default box and parameters), quick (a first look, too small to decide N) "
                   "or paper (the full box: hours per pile)")->default_val("study");
   cmd->add_option("--mass", a->mass, "mass of one seed (the clump's mass)")->default_val("2.70mg");
-  cmd->add_option("--engine", a->engine, "native or liggghts")->default_val("native");
+  cmd->add_option("--engine", a->engine, "native (the default) or liggghts");
+  cmd->add_option("--collect", a->collect,
+                  "hand the piles to another machine: write each as a LIGGGHTS deck in DIR (with DIR/run-decks.sh), run none here, "
+                  "and read back those that have run; run again until the study is complete");
   cmd->add_option("--np", a->processes, "MPI processes per pile for --engine liggghts")->default_val(1);
   cmd->add_flag("--frames", a->frames, "write VTP frames of every pile");
   cmd->add_flag("--calibrate", a->calibrate, "calibrate the contact set at one N first (calibrate's design, surfaces and "

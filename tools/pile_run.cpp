@@ -3,6 +3,7 @@
 #include "cli.hpp"
 
 #include "clumpkit/error.hpp"
+#include "clumpkit/study/pile_jobs.hpp"
 
 #include <fmt/format.h>
 
@@ -54,6 +55,24 @@ study::Measured measured_option(const std::string& text, const std::string& opti
   if (m.has_spread() && std::count(text.begin(), text.end(), ':') == 1)
     warn(fmt::format("{} gave an SD without n: 3 laboratory repeats assumed (write MEAN:SD:N)", option));
   return m;
+}
+
+PileEngineChoice pile_engine_choice(const std::string& engine, const std::string& collect, const std::string& dir) {
+  PileEngineChoice c;
+  c.hand_off = !collect.empty();
+  if (c.hand_off && !engine.empty() && dem::parse_piling_engine(engine, "--engine") != dem::PilingEngine::liggghts)
+    throw Error("--collect hands the piles to another machine as LIGGGHTS decks: leave out --engine native");
+  c.engine = c.hand_off ? dem::PilingEngine::liggghts : engine.empty() ? dem::PilingEngine::native : dem::parse_piling_engine(engine, "--engine");
+  c.dir = c.hand_off ? collect : dir;
+  return c;
+}
+
+void print_pending_decks(const std::filesystem::path& dir, const std::vector<std::filesystem::path>& pending, int processes,
+                         const std::string& stage, const std::string& command) {
+  study::write_run_decks_script(dir, pending, processes);
+  fmt::print("\n{} LIGGGHTS deck{} written and not yet run ({}). Run {}/run-decks.sh here, or each deck's directory as a cluster "
+             "job (mpirun -np K liggghts -in in.piling -log log.liggghts), then run this {} command again to collect them.\n",
+             pending.size(), pending.size() == 1 ? " is" : "s are", stage, dir.string(), command);
 }
 
 }  // namespace clumpkit::cli

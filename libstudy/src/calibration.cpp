@@ -160,8 +160,7 @@ CalibrationResult run_calibration(const CalibrationSpec& spec, const shape::Clum
                   spec.design.centre_points));
   auto piles = runner(jobs);
   const auto pending = [&](const std::vector<PileJob>& js, const std::vector<dem::ReposeResult>& ps) {
-    for (std::size_t r = 0; r < ps.size(); ++r)
-      if (ps[r].pending) out.pending.push_back(js[r].dir / "liggghts");
+    out.pending = pending_decks(js, ps);
     if (!out.pending.empty())
       say(fmt::format("{} of {} piles are decks not yet run: run them (run-decks.sh), then collect again", out.pending.size(), ps.size()));
     return !out.pending.empty();

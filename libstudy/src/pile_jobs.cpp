@@ -43,12 +43,23 @@ std::string pile_line(const std::string& label, const dem::ReposeResult& r, cons
                      r.particles, r.wall_seconds, how);
 }
 
-std::vector<dem::ReposeResult> run_pile_jobs(const std::vector<PileJob>& jobs, const PileJobOptions& o,
-                                             const std::function<void(const std::string&)>& say) {
+void check_pile_options(const PileJobOptions& o) {
   if (o.hand_off && o.engine != dem::PilingEngine::liggghts)
     throw Error("piles are handed to another machine as LIGGGHTS decks: use the liggghts engine");
   if (o.hand_off) dem::check_mpi_processes(o.processes);  // LIGGGHTS need not be installed where decks are only written
   else dem::check_piling_engine(o.engine, o.processes);
+}
+
+std::vector<std::filesystem::path> pending_decks(const std::vector<PileJob>& jobs, const std::vector<dem::ReposeResult>& results) {
+  std::vector<std::filesystem::path> out;
+  for (std::size_t j = 0; j < jobs.size() && j < results.size(); ++j)
+    if (results[j].pending) out.push_back(jobs[j].dir / "liggghts");
+  return out;
+}
+
+std::vector<dem::ReposeResult> run_pile_jobs(const std::vector<PileJob>& jobs, const PileJobOptions& o,
+                                             const std::function<void(const std::string&)>& say) {
+  check_pile_options(o);
   std::vector<dem::ReposeResult> results(jobs.size());
   std::mutex io;
   run_job_pool(jobs.size(), o.jobs, [&](std::size_t j) {

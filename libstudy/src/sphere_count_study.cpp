@@ -28,10 +28,12 @@ shape::ClumpDocument fit_study_clump(const StudySpec& spec, const shape::Mesh& m
 }
 
 std::vector<StudyRow> run_study(const StudySpec& spec, const shape::Mesh& mesh,
-                                const std::function<void(const StudyProgress&)>& progress) {
+                                const std::function<void(const StudyProgress&)>& progress,
+                                std::vector<std::filesystem::path>* pending) {
   if (spec.counts.empty()) throw Error("the study needs at least one sphere count");
   if (spec.repeats < 1 || spec.jobs < 1) throw Error("the study needs at least one repeat and one job");
-  dem::check_piling_engine(spec.engine, spec.processes);
+  const PileJobOptions pile_options{spec.engine, spec.processes, spec.frames, spec.jobs, spec.hand_off};
+  check_pile_options(pile_options);  // before the fits
   const auto say = [&](const std::string& m) {
     if (progress) progress({m});
   };
@@ -74,7 +76,8 @@ std::vector<StudyRow> run_study(const StudySpec& spec, const shape::Mesh& mesh,
       jobs.push_back(std::move(job));
       slots.push_back({r, k});
     }
-  auto results = run_pile_jobs(jobs, {spec.engine, spec.processes, spec.frames, spec.jobs}, say);
+  auto results = run_pile_jobs(jobs, pile_options, say);
+  if (pending) *pending = pending_decks(jobs, results);
   for (std::size_t j = 0; j < slots.size(); ++j) rows[slots[j].row].piles[slots[j].repeat] = std::move(results[j]);
   return rows;
 }

@@ -161,3 +161,37 @@ TEST(CliCalibrate, CollectWritesTheDesignsDecksAndRunsNone) {
   EXPECT_NE(r.err.find("leave out --engine native"), std::string::npos) << r.err;
   EXPECT_FALSE(std::filesystem::exists(dir / "cal2"));
 }
+
+// `study --collect DIR`: every count's piles written as LIGGGHTS decks for another machine (a
+// study in a box too large for this one), none run here, a script to run them, no statistics
+// yet; the same again leaves them pending; with --calibrate the calibration's design waits first.
+TEST(CliStudy, CollectWritesEveryCountsDecksAndRunsNone) {
+  const auto dir = test::scratch_dir();
+  const std::string base = "study " + test::source_path("meshes/sesame.stl") +
+                           " --counts 3,4 --repeats 2 --measured-internal 35 --measured-external 30 --preset quick --scale 0.15";
+  const std::string cmd = base + " --collect " + q(dir / "s");
+  auto r = run_clumpkit(cmd);
+  ASSERT_EQ(r.status, 0) << r.err << r.out;
+  EXPECT_NE(r.out.find("engine liggghts, handed off (--collect)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("4 LIGGGHTS decks are written and not yet run (the study's piles)"), std::string::npos) << r.out;
+  for (const char* n : {"N03", "N04"})
+    for (const char* pile : {"pile1", "pile2"}) {
+      const auto d = dir / "s" / n / pile;
+      EXPECT_TRUE(std::filesystem::exists(d / "liggghts" / "in.piling")) << d;
+      EXPECT_FALSE(std::filesystem::exists(d / "result.json")) << d;
+    }
+  EXPECT_NE(read_text(dir / "s" / "run-decks.sh").find("N04/pile2/liggghts"), std::string::npos);
+  EXPECT_FALSE(std::filesystem::exists(dir / "s" / "study.md"));
+  r = run_clumpkit(cmd);
+  ASSERT_EQ(r.status, 0) << r.err << r.out;
+  EXPECT_NE(r.out.find("4 LIGGGHTS decks are written and not yet run"), std::string::npos) << r.out;
+  r = run_clumpkit(base + " --calibrate --factor seed_seed.rolling_friction=0.02:0.08 --centre-points 2 --confirm 2 --collect " +
+                   q(dir / "c"));
+  ASSERT_EQ(r.status, 0) << r.err << r.out;
+  EXPECT_NE(r.out.find("4 LIGGGHTS decks are written and not yet run (the calibration's design)"), std::string::npos) << r.out;
+  EXPECT_TRUE(std::filesystem::exists(dir / "c" / "calibration" / "run-decks.sh"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "c" / "N03"));
+  r = run_clumpkit(base + " --engine native --collect " + q(dir / "s2"));
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("leave out --engine native"), std::string::npos) << r.err;
+}

@@ -32,6 +32,10 @@ struct PileJobOptions {
   bool hand_off = false;
 };
 
+// Throws clumpkit::Error when the options cannot run: the engine missing (LIGGGHTS, mpirun), a
+// process count out of range; handed-off decks need only the process count.
+void check_pile_options(const PileJobOptions& options);
+
 // One line per pile done: its label, then the angles and bulk density and `how` (" (resumed)"),
 // or "failed" and `how` (": the reason").
 std::string pile_line(const std::string& label, const dem::ReposeResult& r, const std::string& how = "");
@@ -39,6 +43,10 @@ std::string pile_line(const std::string& label, const dem::ReposeResult& r, cons
 // Runs the jobs, `options.jobs` at a time in list order; results in the jobs' order.
 std::vector<dem::ReposeResult> run_pile_jobs(const std::vector<PileJob>& jobs, const PileJobOptions& options,
                                              const std::function<void(const std::string&)>& say = {});
+
+// The deck directories (each job's DIR/liggghts) of the piles that came back pending: what
+// write_run_decks_script runs.
+std::vector<std::filesystem::path> pending_decks(const std::vector<PileJob>& jobs, const std::vector<dem::ReposeResult>& results);
 
 // DIR/run-decks.sh: runs each pending deck in turn with `mpirun -np K liggghts` (or a cluster's
 // jobs do the same), so that the campaign's next invocation reads them back.

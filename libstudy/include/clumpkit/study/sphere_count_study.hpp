@@ -31,6 +31,9 @@ struct StudySpec {
   dem::PilingEngine engine = dem::PilingEngine::native;
   int processes = 1;                // MPI processes per LIGGGHTS pile
   bool frames = false;
+  // LIGGGHTS decks written here and run elsewhere (PileJobOptions::hand_off): the piles whose
+  // decks have not run come back pending, and the study stops before its statistics.
+  bool hand_off = false;
   bool quick = false;               // a preset whose piles are too small to decide N (said in the verdict)
   std::string calibration;          // when the contact set came from `study --calibrate`: where and what (said in the report)
   std::filesystem::path dir;        // N09/clump.json, N09/pile1/..., the report
@@ -69,9 +72,11 @@ shape::ClumpDocument fit_study_clump(const StudySpec& spec, const shape::Mesh& m
 
 // Fits every count (a box too small is said before any pile runs), runs the piles R at a time
 // as jobs, and returns the rows. Each pile is resumed when its directory holds an unfinished
-// run. Throws clumpkit::Error naming the count and the pile that failed.
+// run. Throws clumpkit::Error naming the count and the pile that failed. With spec.hand_off,
+// `pending` (if given) receives the deck directories not yet run; the rows are then incomplete.
 std::vector<StudyRow> run_study(const StudySpec& spec, const shape::Mesh& mesh,
-                                const std::function<void(const StudyProgress&)>& progress = {});
+                                const std::function<void(const StudyProgress&)>& progress = {},
+                                std::vector<std::filesystem::path>* pending = nullptr);
 
 StudySummary summarise(const StudySpec& spec, const std::vector<StudyRow>& rows);
 
