@@ -37,8 +37,9 @@ struct StudyArgs {
 std::optional<std::string> calibrate_first(const StudyArgs& a, study::StudySpec& spec, const shape::Mesh& mesh) {
   const int n = a.calibrate_at > 0 ? a.calibrate_at : *std::max_element(spec.counts.begin(), spec.counts.end());
   const auto dir = spec.dir / "calibration";
-  const study::CalibrationSpec cal = calibration_spec(a.calibration, spec.internal, spec.external, spec.tolerance, spec.config,
-                                                      {spec.engine, spec.processes, false, spec.jobs, spec.hand_off}, dir);
+  study::PileJobOptions piles = study::pile_options(spec);
+  piles.frames = false;  // the calibration's piles write no frames
+  const study::CalibrationSpec cal = calibration_spec(a.calibration, spec.internal, spec.external, spec.tolerance, spec.config, piles, dir);
   double seconds = 0;
   const shape::ClumpDocument doc = study::fit_study_clump(spec, mesh, n, &seconds);
   std::filesystem::create_directories(dir);
@@ -99,7 +100,7 @@ void study(const StudyArgs& a) {
   spec.engine = choice.engine;
   spec.hand_off = choice.hand_off;
   spec.processes = a.processes;
-  study::check_pile_options({spec.engine, spec.processes, spec.frames, spec.jobs, spec.hand_off});
+  study::check_pile_options(study::pile_options(spec));  // before the mesh is read
   const dem::PilingConfig base = dem::piling_preset(a.preset, "--preset");
   spec.quick = a.preset == "quick";
   spec.config = a.config.empty() ? base : dem::load_piling_config(a.config, base);

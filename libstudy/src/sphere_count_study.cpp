@@ -12,6 +12,10 @@
 
 namespace clumpkit::study {
 
+PileJobOptions pile_options(const StudySpec& spec) {
+  return {.engine = spec.engine, .processes = spec.processes, .frames = spec.frames, .jobs = spec.jobs, .hand_off = spec.hand_off};
+}
+
 shape::ClumpDocument fit_study_clump(const StudySpec& spec, const shape::Mesh& mesh, int n, double* seconds) {
   const shape::FitOptions options;
   const shape::ClumpFitter fitter(mesh, options);
@@ -32,8 +36,7 @@ std::vector<StudyRow> run_study(const StudySpec& spec, const shape::Mesh& mesh,
                                 std::vector<std::filesystem::path>* pending) {
   if (spec.counts.empty()) throw Error("the study needs at least one sphere count");
   if (spec.repeats < 1 || spec.jobs < 1) throw Error("the study needs at least one repeat and one job");
-  const PileJobOptions pile_options{spec.engine, spec.processes, spec.frames, spec.jobs, spec.hand_off};
-  check_pile_options(pile_options);  // before the fits
+  check_pile_options(pile_options(spec));  // before the fits
   const auto say = [&](const std::string& m) {
     if (progress) progress({m});
   };
@@ -76,7 +79,7 @@ std::vector<StudyRow> run_study(const StudySpec& spec, const shape::Mesh& mesh,
       jobs.push_back(std::move(job));
       slots.push_back({r, k});
     }
-  auto results = run_pile_jobs(jobs, pile_options, say);
+  auto results = run_pile_jobs(jobs, pile_options(spec), say);
   if (pending) *pending = pending_decks(jobs, results);
   for (std::size_t j = 0; j < slots.size(); ++j) rows[slots[j].row].piles[slots[j].repeat] = std::move(results[j]);
   return rows;

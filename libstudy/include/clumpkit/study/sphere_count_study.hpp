@@ -9,6 +9,7 @@
 #include "clumpkit/dem/piling.hpp"
 #include "clumpkit/shape/clump_document.hpp"
 #include "clumpkit/shape/mesh.hpp"
+#include "clumpkit/study/pile_jobs.hpp"
 #include "clumpkit/study/statistics.hpp"
 
 #include <filesystem>
@@ -66,6 +67,9 @@ struct StudySummary {
 struct StudyProgress {
   std::string message;  // one line: a fit done, a pile done
 };
+
+// How the study's piles run (engine, processes, frames, jobs, hand-off), for run_pile_jobs and its checks.
+PileJobOptions pile_options(const StudySpec& spec);
 
 // The study's clump of n spheres fitted to the mesh, with the seed mass and the config's seed material.
 shape::ClumpDocument fit_study_clump(const StudySpec& spec, const shape::Mesh& mesh, int n, double* seconds = nullptr);
