@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <set>
 
 namespace clumpkit::study {
@@ -56,9 +57,12 @@ struct Objective {
   }
 };
 
-// The minimum of the objective over [-1, 1]^k: NLopt L-BFGS with bounds from every distinct
-// design point; the lowest kept (first found on ties).
-std::vector<double> minimise(const Objective& objective, const std::vector<std::vector<double>>& starts, double& best) {
+// f(u) and, when asked, its gradient.
+using Function = std::function<double(const std::vector<double>&, std::vector<double>*)>;
+
+// The minimum of f over [-1, 1]^k: NLopt L-BFGS with bounds from every distinct design point;
+// the lowest kept (first found on ties).
+std::vector<double> minimise(const Function& objective, const std::vector<std::vector<double>>& starts, double& best) {
   const unsigned k = static_cast<unsigned>(starts.front().size());
   best = INFINITY;
   std::vector<double> best_u;
@@ -75,11 +79,11 @@ std::vector<double> minimise(const Objective& objective, const std::vector<std::
         [](unsigned n, const double* x, double* g, void* data) {
           const std::vector<double> v(x, x + n);
           std::vector<double> grad;
-          const double f = (*static_cast<const Objective*>(data))(v, g ? &grad : nullptr);
+          const double f = (*static_cast<const Function*>(data))(v, g ? &grad : nullptr);
           if (g) std::copy(grad.begin(), grad.end(), g);
           return f;
         },
-        const_cast<Objective*>(&objective));
+        const_cast<Function*>(&objective));
     nlopt_set_ftol_abs(opt, 1e-14);
     nlopt_set_xtol_abs1(opt, 1e-10);
     nlopt_set_maxeval(opt, 2000);
@@ -92,6 +96,63 @@ std::vector<double> minimise(const Objective& objective, const std::vector<std::
   }
   if (best_u.empty()) throw Error("the optimiser found no minimum of the fitted surfaces (NLopt failed from every start)");
   return best_u;
+}
+
+// The least and the greatest a response's surface predicts anywhere in the box, and where.
+void find_reach(Response& r, const std::vector<std::vector<double>>& starts) {
+  const auto signed_surface = [&r](double sign) {
+    return [&r, sign](const std::vector<double>& u, std::vector<double>* grad) {
+      if (grad) {
+        *grad = r.surface.gradient(u);
+        for (double& g : *grad) g *= sign;
+      }
+      return sign * r.surface.predict(u);
+    };
+  };
+  double f = 0;
+  r.low_at = minimise(signed_surface(1), starts, f);
+  r.low = f;
+  r.high_at = minimise(signed_surface(-1), starts, f);
+  r.high = -f;
+}
+
+// Factors at an end of their range at `u` where the response's gradient points out of the
+// box in the direction `sign` (+1: the response must rise): "KEY above HI" / "KEY below LO".
+std::vector<std::string> factors_pushing_out(const Response& r, const std::vector<Factor>& factors, const std::vector<double>& u,
+                                             double sign) {
+  std::vector<std::string> out;
+  const auto g = r.surface.gradient(u);
+  for (std::size_t i = 0; i < factors.size(); ++i) {
+    if (u[i] >= 1 - 1e-6 && sign * g[i] > 0) out.push_back(fmt::format("{} above {:g}", factors[i].key, factors[i].hi));
+    if (u[i] <= -1 + 1e-6 && sign * g[i] < 0) out.push_back(fmt::format("{} below {:g}", factors[i].key, factors[i].lo));
+  }
+  return out;
+}
+
+// What one response's reach over the box says when the measured value lies beyond it by more
+// than the tolerance; empty when the box reaches it.
+std::string beyond_reach(const Response& r, const std::vector<Factor>& factors) {
+  const double m = r.measured.mean, tol = 1 / r.weight;
+  if (m >= r.low - tol && m <= r.high + tol) return {};
+  const bool above = m > r.high;
+  const auto& at = above ? r.high_at : r.low_at;
+  const double edge = above ? r.high : r.low;
+  std::string s = fmt::format("The {} surface spans {:.1f}-{:.1f} {} over the whole box: its {} ({:.1f} ± {:.1f} {} at {}) is "
+                              "{:.1f} {} {} the measured {:.1f}, so no point of the box reaches it",
+                              r.name, r.low, r.high, r.unit, above ? "highest" : "lowest", edge, r.surface.prediction_se(at), r.unit,
+                              factor_values(factors, [&] {
+                                std::vector<double> v;
+                                for (std::size_t i = 0; i < factors.size(); ++i) v.push_back(factors[i].natural(at[i]));
+                                return v;
+                              }()),
+                              std::abs(m - edge), r.unit, above ? "below" : "above", m);
+  const auto out = factors_pushing_out(r, factors, at, above ? 1 : -1);
+  if (out.empty())
+    s += "; no factor's range holds it there, so these factors cannot bring it: another factor (or model) must. ";
+  else
+    s += fmt::format("; the surface would go on {} with {} (outside the range given, where the surface is an extrapolation). ",
+                     above ? "rising" : "falling", fmt::join(out, " and "));
+  return s;
 }
 
 }  // namespace
@@ -194,6 +255,7 @@ CalibrationResult run_calibration(const CalibrationSpec& spec, const shape::Clum
   // The optimum inside the box, and what holds it there.
   const Objective objective{&out.responses};
   out.optimum_coded = minimise(objective, coded, out.objective);
+  for (Response& r : out.responses) find_reach(r, coded);
   for (int i = 0; i < k; ++i) out.optimum.push_back(out.factors[i].natural(out.optimum_coded[i]));
   out.reachable = true;
   for (Response& r : out.responses) {
@@ -268,6 +330,7 @@ CalibrationResult run_calibration(const CalibrationSpec& spec, const shape::Clum
       v += " no factor is held at the end of its range, so the factors given cannot reach them together: add another factor. ";
     else
       v += fmt::format(" {}. ", fmt::join(out.at_bounds, "; "));
+    for (const Response& r : out.responses) v += beyond_reach(r, out.factors);
   } else {
     v = fmt::format("The surfaces predict the measured values at {}, but the confirmation piles there do not hold them within "
                     "the tolerance:",

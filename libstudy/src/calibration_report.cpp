@@ -41,6 +41,9 @@ std::string surface_table(const CalibrationResult& r) {
   row("R²", [](const QuadraticSurface& s) { return fmt::format("{:.3f}", s.r2); });
   row("adjusted R²", [](const QuadraticSurface& s) { return std::isfinite(s.adjusted_r2) ? fmt::format("{:.3f}", s.adjusted_r2) : "—"; });
   row("residual sd", [](const QuadraticSurface& s) { return std::isfinite(s.residual_sd) ? fmt::format("{:.3g}", s.residual_sd) : "—"; });
+  md += "| over the whole box |";
+  for (const auto& resp : r.responses) md += fmt::format(" {:.4g} to {:.4g} |", resp.low, resp.high);
+  md += "\n";
   row("lack of fit F (p)", [](const QuadraticSurface& s) {
     return std::isfinite(s.lack_of_fit_f) ? fmt::format("{:.2f} ({:.3f}; {} and {} dof)", s.lack_of_fit_f, s.lack_of_fit_p,
                                                         s.lack_of_fit_dof, s.pure_error_dof)
@@ -72,6 +75,7 @@ void write_calibration_report(const CalibrationSpec& spec, const CalibrationResu
     s["surface"]["residual_sd"] = num(resp.surface.residual_sd);
     s["surface"]["lack_of_fit_p"] = num(resp.surface.lack_of_fit_p);
     s["predicted"] = {num(resp.predicted), num(resp.predicted_se)};
+    s["over_the_box"] = {{"low", num(resp.low)}, {"high", num(resp.high)}};
     s["confirmed"] = {{"mean", num(resp.confirmed.mean)}, {"ci95", num(resp.confirmed.ci95)}, {"n", resp.confirmed.n},
                       {"p_vs_measured", num(resp.vs_measured.p)}, {"within_tolerance", resp.within_tolerance}};
     j["responses"].push_back(s);

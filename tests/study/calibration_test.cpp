@@ -214,9 +214,49 @@ TEST(Calibration, SaysWhenTheBoxCannotReachTheMeasuredValues) {
   EXPECT_NE(r.verdict.find("No point in the factor box"), std::string::npos) << r.verdict;
   EXPECT_NE(r.verdict.find("seed_seed.rolling_friction at its high end 0.09: a higher value"), std::string::npos) << r.verdict;
   EXPECT_EQ(r.verdict.find("explains little"), std::string::npos) << r.verdict;  // these surfaces explain the runs
+  // Each angle's reach over the box: 30 + 100 mu_r + 5 mu (+ at most 0.2 of the seeds' offsets)
+  // is highest at the (0.67, 0.09) corner, 42.35, and lowest at (0.34, 0.01), 32.7.
+  for (const Response& resp : r.responses) {
+    const double offset = resp.name == "internal angle" ? 0.1 : 1.05;
+    EXPECT_NEAR(resp.high, 42.35 + offset, 0.15) << resp.name;
+    EXPECT_NEAR(resp.low, 32.7 + offset, 0.15) << resp.name;
+    EXPECT_EQ(resp.high_at, (std::vector<double>{1, 1})) << resp.name;
+    EXPECT_EQ(resp.low_at, (std::vector<double>{-1, -1})) << resp.name;
+  }
+  EXPECT_NE(r.verdict.find("The internal angle surface spans 32."), std::string::npos) << r.verdict;
+  EXPECT_NE(r.verdict.find("the surface would go on rising with seed_seed.friction above 0.67 and seed_seed.rolling_friction above "
+                           "0.09"),
+            std::string::npos)
+      << r.verdict;
   write_calibration_report(spec, r);  // the contour map says that 60° is nowhere in the box
   EXPECT_NE(slurp(spec.dir / "contour_internal.svg").find("the measured 60.0 ° is outside"), std::string::npos);
   EXPECT_EQ(slurp(spec.dir / "contour_internal.svg").find("stroke-width=\"2.5\""), std::string::npos);
+}
+
+// An external angle whose surface peaks inside the box, below the measured value: no range
+// holds it there, and the verdict says that no widening of these factors brings it.
+TEST(Calibration, SaysWhenNoFactorsRangeHoldsAResponseBack) {
+  const CalibrationSpec spec = ccd_spec(2, 40, 50);
+  const PileRunner stand_in = [&](const std::vector<PileJob>& jobs) {
+    std::vector<dem::ReposeResult> out;
+    for (const auto& j : jobs) {
+      const double u = (j.config.seed_seed.friction - 0.505) / 0.165, v = (j.config.seed_seed.rolling_friction - 0.05) / 0.04;
+      dem::ReposeResult r;
+      r.internal.left.angle_deg = r.internal.right.angle_deg = 40 + 3 * u + 0.1 * (j.config.seed % 3);
+      r.external.left.angle_deg = r.external.right.angle_deg = 30 - 4 * u * u - 3 * v * v + 0.1 * (j.config.seed % 2);
+      out.push_back(r);
+    }
+    return out;
+  };
+  const CalibrationResult r = run_calibration(spec, test::asymmetric_clump().clump, stand_in);
+  EXPECT_FALSE(r.reachable);
+  const Response& external = r.responses[1];
+  EXPECT_NEAR(external.high, 30.05, 0.15);
+  EXPECT_NEAR(external.high_at[0], 0, 0.05);
+  EXPECT_NEAR(external.high_at[1], 0, 0.05);
+  EXPECT_NE(r.verdict.find("The external angle surface spans"), std::string::npos) << r.verdict;
+  EXPECT_NE(r.verdict.find("no factor's range holds it there"), std::string::npos) << r.verdict;
+  EXPECT_EQ(r.verdict.find("The internal angle surface spans"), std::string::npos) << r.verdict;  // 40 is inside its reach
 }
 
 // Angles that do not depend on the factors at all (scatter only): the verdict says that the

@@ -56,6 +56,8 @@ struct Response {
   std::vector<double> simulated;  // per design run; NaN where its pile failed
   QuadraticSurface surface;
   double predicted = 0, predicted_se = 0;  // at the optimum
+  double low = 0, high = 0;                // the least and greatest the surface predicts in the box
+  std::vector<double> low_at, high_at;     // where (coded)
   Estimate confirmed;                      // the confirmation piles
   TTest vs_measured;
   bool within_tolerance = false;           // |confirmed mean - measured| <= tolerance
