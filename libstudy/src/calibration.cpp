@@ -116,17 +116,13 @@ void find_reach(Response& r, const std::vector<std::vector<double>>& starts) {
   r.high = -f;
 }
 
-// Factors at an end of their range at `u` where the response's gradient points out of the
-// box in the direction `sign` (+1: the response must rise): "KEY above HI" / "KEY below LO".
-std::vector<std::string> factors_pushing_out(const Response& r, const std::vector<Factor>& factors, const std::vector<double>& u,
-                                             double sign) {
-  std::vector<std::string> out;
-  const auto g = r.surface.gradient(u);
-  for (std::size_t i = 0; i < factors.size(); ++i) {
-    if (u[i] >= 1 - 1e-6 && sign * g[i] > 0) out.push_back(fmt::format("{} above {:g}", factors[i].key, factors[i].hi));
-    if (u[i] <= -1 + 1e-6 && sign * g[i] < 0) out.push_back(fmt::format("{} below {:g}", factors[i].key, factors[i].lo));
-  }
-  return out;
+// Whether a coded factor value at an end of the box is held there by its range: +1 at the high
+// end when `helpful` (the slope of the way things get better) is positive, -1 at the low end when
+// it is negative, 0 otherwise.
+int held_at_end(double u, double helpful) {
+  if (u >= 1 - 1e-6 && helpful > 0) return 1;
+  if (u <= -1 + 1e-6 && helpful < 0) return -1;
+  return 0;
 }
 
 // What one response's reach over the box says when the measured value lies beyond it by more
@@ -140,13 +136,15 @@ std::string beyond_reach(const Response& r, const std::vector<Factor>& factors) 
   std::string s = fmt::format("The {} surface spans {:.1f}-{:.1f} {} over the whole box: its {} ({:.1f} ± {:.1f} {} at {}) is "
                               "{:.1f} {} {} the measured {:.1f}, so no point of the box reaches it",
                               r.name, r.low, r.high, r.unit, above ? "highest" : "lowest", edge, r.surface.prediction_se(at), r.unit,
-                              factor_values(factors, [&] {
-                                std::vector<double> v;
-                                for (std::size_t i = 0; i < factors.size(); ++i) v.push_back(factors[i].natural(at[i]));
-                                return v;
-                              }()),
+                              factor_values(factors, natural_values(factors, at)),
                               std::abs(m - edge), r.unit, above ? "below" : "above", m);
-  const auto out = factors_pushing_out(r, factors, at, above ? 1 : -1);
+  // The factors whose range holds the surface's extreme back: "KEY above HI" / "KEY below LO".
+  std::vector<std::string> out;
+  const auto g = r.surface.gradient(at);
+  for (std::size_t i = 0; i < factors.size(); ++i) {
+    const int end = held_at_end(at[i], above ? g[i] : -g[i]);
+    if (end) out.push_back(fmt::format("{} {} {:g}", factors[i].key, end > 0 ? "above" : "below", end > 0 ? factors[i].hi : factors[i].lo));
+  }
   if (out.empty())
     s += "; no factor's range holds it there, so these factors cannot bring it: another factor (or model) must. ";
   else
@@ -207,7 +205,7 @@ CalibrationResult run_calibration(const CalibrationSpec& spec, const shape::Clum
   for (std::size_t r = 0; r < coded.size(); ++r) {
     CalibrationRun run;
     run.coded = coded[r];
-    for (int i = 0; i < k; ++i) run.natural.push_back(out.factors[i].natural(coded[r][i]));
+    run.natural = natural_values(out.factors, coded[r]);
     PileJob job;
     job.config = with_factors(base, out.factors, run.natural);
     job.config.seed = base.seed + r;
@@ -256,7 +254,7 @@ CalibrationResult run_calibration(const CalibrationSpec& spec, const shape::Clum
   const Objective objective{&out.responses};
   out.optimum_coded = minimise(objective, coded, out.objective);
   for (Response& r : out.responses) find_reach(r, coded);
-  for (int i = 0; i < k; ++i) out.optimum.push_back(out.factors[i].natural(out.optimum_coded[i]));
+  out.optimum = natural_values(out.factors, out.optimum_coded);
   out.reachable = true;
   for (Response& r : out.responses) {
     r.predicted = r.surface.predict(out.optimum_coded);
@@ -266,13 +264,11 @@ CalibrationResult run_calibration(const CalibrationSpec& spec, const shape::Clum
   std::vector<double> g;
   objective(out.optimum_coded, &g);
   for (int i = 0; i < k; ++i) {
-    const double u = out.optimum_coded[i];
-    if (u >= 1 - 1e-6 && g[i] < 0)
-      out.at_bounds.push_back(fmt::format("{} at its high end {:g}: a higher value would bring the responses nearer",
-                                          out.factors[i].key, out.factors[i].hi));
-    if (u <= -1 + 1e-6 && g[i] > 0)
-      out.at_bounds.push_back(fmt::format("{} at its low end {:g}: a lower value would bring the responses nearer",
-                                          out.factors[i].key, out.factors[i].lo));
+    const int end = held_at_end(out.optimum_coded[i], -g[i]);  // the objective falls along -g
+    if (end)
+      out.at_bounds.push_back(fmt::format("{} at its {} end {:g}: a {} value would bring the responses nearer", out.factors[i].key,
+                                          end > 0 ? "high" : "low", end > 0 ? out.factors[i].hi : out.factors[i].lo,
+                                          end > 0 ? "higher" : "lower"));
   }
   out.calibrated = with_factors(spec.config, out.factors, out.optimum);
   say(fmt::format("optimum: {}; predicted {}", factor_values(out.factors, out.optimum), [&] {

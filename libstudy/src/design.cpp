@@ -41,6 +41,12 @@ std::string design_name(const DesignSpec& d) {
 
 int quadratic_terms(int k) { return 1 + 2 * k + k * (k - 1) / 2; }
 
+std::vector<double> natural_values(const std::vector<Factor>& factors, const std::vector<double>& coded) {
+  std::vector<double> v;
+  for (std::size_t i = 0; i < factors.size(); ++i) v.push_back(factors[i].natural(coded[i]));
+  return v;
+}
+
 std::vector<std::vector<double>> design_points(const DesignSpec& d, int k) {
   if (k < 1 || k > 10) throw Error(fmt::format("a design needs 1 to 10 factors (got {})", k));
   if (d.centre_points < 0 || d.centre_points > 100) throw Error("use 0 to 100 centre points");

@@ -191,7 +191,7 @@ MeterCampaign run_meter_design(const MeterCampaignSpec& spec, const std::vector<
   const auto coded = design_points(design, static_cast<int>(factors.size()));
   for (const auto& u : coded) {
     MeterPoint p;
-    for (std::size_t i = 0; i < u.size(); ++i) p.values.push_back(coded_factors[i].natural(u[i]));
+    p.values = natural_values(coded_factors, u);
     c.points.push_back(p);
   }
   for (const auto& p : c.points)  // every corner of the design must be a device (before any run)
@@ -218,7 +218,7 @@ MeterCampaign run_meter_design(const MeterCampaignSpec& spec, const std::vector<
     const double miss = std::abs(c.surface.predict(at) - target) + 1e-6 * r2;
     if (miss < best) best = miss, best_u = at;
   }
-  for (int i = 0; i < k; ++i) c.best.push_back(coded_factors[i].natural(best_u[i]));
+  c.best = natural_values(coded_factors, best_u);
   c.best_flow = c.surface.predict(best_u);
   c.best_se = c.surface.prediction_se(best_u);
   if (std::abs(c.best_flow - target) > 0.05 * target)

@@ -16,6 +16,9 @@ struct Factor {
   double coded(double natural) const { return (2 * natural - lo - hi) / (hi - lo); }
 };
 
+// A coded point in the factors' own units.
+std::vector<double> natural_values(const std::vector<Factor>& factors, const std::vector<double>& coded);
+
 enum class DesignKind { box_behnken, central_composite, latin_hypercube };
 
 struct DesignSpec {
