@@ -21,7 +21,8 @@ clumpkit_test(shape_mesh_tests unit
   shape/mesh_health_test.cpp
   shape/mesh_repair_test.cpp
   shape/seed_shapes_test.cpp
-  shape/sphere_union_test.cpp)
+  shape/sphere_union_test.cpp
+  shape/atomic_file_test.cpp)
 target_link_libraries(shape_mesh_tests PRIVATE OpenMP::OpenMP_CXX)
 
 clumpkit_test(shape_fit_tests unit

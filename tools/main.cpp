@@ -1,5 +1,6 @@
 // clumpkit: particle-shape modelling for DEM. Each subcommand lives in its own cmd_*.cpp.
 #include "cli.hpp"
+#include "clumpkit/atomic_file.hpp"
 #include "clumpkit/error.hpp"
 #include "clumpkit/progress.hpp"
 
@@ -70,6 +71,7 @@ int main(int argc, char** argv) {
   clumpkit::cli::add_compare_command(app, status);
   clumpkit::cli::add_meter_command(app, status);
   try {
+    const clumpkit::InputScope inputs;  // the files this command reads, never its outputs
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);

@@ -6,6 +6,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -13,12 +14,29 @@
 #include <set>
 #include <string>
 #include <utility>
+#include <vector>
 
 namespace clumpkit {
 namespace {
 
-std::mutex inputs_mutex;
-std::set<std::pair<dev_t, ino_t>> inputs;  // device and inode of each protected input
+// A protected input: where it was read, what it was, and the scope (0: none) that read it.
+struct ProtectedInput {
+  std::filesystem::path path;
+  dev_t device;
+  ino_t inode;
+  unsigned long scope;
+};
+
+std::mutex inputs_mutex;                 // guards the three below
+std::vector<ProtectedInput> inputs;      // every input still protected
+std::vector<unsigned long> open_scopes;  // the live InputScopes, innermost last
+unsigned long last_scope_id = 0;
+
+// True while `input` is still the file at its path (not deleted, not replaced by another file).
+bool still_at_its_path(const ProtectedInput& input) {
+  struct stat st {};
+  return ::stat(input.path.c_str(), &st) == 0 && st.st_dev == input.device && st.st_ino == input.inode;
+}
 
 // Removes the `NAME.tmp.PID` files in `dir` left by writes whose process no longer exists (a
 // killed run): they are never an output, and would otherwise stay. Each directory is swept once
@@ -47,8 +65,27 @@ void remove_stale_temporaries(const std::filesystem::path& dir) {
 void protect_input(const std::filesystem::path& path) {
   struct stat st {};
   if (::stat(path.c_str(), &st) != 0) return;  // the reader reports a missing file itself
+  std::error_code ec;
+  std::filesystem::path where = std::filesystem::absolute(path, ec);  // a later chdir does not move it
+  if (ec) where = path;
   const std::lock_guard<std::mutex> lock(inputs_mutex);
-  inputs.emplace(st.st_dev, st.st_ino);  // a file read again is held once
+  const unsigned long scope = open_scopes.empty() ? 0 : open_scopes.back();
+  for (const auto& input : inputs)
+    if (input.device == st.st_dev && input.inode == st.st_ino && input.path == where && input.scope == scope)
+      return;  // a file read again is held once
+  inputs.push_back({where, st.st_dev, st.st_ino, scope});
+}
+
+InputScope::InputScope() {
+  const std::lock_guard<std::mutex> lock(inputs_mutex);
+  id_ = ++last_scope_id;
+  open_scopes.push_back(id_);
+}
+
+InputScope::~InputScope() {
+  const std::lock_guard<std::mutex> lock(inputs_mutex);
+  std::erase_if(inputs, [this](const ProtectedInput& input) { return input.scope == id_; });
+  std::erase(open_scopes, id_);
 }
 
 void check_output_path(const std::filesystem::path& path) {
@@ -66,7 +103,11 @@ void check_output_path(const std::filesystem::path& path) {
       throw Error("cannot write '" + path.string() + "': it exists and is not a regular file (a directory, device, " +
                   "pipe or link); choose a file path");
     const std::lock_guard<std::mutex> lock(inputs_mutex);
-    if (inputs.contains({st.st_dev, st.st_ino}))
+    std::erase_if(inputs, [](const ProtectedInput& input) { return !still_at_its_path(input); });
+    const bool is_input = std::any_of(inputs.begin(), inputs.end(), [&](const ProtectedInput& input) {
+      return input.device == st.st_dev && input.inode == st.st_ino;
+    });
+    if (is_input)
       throw Error("cannot write '" + path.string() + "': it is an input of this command and writing there would " +
                   "destroy it; choose another output path");
   }
