@@ -44,7 +44,7 @@ target_link_libraries(engine_tests PRIVATE clumpkit::dem clumpkit::study)
 set_tests_properties(${engine_tests_TESTS} PROPERTIES ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
 
 clumpkit_test(cli_tests integration cli/cli_mesh_test.cpp cli/cli_fit_test.cpp cli/cli_export_test.cpp cli/cli_study_test.cpp
-  cli/cli_meter_test.cpp)
+  cli/cli_meter_test.cpp cli/cli_pile_test.cpp)
 add_dependencies(cli_tests clumpkit)
 target_link_libraries(cli_tests PRIVATE clumpkit::dem)
 

@@ -8,6 +8,7 @@ add_executable(clumpkit
   cmd_run.cpp
   cmd_pile.cpp
   pile_run.cpp
+  progress_line.cpp
   cmd_study.cpp
   cmd_calibrate.cpp
   calibration_options.cpp

@@ -1,5 +1,6 @@
 // clumpkit fit MESH -n N|auto -o CLUMP.json
 #include "cli.hpp"
+#include "progress_line.hpp"
 #include "clumpkit/bounds.hpp"
 #include "clumpkit/atomic_file.hpp"
 #include "clumpkit/error.hpp"
@@ -103,13 +104,11 @@ void run_fit(const FitArgs& a) {
   opt.surface_samples = a.surface_samples;
   opt.allow_components = a.allow_components;
   opt.threads = a.threads;
-  const bool tty = !a.quiet && ::isatty(STDERR_FILENO);
-  if (tty)
-    opt.progress = [](const FitProgress& p) {
-      std::cerr << fmt::format("\r  N={:<3} start {}/2  stage {}/{}  eval {:5}  objective {:.5f}  precision~{:.4f} ",
-                               p.spheres, p.start, p.stage, p.stages, p.evaluations, p.objective, p.precision_estimate)
-                << std::flush;
-    };
+  ProgressLine line(a.quiet);
+  opt.progress = [&line](const FitProgress& p) {
+    line.show(fmt::format("N={:<3} start {}/2  stage {}/{}  eval {:5}  objective {:.5f}  precision~{:.4f}", p.spheres, p.start, p.stage,
+                          p.stages, p.evaluations, p.objective, p.precision_estimate));
+  };
   const ClumpFitter fitter(mesh, opt);
   MassSpec spec;
   if (!a.mass.empty()) spec.mass = parse_mass(a.mass);
@@ -120,11 +119,9 @@ void run_fit(const FitArgs& a) {
   std::optional<AutoFit> search;
   if (automatic) {
     AutoFitOptions ao;
-    if (!a.quiet)
-      ao.on_fit = [tty](int count, double precision) {
-        std::cerr << fmt::format("{}  N={:<3} {}\n", tty ? "\r" : "", count,
-                                 precision > 0 ? fmt::format("precision {:.4f}", precision) : std::string("does not fit"));
-      };
+    ao.on_fit = [&line](int count, double precision) {
+      line.say(fmt::format("  N={:<3} {}", count, precision > 0 ? fmt::format("precision {:.4f}", precision) : std::string("does not fit")));
+    };
     search = fit_to_precision(fitter, a.target, ao);
     result = search->fit;
     n = search->spheres;
@@ -137,9 +134,7 @@ void run_fit(const FitArgs& a) {
     result = fitter.fit(n);
   }
   ClumpDocument doc = make_clump_document(mesh, result.spheres, spec, material);
-  if (!a.quiet && !automatic)
-    std::cerr << fmt::format("{}  N={:<3} precision {:.4f}  ({:.2f} s)\n", tty ? "\r" : "", n, doc.metrics->precision,
-                             result.seconds);
+  if (!automatic) line.say(fmt::format("  N={:<3} precision {:.4f}  ({:.2f} s)", n, doc.metrics->precision, result.seconds));
   if (result.min_radius < result.default_min_radius)
     doc.notes.push_back(fmt::format("minimum radius {:.4g} {}: spheres of the default T/4 ({:.4g} {}) do not fit {} "
                                     "times or cannot reach {:.0f} % of the volume, so it was lowered (it sets the DEM "

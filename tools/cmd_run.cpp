@@ -1,5 +1,6 @@
 // clumpkit run SCENARIO.toml [-o DIR]
 #include "cli.hpp"
+#include "progress_line.hpp"
 #include "clumpkit/dem/scenario.hpp"
 
 #include <fmt/format.h>
@@ -23,18 +24,15 @@ void run(const RunArgs& a) {
   fmt::print("{}: {} bodies, {} spheres, {} plane and {} mesh walls; dt {:.3g} s, {} steps for {:g} s\n", a.scenario,
              s.world.bodies.size(), s.world.spheres.size(), s.world.planes.size(), s.world.meshes.size(), s.world.dt,
              static_cast<long>(std::ceil(s.duration / s.world.dt)), s.duration);
-  const bool tty = !a.quiet && ::isatty(STDERR_FILENO);
+  ProgressLine line(a.quiet);
   dem::RunControl control;
   control.resume = a.resume;
   control.until = a.until;
-  const auto summary = dem::run_scenario(s, a.dir, [tty](const dem::RunProgress& p) {
-    if (!tty) return;
-    const double eta = p.time > 0 ? p.wall_seconds * (p.duration - p.time) / p.time : 0;
-    std::cerr << fmt::format("\r  t {:.4f}/{:.4f} s  KE {:.3e} J  ETA {:.0f} s   ", p.time, p.duration, p.kinetic_energy,
-                             eta)
-              << std::flush;
+  const auto summary = dem::run_scenario(s, a.dir, [&line](const dem::RunProgress& p) {
+    const double eta = p.time > 0 ? p.wall_seconds * (p.duration - p.time) / p.time : NAN;
+    line.show(fmt::format("t {:.4f}/{:.4f} s  KE {:.3e} J  ETA {}", p.time, p.duration, p.kinetic_energy, human_duration(eta)));
   }, control);
-  if (tty) std::cerr << "\n";
+  line.end();
   fmt::print("{} steps in {:.2f} s; final kinetic energy {:.4g} J; {} frames, frame.pvd, series.csv and "
              "checkpoint.bin in {}\n",
              summary.steps, summary.wall_seconds, summary.final_kinetic_energy, summary.frames, a.dir);

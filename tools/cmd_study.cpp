@@ -10,6 +10,7 @@
 #include "clumpkit/shape/clump_file.hpp"
 #include "clumpkit/study/calibration.hpp"
 #include "pile_run.hpp"
+#include "progress_line.hpp"
 
 #include <fmt/format.h>
 
@@ -46,10 +47,14 @@ std::optional<std::string> calibrate_first(const StudyArgs& a, study::StudySpec&
   shape::write_clump_file(dir / "clump.json", doc);
   fmt::print("calibration at N={} (precision {:.3f}, fitted in {:.1f} s), {}\n", n, doc.metrics->precision, seconds, study::design_name(cal.design));
   std::fflush(stdout);
-  const study::CalibrationResult r = study::run_calibration(cal, doc.clump, {}, [](const study::CalibrationProgress& p) {
+  ProgressLine line(false);
+  study::CalibrationSpec with_progress = cal;
+  with_progress.piles.progress = [&line](const std::string& label, const dem::PilingProgress& p) { line.show(pile_progress_text(p, label)); };
+  const study::CalibrationResult r = study::run_calibration(with_progress, doc.clump, {}, [&line](const study::CalibrationProgress& p) {
+    line.clear();
     fmt::print("{}\n", p.message);
-    std::fflush(stdout);
   });
+  line.end();
   if (!r.pending.empty()) {
     print_pending_decks(dir, r.pending, spec.processes, r.confirmations.empty() ? "the calibration's design" : "the calibration's confirmation",
                         "study");
@@ -124,13 +129,16 @@ void study(const StudyArgs& a) {
              spec.hand_off ? "liggghts, handed off (--collect)" : dem::piling_engine_name(spec.engine));
   std::fflush(stdout);
   std::vector<std::filesystem::path> pending;
+  ProgressLine line(false);
+  spec.pile_progress = [&line](const std::string& label, const dem::PilingProgress& p) { line.show(pile_progress_text(p, label)); };
   const auto rows = study::run_study(
       spec, mesh,
-      [](const study::StudyProgress& p) {
+      [&line](const study::StudyProgress& p) {
+        line.clear();
         fmt::print("{}\n", p.message);
-        std::fflush(stdout);
       },
       &pending);
+  line.end();
   if (!pending.empty()) return print_pending_decks(spec.dir, pending, spec.processes, "the study's piles", "study");
   const study::StudySummary s = study::summarise(spec, rows);
   study::write_study_report(spec, rows, s);

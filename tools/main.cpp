@@ -53,6 +53,7 @@ void print_progress(std::string_view task, double fraction) {
 }  // namespace clumpkit::cli
 
 int main(int argc, char** argv) {
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);  // each line reaches a log as it is printed (nohup, batch jobs), not at the end
   CLI::App app{"clumpkit: multi-sphere clumps for DEM, from a seed mesh to the DEM codes"};
   app.set_version_flag("--version", std::string("clumpkit ") + CLUMPKIT_VERSION);
   app.require_subcommand(1);

@@ -1,6 +1,7 @@
 #include "pile_run.hpp"
 
 #include "cli.hpp"
+#include "progress_line.hpp"
 
 #include "clumpkit/error.hpp"
 #include "clumpkit/study/pile_jobs.hpp"
@@ -13,13 +14,14 @@
 
 namespace clumpkit::cli {
 
-std::function<void(const dem::PilingProgress&)> pile_progress_line() {
-  return [](const dem::PilingProgress& p) {
-    const double eta = p.time > 0 ? p.wall_seconds * std::max(0.0, p.expected - p.time) / p.time : 0;
-    std::cerr << fmt::format("\r  {:5s} t {:.3f} s of about {:.2f} s  rms speed {:.2e} m/s  ETA {:.0f} s   ", p.phase, p.time,
-                             p.expected, p.rms_speed, eta)
-              << std::flush;
-  };
+std::string pile_progress_text(const dem::PilingProgress& p, const std::string& label) {
+  const double eta = p.time > 0 ? p.wall_seconds * std::max(0.0, p.expected - p.time) / p.time : NAN;
+  return fmt::format("{}{:5s} t {:.3f} s of about {:.2f} s  rms speed {:.2e} m/s  ETA {}", label.empty() ? "" : label + "  ", p.phase,
+                     p.time, p.expected, p.rms_speed, human_duration(eta));
+}
+
+std::function<void(const dem::PilingProgress&)> pile_progress(ProgressLine& line, const std::string& label) {
+  return [&line, label](const dem::PilingProgress& p) { line.show(pile_progress_text(p, label)); };
 }
 
 std::string repose_summary(const dem::ReposeResult& r) {

@@ -13,8 +13,12 @@
 
 namespace clumpkit::cli {
 
-// A one-line progress display on stderr (phase, simulated time, rms speed, ETA).
-std::function<void(const dem::PilingProgress&)> pile_progress_line();
+class ProgressLine;
+
+// A pile's progress in one line (`label` first when given: phase, simulated time of the
+// planned, rms speed, ETA), shown on `line` (a live line on a terminal, a line every 30 s in a log).
+std::string pile_progress_text(const dem::PilingProgress& p, const std::string& label = "");
+std::function<void(const dem::PilingProgress&)> pile_progress(ProgressLine& line, const std::string& label = "");
 
 // The read-out in lines: each angle with its standard error and sides, the bins, the
 // sensitivity range.

@@ -9,6 +9,8 @@
 #include "clumpkit/dem/step.hpp"
 #include "clumpkit/dem/time_step.hpp"
 #include "clumpkit/dem/world_measures.hpp"
+#include "piling_walls.hpp"
+#include "threads.hpp"
 #include "clumpkit/error.hpp"
 #include "clumpkit/shape/clump_metrics.hpp"
 #include "clumpkit/shape/size_family.hpp"
@@ -30,11 +32,6 @@ using P = PilingProtocol;
 constexpr double g = P::gravity;
 
 ElasticProperties elastic(double G, double nu) { return {youngs_modulus(G, nu), nu}; }
-
-// A horizontal rectangle [x0, x1] x [0, W] at height z, two triangles.
-MeshWall rectangle(double x0, double x1, double W, double z, int material) {
-  return make_mesh_wall({{x0, 0, z}, {x1, 0, z}, {x1, W, z}, {x0, W, z}}, {{{0, 1, 2}}, {{0, 2, 3}}}, material);
-}
 
 // Panels: meshes 2 (left, pulled to -x) and 3 (right, to +x), each the width of the opening's half.
 void open_panels(World& w, const PilingConfig& c, double t_open) {
@@ -65,9 +62,7 @@ World build_world(const PilingConfig& c, const shape::Clump& clump) {
   const double L = c.L(), W = c.W();
   w.planes = {{{0, 0, 0}, {0, 0, 1}, glass}, {{0, 0, 0}, {1, 0, 0}, glass}, {{L, 0, 0}, {-1, 0, 0}, glass},
               {{0, 0, 0}, {0, 1, 0}, glass}, {{0, W, 0}, {0, -1, 0}, glass}};
-  const double z = c.divider(), a = c.plate();
-  w.meshes = {rectangle(0, a, W, z, steel), rectangle(L - a, L, W, z, steel),
-              rectangle(a, 0.5 * L, W, z - c.panel_gap, steel), rectangle(0.5 * L, L - a, W, z - c.panel_gap, steel)};
+  for (const PilingWall& wall : piling_walls(c)) w.meshes.push_back(make_mesh_wall(wall.vertices, wall.triangles, steel));
   return w;
 }
 
@@ -212,6 +207,18 @@ PilingPlan plan_piling(const PilingConfig& c, const shape::Clump& clump) {
   return p;
 }
 
+double planned_sphere_steps(const PilingPlan& plan, const shape::Clump& clump) {
+  return static_cast<double>(plan.bodies) * static_cast<double>(clump.spheres.size()) * plan.expected_time / plan.time_step;
+}
+
+double estimated_pile_seconds(const PilingPlan& plan, const shape::Clump& clump, int threads) {
+  // Measured on the study preset's piling deck (bench/RESULTS.md): 14.3 M sphere-steps/s on one
+  // thread; two threads 1.6 times that. Further threads are taken at the same 60 % each.
+  constexpr double one_thread_rate = 14.3e6, each_further_thread = 0.6;
+  const int nt = threads > 0 ? threads : omp_get_max_threads();
+  return planned_sphere_steps(plan, clump) / (one_thread_rate * (1 + each_further_thread * (nt - 1)));
+}
+
 ReposeResult run_piling(const PilingConfig& c, const shape::Clump& clump, const PilingControl& control) {
   const PilingPlan plan = plan_piling(c, clump);
   World w = build_world(c, clump);
@@ -280,9 +287,10 @@ ReposeResult run_piling(const PilingConfig& c, const shape::Clump& clump, const 
     bool finite = true;
     for (const auto& b : w.bodies) finite = finite && b.x.allFinite() && b.v.allFinite();
     if (!finite || w.max_overlap_ratio > limit)
-      throw Error(fmt::format("the piling run blew up at t = {:.4g} s ({}); lower time_step_fraction (now {:g}) or raise "
-                              "the seed's shear modulus", w.time, finite ? fmt::format("overlap beyond {:.0f} % of a radius", 100 * limit) : "a non-finite state",
-                              c.time_step_fraction));
+      throw Error(fmt::format("the piling run blew up at t = {:.4g} s ({}); lower simulation.time_step_fraction (now {:g}; try {:g}) "
+                              "or raise seed.shear_modulus (now {:.3g} Pa; try {:.3g})", w.time,
+                              finite ? fmt::format("overlap beyond {:.0f} % of a radius", 100 * limit) : "a non-finite state",
+                              c.time_step_fraction, 0.5 * c.time_step_fraction, c.seed_shear_modulus, 4 * c.seed_shear_modulus));
     state.max_overlap = std::max(state.max_overlap, w.max_overlap_ratio);
     const double v = rms_speed(w);
     if (v >= c.rest_speed) quiet_since = -1;
@@ -340,6 +348,7 @@ ReposeResult run_piling(const PilingConfig& c, const shape::Clump& clump, const 
   }
   if (frames) frames->write(w);
   save();
+  if (files) write_file_atomically(control.dir / "final.vtp", spheres_vtp(w));  // the last state, for `clumpkit repose`
   ReposeResult r;
   r.notes = state.notes;
   if (!rested)

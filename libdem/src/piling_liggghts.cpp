@@ -4,6 +4,7 @@
 #include "clumpkit/dem/piling_readout.hpp"
 #include "clumpkit/error.hpp"
 #include "liggghts_deck.hpp"
+#include "piling_walls.hpp"
 
 #include <fmt/format.h>
 
@@ -23,21 +24,14 @@ bool on_path(const std::string& program) {
   return std::system(fmt::format("command -v '{}' >/dev/null 2>&1", program).c_str()) == 0;
 }
 
-// A rectangle in the plane z, x from x0 to x1, y from 0 to W, normal up.
-std::string rectangle_stl(const std::string& name, double x0, double x1, double W, double z) {
-  return deck::stl(name, {{x0, 0, z}, {x1, 0, z}, {x1, W, z}, {x0, W, z}}, {{{0, 1, 2}}, {{0, 2, 3}}});
-}
-
 }  // namespace
 
 void write_piling_deck(const PilingConfig& c, const shape::Clump& clump, const LiggghtsOptions& o) {
   const PilingPlan plan = plan_piling(c, clump);
   std::filesystem::create_directories(o.dir);
   const double L = c.L(), W = c.W(), z = c.divider(), a = c.plate();
-  write_file_atomically(o.dir / "plateL.stl", rectangle_stl("plateL", 0, a, W, z));
-  write_file_atomically(o.dir / "plateR.stl", rectangle_stl("plateR", L - a, L, W, z));
-  write_file_atomically(o.dir / "panelL.stl", rectangle_stl("panelL", a, 0.5 * L, W, z - c.panel_gap));
-  write_file_atomically(o.dir / "panelR.stl", rectangle_stl("panelR", 0.5 * L, L - a, W, z - c.panel_gap));
+  for (const PilingWall& wall : piling_walls(c))
+    write_file_atomically(o.dir / (wall.name + ".stl"), deck::stl(wall.name, wall.vertices, wall.triangles));
   write_file_atomically(o.dir / "clump.multisphere", deck::multisphere_file(clump));
 
   const std::vector<double> scales = size_class_scales(c);  // the native engine's classes

@@ -69,6 +69,7 @@ std::vector<dem::ReposeResult> run_pile_jobs(const std::vector<PileJob>& jobs, c
     request.engine = o.engine;
     request.processes = o.processes;
     request.frames = o.frames;
+    if (o.progress) request.progress = [&o, &job](const dem::PilingProgress& p) { o.progress(job.label, p); };
     // An unfinished run is resumed only when it is this pile's (the fingerprint it started with).
     const std::string fingerprint = dem::pile_fingerprint(job.config, *job.clump, o.engine);
     const auto stamp = request.dir / "fingerprint.txt";

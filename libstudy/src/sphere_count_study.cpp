@@ -13,7 +13,8 @@
 namespace clumpkit::study {
 
 PileJobOptions pile_options(const StudySpec& spec) {
-  return {.engine = spec.engine, .processes = spec.processes, .frames = spec.frames, .jobs = spec.jobs, .hand_off = spec.hand_off};
+  return {.engine = spec.engine, .processes = spec.processes, .frames = spec.frames, .jobs = spec.jobs, .hand_off = spec.hand_off,
+          .progress = spec.pile_progress};
 }
 
 shape::ClumpDocument fit_study_clump(const StudySpec& spec, const shape::Mesh& mesh, int n, double* seconds) {

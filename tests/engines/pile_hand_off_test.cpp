@@ -34,7 +34,7 @@ TEST(PileHandOff, DecksWrittenHereRunElsewhereAndComeBackAsPiles) {
     jobs[k].dir = dir / fmt::format("pile{}", k + 1);
     jobs[k].label = fmt::format("pile {}", k + 1);
   }
-  const PileJobOptions hand_off{.engine = dem::PilingEngine::liggghts, .processes = 1, .frames = false, .jobs = 1, .hand_off = true};
+  const PileJobOptions hand_off{.engine = dem::PilingEngine::liggghts, .processes = 1, .frames = false, .jobs = 1, .hand_off = true, .progress = {}};
   auto r = run_pile_jobs(jobs, hand_off);
   for (int k = 0; k < 2; ++k) {
     EXPECT_TRUE(r[k].pending);
@@ -60,5 +60,5 @@ TEST(PileHandOff, DecksWrittenHereRunElsewhereAndComeBackAsPiles) {
   EXPECT_TRUE(r[1].pending);
   EXPECT_FALSE(std::filesystem::exists(jobs[1].dir / "liggghts" / "final.dump"));
   EXPECT_FALSE(r[0].pending);  // reused from its result.json
-  EXPECT_THROW(run_pile_jobs(jobs, {.engine = dem::PilingEngine::native, .processes = 1, .frames = false, .jobs = 1, .hand_off = true}), Error);
+  EXPECT_THROW(run_pile_jobs(jobs, {.engine = dem::PilingEngine::native, .processes = 1, .frames = false, .jobs = 1, .hand_off = true, .progress = {}}), Error);
 }

@@ -188,6 +188,13 @@ struct PilingPlan {
 };
 PilingPlan plan_piling(const PilingConfig& c, const shape::Clump& clump);
 
+// The sphere-steps a pile is planned to take (the seeds inserted x their spheres x the plan's
+// steps) and the wall time they are expected to cost on `threads` threads (0: all cores), at the
+// native engine's rate on the piling deck of a 2-core machine (bench/RESULTS.md). An estimate for
+// planning, not a measurement: the drain may run longer than planned, and machines differ.
+double planned_sphere_steps(const PilingPlan& plan, const shape::Clump& clump);
+double estimated_pile_seconds(const PilingPlan& plan, const shape::Clump& clump, int threads);
+
 // The seed's equivalent-volume diameter (6 V / pi)^(1/3), V its union volume.
 double equivalent_diameter(const shape::Clump& clump);
 

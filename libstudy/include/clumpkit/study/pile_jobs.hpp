@@ -30,6 +30,8 @@ struct PileJobOptions {
   // decks that have run elsewhere (a cluster), their piles then finished as any other. A pile
   // whose deck has not run comes back pending; a deck of another config is written again.
   bool hand_off = false;
+  // A running native pile's progress, with its job's label (from the pile's own thread).
+  std::function<void(const std::string& label, const dem::PilingProgress&)> progress;
 };
 
 // Throws clumpkit::Error when the options cannot run: the engine missing (LIGGGHTS, mpirun), a

@@ -38,6 +38,7 @@ struct StudySpec {
   bool quick = false;               // a preset whose piles are too small to decide N (said in the verdict)
   std::string calibration;          // when the contact set came from `study --calibrate`: where and what (said in the report)
   std::filesystem::path dir;        // N09/clump.json, N09/pile1/..., the report
+  std::function<void(const std::string& label, const dem::PilingProgress&)> pile_progress;  // each running pile's
 };
 
 struct StudyRow {

@@ -1,0 +1,75 @@
+// The real binary: `clumpkit fit` then `clumpkit pile --preset quick`, the path a new user takes,
+// on clumps fitted from the shipped sesame mesh with default options; and what a pile prints
+// before and while it runs when its output goes to a log.
+#include "support/run_command.hpp"
+#include "support/test_meshes.hpp"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <tuple>
+
+using namespace clumpkit;
+using test::run_clumpkit;
+
+namespace {
+const auto q = test::shell_quote;
+
+class FittedSesameOnQuick : public ::testing::TestWithParam<std::tuple<int, bool>> {};
+
+TEST_P(FittedSesameOnQuick, PilesWithoutBlowingUpAndMeasuresBothSlopes) {
+  const auto [n, with_mass] = GetParam();
+  const auto dir = test::scratch_dir();
+  auto r = run_clumpkit("fit " + test::source_path("meshes/sesame.stl") + " -n " + std::to_string(n) + (with_mass ? " --mass 2.70mg" : "") +
+                        " -q -o " + q(dir / "clump.json"));
+  ASSERT_EQ(r.status, 0) << r.err;
+  r = run_clumpkit("pile " + q(dir / "clump.json") + " --preset quick --threads 1 --no-frames -o " + q(dir / "pile"));
+  ASSERT_EQ(r.status, 0) << r.out << r.err;
+  EXPECT_EQ((r.out + r.err).find("blew up"), std::string::npos) << r.out << r.err;
+  EXPECT_NE((r.out + r.err).find("plan: about"), std::string::npos) << r.out << r.err;
+  const auto j = test::read_json(dir / "pile" / "result.json");
+  EXPECT_GT(j["particles"].get<int>(), 100);
+  EXPECT_LT(j["max_overlap_over_radius"].get<double>(), 0.2) << "a seed was crushed: a contact overlapped a fifth of its sphere's radius";
+  EXPECT_TRUE(j["came_to_rest"].get<bool>());
+  EXPECT_TRUE(j["external_angle_deg"].is_number()) << j.dump();
+  EXPECT_TRUE(std::filesystem::exists(dir / "pile" / "final.vtp"));
+  // The last state is what `repose` reads back: the same angles from final.vtp.
+  r = run_clumpkit("repose " + q(dir / "pile" / "final.vtp") + " --preset quick --clump " + q(dir / "clump.json") + " --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto k = nlohmann::json::parse(r.out);
+  EXPECT_NEAR(k["external_angle_deg"].get<double>(), j["external_angle_deg"].get<double>(), 1e-6);
+}
+
+INSTANTIATE_TEST_SUITE_P(Sesame, FittedSesameOnQuick,
+                         ::testing::Combine(::testing::Values(9, 15, 28), ::testing::Bool()),
+                         [](const auto& info) {
+                           return std::to_string(std::get<0>(info.param)) + (std::get<1>(info.param) ? "SpheresWithMass" : "Spheres");
+                         });
+
+TEST(CliPile, PrintsItsPlanAndCostAndStartsAnHourLongPileOnlyWhenTold) {
+  const auto dir = test::scratch_dir();
+  const std::string paper9 = test::source_path("examples/paper9.json");
+  // The default is the study's box: minutes.
+  auto r = run_clumpkit("pile " + paper9 + " --dry-run -o " + q(dir / "s"));
+  ASSERT_EQ(r.status, 0) << r.out << r.err;
+  EXPECT_NE((r.out + r.err).find("(scale 0.4, preset study)"), std::string::npos) << r.out << r.err;
+  EXPECT_NE((r.out + r.err).find(" min on "), std::string::npos) << r.out << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "s" / "result.json"));
+  // The laboratory's box: hours. In a log (no terminal to ask) it says so; --dry-run stops before the work.
+  r = run_clumpkit("pile " + paper9 + " --preset paper --threads 2 --dry-run -o " + q(dir / "p") + " < /dev/null");
+  ASSERT_EQ(r.status, 0) << r.out << r.err;
+  EXPECT_NE((r.out + r.err).find(" h on 2 threads"), std::string::npos) << r.out << r.err;
+  EXPECT_NE((r.out + r.err).find("warning: this pile is estimated at about"), std::string::npos) << r.out << r.err;
+  EXPECT_NE((r.out + r.err).find("no terminal to ask"), std::string::npos) << r.out << r.err;
+  r = run_clumpkit("pile " + paper9 + " --preset paper --yes --dry-run -o " + q(dir / "p") + " < /dev/null");
+  EXPECT_EQ((r.out + r.err).find("warning: this pile is estimated"), std::string::npos) << r.out << r.err;
+  // A knob the blow-up message names has its flag, checked as its config key.
+  r = run_clumpkit("pile " + paper9 + " --time-step-fraction 2 --dry-run -o " + q(dir / "t"));
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE((r.out + r.err).find("time_step_fraction"), std::string::npos) << r.out << r.err;
+  r = run_clumpkit("pile " + paper9 + " --shear-modulus 1e7 --time-step-fraction 0.15 --dry-run -o " + q(dir / "t"));
+  ASSERT_EQ(r.status, 0) << r.out << r.err;
+}
+
+}  // namespace
