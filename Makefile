@@ -1,11 +1,11 @@
-# The README's two commands, plus `make bench`. Each installs what is missing, configures and builds.
+# The README's two commands, plus `make check` (CI), `make install` and `make bench`. Each installs what is missing, configures and builds.
 BUILD ?= build
 SAN_BUILD ?= build-san
 FUZZ_SECONDS ?= 600
 JOBS  ?= $(shell nproc)
 CLUMPKIT = $(BUILD)/tools/clumpkit
 
-.PHONY: all deps configure build run test test-fast sanitize fuzz bench clean
+.PHONY: all deps configure build install run test test-fast check sanitize fuzz bench clean
 
 all: build
 
@@ -18,12 +18,20 @@ configure: deps
 build: configure
 	@cmake --build $(BUILD) -j $(JOBS)
 
+# The clumpkit command into PREFIX/bin (default /usr/local).
+PREFIX ?= /usr/local
+install: build
+	@cmake --install $(BUILD) --prefix $(PREFIX)
+
 run: build
 	@bash scripts/run-sesame $(CLUMPKIT)
 
-# What CI runs: every test of the Release build, then the sanitizer build's fast tests and 20 s
-# of each fuzz harness (scripts/sanitize, scripts/fuzz; SAN_BUILD folder).
-test: test-fast sanitize
+# What a newcomer runs: the Release build and every one of its tests.
+test: test-fast
+
+# What CI runs: `make test`, then the sanitizer build's fast tests and 20 s of each fuzz harness
+# (scripts/sanitize, scripts/fuzz; SAN_BUILD folder).
+check: test-fast sanitize
 	@bash scripts/fuzz $(SAN_BUILD) 20
 
 # ctest runs two tests at once on two cores, so a two-thread test shares a core: OpenMP's spinning

@@ -1,5 +1,7 @@
 add_library(clumpkit_shape
   src/atomic_file.cpp
+  src/value_text.cpp
+  src/fit_ladder.cpp
   src/input_file.cpp
   src/progress.cpp
   src/units.cpp

@@ -1,4 +1,4 @@
-// clumpkit fit MESH -n N|auto -o CLUMP.json
+// clumpkit fit MESH -n N|N1,N2,...|auto -o CLUMP.json
 #include "cli.hpp"
 #include "progress_line.hpp"
 #include "clumpkit/bounds.hpp"
@@ -7,6 +7,7 @@
 #include "clumpkit/shape/clump_document.hpp"
 #include "clumpkit/shape/fit_auto.hpp"
 #include "clumpkit/shape/fit_clump.hpp"
+#include "clumpkit/shape/fit_ladder.hpp"
 #include "clumpkit/shape/mesh_health.hpp"
 #include "clumpkit/shape/mesh_io.hpp"
 #include "clumpkit/shape/mesh_properties.hpp"
@@ -15,10 +16,12 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 #include <memory>
 #include <optional>
+#include <sstream>
 #include <unistd.h>
 
 namespace clumpkit::cli {
@@ -33,7 +36,9 @@ const TimeStepMaterial material_defaults{};
 struct FitArgs {
   std::string mesh, count = "", output, units = "mm", containment = "inside", mass;
   std::optional<double> min_radius, tolerance, density;  // not given: the documented defaults
-  double waviness = fit_defaults.waviness_weight, inertia = fit_defaults.inertia_weight, target = 0;
+  double waviness = fit_defaults.waviness_weight, inertia = fit_defaults.inertia_weight;
+  std::optional<double> target;  // -n auto: default_target_precision
+  std::optional<int> max_spheres;
   double shear_modulus = material_defaults.shear_modulus, poisson = material_defaults.poisson_ratio;
   std::uint64_t seed = fit_defaults.seed;
   int volume_samples = fit_defaults.volume_samples, surface_samples = fit_defaults.surface_samples;
@@ -58,35 +63,133 @@ void check_fit_numbers(const FitArgs& a) {
                             "1% of r_eq", *a.tolerance));
 }
 
+// -n: one count, 'auto', or a list "9,15,28" (each 1 to 1000).
+std::vector<int> parse_counts(const std::string& text) {
+  std::vector<int> counts;
+  std::stringstream ss(text);
+  for (std::string item; std::getline(ss, item, ',');) {
+    int n = 0;
+    try {
+      std::size_t used = 0;
+      n = std::stoi(item, &used);
+      if (used != item.size()) throw std::invalid_argument("trailing");
+    } catch (const std::exception&) {
+      throw Error(fmt::format("-n '{}' is not a sphere count; give a whole number, a list (9,15,28) or 'auto'", text));
+    }
+    if (n < 1 || n > 1000) throw Error(fmt::format("-n {} is out of range; use 1 to 1000 spheres", n));
+    if (std::find(counts.begin(), counts.end(), n) != counts.end()) throw Error(fmt::format("-n '{}' names {} twice", text, n));
+    counts.push_back(n);
+  }
+  if (counts.empty()) throw Error("-n is empty; give a sphere count, a list (9,15,28) or 'auto'");
+  return counts;
+}
+
+// STEM-SUFFIX beside `out` (s.json -> s-ladder.csv).
+std::filesystem::path beside(const std::filesystem::path& out, const std::string& suffix) {
+  return out.parent_path() / (out.stem().string() + suffix);
+}
+
+struct FitContext {
+  const FitArgs& a;
+  const Mesh& mesh;
+  const FitOptions& options;
+  MassSpec mass;
+  TimeStepMaterial material;
+  double metres = 1;  // per mesh unit
+};
+
+// The clump document of one fit, with the notes and the record `clumpkit fit` writes.
+ClumpDocument fitted_document(const FitContext& f, const FitResult& result, const std::string& n_text, const AutoFit* search) {
+  const FitArgs& a = f.a;
+  const int n = static_cast<int>(result.spheres.size());
+  ClumpDocument doc = make_clump_document(f.mesh, result.spheres, f.mass, f.material);
+  if (result.min_radius < result.default_min_radius)
+    doc.notes.push_back(fmt::format("minimum radius {:.4g} {}: spheres of the default T/4 ({:.4g} {}) do not fit {} "
+                                    "times or cannot reach {:.0f} % of the volume, so it was lowered (it sets the DEM "
+                                    "time step)",
+                                    result.min_radius / f.metres, a.units, result.default_min_radius / f.metres, a.units, n,
+                                    100 * fit_defaults.min_reach));
+  for (const std::string& note : fit_notes(result)) doc.notes.push_back(note);
+  doc.source_mesh.path = a.mesh;
+  doc.source_mesh.hash_fnv1a64 = file_hash(a.mesh);
+  doc.source_mesh.file_units = a.units;
+  doc.source_mesh.properties = mesh_properties(f.mesh);
+  FitRecord record = fit_record(result, f.options);
+  record.n = n_text;
+  if (search) record.target_precision = search->target, record.target_reached = search->reached;
+  doc.fit = record;
+  return doc;
+}
+
+// Writes the clump file and (unless --no-preview) its preview; returns the preview's path or "".
+std::string write_fitted(const FitContext& f, const ClumpDocument& doc, const std::filesystem::path& out) {
+  write_clump_file(out, doc);
+  if (f.a.no_preview) return "";
+  const auto preview = std::filesystem::path(out).replace_extension(".svg");
+  write_file_atomically(preview, clump_preview_svg(doc.clump, &f.mesh,
+                                                   fmt::format("{}: {} spheres, precision {:.3f}", f.a.mesh, doc.clump.spheres.size(),
+                                                               doc.metrics->precision)));
+  return preview.string();
+}
+
+void print_minimum_radius(const FitContext& f, const FitResult& result) {
+  const int n = static_cast<int>(result.spheres.size());
+  fmt::print("minimum radius        {:.4g} {}{}\n", result.min_radius / f.metres, f.a.units,
+             f.a.min_radius ? " (--min-radius)"
+             : result.min_radius < result.default_min_radius
+                 ? fmt::format(" (T/4 = {:.4g} {} lowered so that {} spheres fit and reach {:.0f} % of the volume)",
+                               result.default_min_radius / f.metres, f.a.units, n, 100 * fit_defaults.min_reach)
+                 : std::string(" (T/4)"));
+}
+
+// The ladder as a table on stdout and as STEM-ladder.csv and STEM-ladder.svg.
+void write_ladder(const FitContext& f, const std::vector<LadderRow>& rows, const std::filesystem::path& out) {
+  fmt::print("\n  N  precision  inertia error  time step   fit s\n");
+  for (const auto& r : rows) {
+    if (r.precision > 0)
+      fmt::print("{:>3}  {:9.4f}  {:13.3f}  {:9.3g}  {:6.1f}{}\n", r.spheres, r.precision, r.inertia_error, r.time_step, r.fit_seconds,
+                 r.note.empty() ? "" : "  " + r.note);
+    else
+      fmt::print("{:>3}  does not fit: {}\n", r.spheres, r.note);
+  }
+  write_file_atomically(beside(out, "-ladder.csv"), ladder_csv(rows));
+  write_file_atomically(beside(out, "-ladder.svg"), ladder_svg(rows, fmt::format("{}: precision, inertia and time step against N", f.a.mesh)));
+  fmt::print("the table: {} and {}\n", beside(out, "-ladder.csv").string(), beside(out, "-ladder.svg").string());
+}
+
 void run_fit(const FitArgs& a) {
   check_fit_numbers(a);
   const LengthUnit unit = parse_length_unit(a.units);
   const double s = metres_per(unit);
   const bool automatic = a.count == "auto";
-  int n = 0;
-  if (!automatic) {
-    try {
-      std::size_t used = 0;
-      n = std::stoi(a.count, &used);
-      if (used != a.count.size()) throw std::invalid_argument("trailing");
-    } catch (const std::exception&) {
-      throw Error(fmt::format("-n '{}' is not a sphere count; give a whole number or 'auto'", a.count));
-    }
-    if (n < 1 || n > 1000) throw Error(fmt::format("-n {} is out of range; use 1 to 1000 spheres", n));
-  } else if (!(a.target > 0 && a.target < 1)) {
-    throw Error("-n auto needs --target-precision P with 0 < P < 1 (e.g. 0.95)");
-  }
+  const std::vector<int> counts = automatic ? std::vector<int>{} : parse_counts(a.count);
+  const bool listed = counts.size() > 1;
+  if (!automatic && (a.target || a.max_spheres))
+    throw Error("--target-precision and --max-spheres belong to -n auto; give -n auto, or leave them out");
+  const double target = a.target.value_or(default_target_precision);
+  if (automatic && !(target > 0 && target < 1))
+    throw Error(fmt::format("--target-precision {} is out of range; give 0 < P < 1 (the default is {})", target, default_target_precision));
+  const int max_spheres = a.max_spheres.value_or(AutoFitOptions{}.max_spheres);
+  if (max_spheres < 1 || max_spheres > 1000) throw Error(fmt::format("--max-spheres {} is out of range; use 1 to 1000", max_spheres));
   const std::filesystem::path out(a.output);
   // Outputs of one command never collide with each other or with its input.
   if (!a.no_preview && std::filesystem::path(out).replace_extension(".svg") == out)
     throw Error(fmt::format("-o '{}': the clump file would be overwritten by its own .svg preview; give -o a .json "
                             "name (the preview goes beside it), or add --no-preview", a.output));
-  std::error_code same_ec;
-  if (std::filesystem::exists(out, same_ec) && std::filesystem::equivalent(out, a.mesh, same_ec))
-    throw Error(fmt::format("-o '{}' is the input mesh: writing the clump there would destroy it; choose another "
-                            "output path", a.output));
-  check_output_path(out);  // before the fit's minutes, not after them
-  if (!a.no_preview) check_output_path(std::filesystem::path(out).replace_extension(".svg"));
+  std::vector<std::filesystem::path> outputs;  // every clump file this command writes
+  if (listed)
+    for (int n : counts) outputs.push_back(beside(out, fmt::format("-{}.json", n)));
+  else
+    outputs.push_back(out);
+  for (const auto& o : outputs) {
+    std::error_code same_ec;
+    if (std::filesystem::exists(o, same_ec) && std::filesystem::equivalent(o, a.mesh, same_ec))
+      throw Error(fmt::format("-o '{}' is the input mesh: writing the clump there would destroy it; choose another "
+                              "output path", o.string()));
+    check_output_path(o);  // before the fit's minutes, not after them
+    if (!a.no_preview) check_output_path(std::filesystem::path(o).replace_extension(".svg"));
+  }
+  if (automatic || listed) check_output_path(beside(out, "-ladder.csv")), check_output_path(beside(out, "-ladder.svg"));
 
   Mesh mesh = load_mesh(a.mesh, unit);
   std::string warning;
@@ -110,63 +213,65 @@ void run_fit(const FitArgs& a) {
                           p.stages, p.evaluations, p.objective, p.precision_estimate));
   };
   const ClumpFitter fitter(mesh, opt);
-  MassSpec spec;
-  if (!a.mass.empty()) spec.mass = parse_mass(a.mass);
-  spec.density = a.density;
-  const TimeStepMaterial material{a.shear_modulus, a.poisson};
+  FitContext f{a, mesh, opt, {}, {a.shear_modulus, a.poisson}, s};
+  if (!a.mass.empty()) f.mass.mass = parse_mass(a.mass);
+  f.mass.density = a.density;
+
+  if (listed) {
+    // Each count fitted, written as STEM-N.json, and the table of all.
+    std::vector<LadderRow> rows;
+    for (std::size_t k = 0; k < counts.size(); ++k) {
+      const FitResult result = fitter.fit(counts[k]);
+      const ClumpDocument doc = fitted_document(f, result, std::to_string(counts[k]), nullptr);
+      const std::string preview = write_fitted(f, doc, outputs[k]);
+      line.say(fmt::format("  N={:<3} precision {:.4f}  ({:.2f} s): {}{}", counts[k], doc.metrics->precision, result.seconds,
+                           outputs[k].string(), preview.empty() ? "" : " and " + preview));
+      rows.push_back(ladder_row(doc, result.seconds));
+    }
+    write_ladder(f, rows, out);
+    return;
+  }
 
   FitResult result;
   std::optional<AutoFit> search;
   if (automatic) {
     AutoFitOptions ao;
+    ao.max_spheres = max_spheres;
     ao.on_fit = [&line](int count, double precision) {
       line.say(fmt::format("  N={:<3} {}", count, precision > 0 ? fmt::format("precision {:.4f}", precision) : std::string("does not fit")));
     };
-    search = fit_to_precision(fitter, a.target, ao);
+    if (!a.target) line.say(fmt::format("target precision {} (the default; --target-precision to choose)", default_target_precision));
+    search = fit_to_precision(fitter, target, ao);
     result = search->fit;
-    n = search->spheres;
     if (!search->reached)
       warn(fmt::format("precision {} not reached: {}; writing the best fit found, N = {} (precision {:.4f}); for more, "
-                       "use --containment free{}",
-                       a.target, search->stopped, n, search->precision,
-                       a.min_radius ? " or a smaller --min-radius" : ""));
+                       "use --containment free{}{}",
+                       target, search->stopped, search->spheres, search->precision,
+                       a.min_radius ? " or a smaller --min-radius" : "",
+                       search->stopped.find("largest count allowed") != std::string::npos ? ", or a larger --max-spheres" : ""));
   } else {
-    result = fitter.fit(n);
+    result = fitter.fit(counts.front());
   }
-  ClumpDocument doc = make_clump_document(mesh, result.spheres, spec, material);
+  const int n = static_cast<int>(result.spheres.size());
+  const ClumpDocument doc = fitted_document(f, result, a.count, search ? &*search : nullptr);
   if (!automatic) line.say(fmt::format("  N={:<3} precision {:.4f}  ({:.2f} s)", n, doc.metrics->precision, result.seconds));
-  if (result.min_radius < result.default_min_radius)
-    doc.notes.push_back(fmt::format("minimum radius {:.4g} {}: spheres of the default T/4 ({:.4g} {}) do not fit {} "
-                                    "times or cannot reach {:.0f} % of the volume, so it was lowered (it sets the DEM "
-                                    "time step)",
-                                    result.min_radius / s, a.units, result.default_min_radius / s, a.units, n,
-                                    100 * fit_defaults.min_reach));
-  for (const std::string& note : fit_notes(result)) doc.notes.push_back(note);
-  doc.source_mesh.path = a.mesh;
-  doc.source_mesh.hash_fnv1a64 = file_hash(a.mesh);
-  doc.source_mesh.file_units = a.units;
-  doc.source_mesh.properties = mesh_properties(mesh);
-  FitRecord record = fit_record(result, opt);
-  record.n = a.count;
-  record.target_precision = a.target;
-  if (search) record.target_reached = search->reached;
-  doc.fit = record;
-  write_clump_file(out, doc);
-  std::string preview;
-  if (!a.no_preview) {
-    preview = std::filesystem::path(out).replace_extension(".svg").string();
-    write_file_atomically(preview, clump_preview_svg(doc.clump, &mesh,
-                                                     fmt::format("{}: {} spheres, precision {:.3f}", a.mesh, n,
-                                                                 doc.metrics->precision)));
-  }
-  fmt::print("minimum radius        {:.4g} {}{}\n", result.min_radius / s, a.units,
-             a.min_radius ? " (--min-radius)"
-             : result.min_radius < result.default_min_radius
-                 ? fmt::format(" (T/4 = {:.4g} {} lowered so that {} spheres fit and reach {:.0f} % of the volume)",
-                               result.default_min_radius / s, a.units, n, 100 * fit_defaults.min_reach)
-                 : std::string(" (T/4)"));
+  const std::string preview = write_fitted(f, doc, out);
+  print_minimum_radius(f, result);
   print_clump_summary(doc, unit);
   fmt::print("wrote {}{}\n", a.output, preview.empty() ? "" : " and " + preview);
+  if (search) {
+    std::vector<LadderRow> rows;
+    for (const auto& step : search->tried) {
+      if (step.precision > 0) {
+        rows.push_back(ladder_row(fitted_document(f, step.fit, std::to_string(step.spheres), nullptr), step.fit.seconds));
+        if (step.spheres == search->spheres) rows.back().note = "chosen";
+      } else {
+        rows.push_back({.spheres = step.spheres, .note = step.error});
+      }
+    }
+    std::sort(rows.begin(), rows.end(), [](const LadderRow& x, const LadderRow& y) { return x.spheres < y.spheres; });
+    write_ladder(f, rows, out);
+  }
 }
 
 }  // namespace
@@ -191,7 +296,9 @@ void add_fit_command(CLI::App& app, Status&) {
   auto a = std::make_shared<FitArgs>();
   CLI::App* cmd = app.add_subcommand("fit", "fit an N-sphere clump to a closed mesh and write the clump file");
   cmd->add_option("MESH", a->mesh, "closed mesh (any format assimp reads)")->required();
-  cmd->add_option("-n,--spheres", a->count, "sphere count, or 'auto' with --target-precision")->required();
+  cmd->add_option("-n,--spheres", a->count, "sphere count; a list (9,15,28: each written as OUT-N.json, with a table of all); or "
+                                            "'auto' (the smallest N reaching --target-precision)")
+      ->required();
   cmd->add_option("-o,--output", a->output, "clump file to write (JSON, SI units); a preview .svg goes beside it")
       ->required();
   add_units_option(*cmd, a->units);
@@ -204,7 +311,9 @@ void add_fit_command(CLI::App& app, Status&) {
   cmd->add_option("--tolerance", a->tolerance, "how far a sphere may stick out, mesh units (default 1% of r_eq)");
   cmd->add_option("--waviness-weight", a->waviness, "weight of the surface-waviness term")->default_val(fit_defaults.waviness_weight);
   cmd->add_option("--inertia-weight", a->inertia, "weight of the inertia-mismatch term")->default_val(fit_defaults.inertia_weight);
-  cmd->add_option("--target-precision", a->target, "with -n auto: the smallest N reaching this precision");
+  cmd->add_option("--target-precision", a->target,
+                  fmt::format("with -n auto: the smallest N reaching this precision (default {})", default_target_precision));
+  cmd->add_option("--max-spheres", a->max_spheres, "with -n auto: the largest N tried (default 100)");
   cmd->add_option("--mass", a->mass, "mass of one real particle: 2.7mg, 0.0027g or 2.7e-6kg");
   cmd->add_option("--density", a->density, "density of the real particle, kg/m^3 (default 1000)");
   cmd->add_option("--shear-modulus", a->shear_modulus, "G for the stated Rayleigh time step, Pa")->default_val(material_defaults.shear_modulus);

@@ -4,6 +4,7 @@
 #include "progress_line.hpp"
 
 #include "clumpkit/error.hpp"
+#include "clumpkit/value_text.hpp"
 #include "clumpkit/study/pile_jobs.hpp"
 
 #include <fmt/format.h>
@@ -26,21 +27,23 @@ std::function<void(const dem::PilingProgress&)> pile_progress(ProgressLine& line
 
 std::string repose_summary(const dem::ReposeResult& r) {
   const auto side = [](const dem::SlopeFit& f) {
-    return std::isfinite(f.angle_deg) ? fmt::format("{:.1f} ± {:.1f} over {} bins", f.angle_deg, f.angle_se_deg, f.points)
+    return std::isfinite(f.angle_deg) ? fmt::format("{} over {} bins", plus_minus(f.angle_deg, f.angle_se_deg, ""), f.points)
                                       : std::string("none");
   };
-  std::string s = fmt::format("internal angle {:.1f} ± {:.1f}° (left {}; right {})\nexternal angle {:.1f} ± {:.1f}° (left {}; right {})\n",
-                              r.internal.mean_deg(), r.internal.se_deg(), side(r.internal.left), side(r.internal.right),
-                              r.external.mean_deg(), r.external.se_deg(), side(r.external.left), side(r.external.right));
+  std::string s = fmt::format("internal angle {} (left {}; right {})\nexternal angle {} (left {}; right {})\n",
+                              plus_minus(r.internal.mean_deg(), r.internal.se_deg()), side(r.internal.left), side(r.internal.right),
+                              plus_minus(r.external.mean_deg(), r.external.se_deg()), side(r.external.left), side(r.external.right));
   double ilo = INFINITY, ihi = -INFINITY, elo = INFINITY, ehi = -INFINITY;
   for (const auto& v : r.sensitivity) {
     if (std::isfinite(v.internal_deg)) ilo = std::min(ilo, v.internal_deg), ihi = std::max(ihi, v.internal_deg);
     if (std::isfinite(v.external_deg)) elo = std::min(elo, v.external_deg), ehi = std::max(ehi, v.external_deg);
   }
+  const auto span = [](double lo, double hi) {
+    return lo <= hi ? fmt::format("{:.1f} to {:.1f}°", lo, hi) : std::string("none");
+  };
   if (!r.sensitivity.empty())
-    s += fmt::format("read-out sensitivity (bins 0.5-2 d_eq, bands 0.15-0.25 trimmed): internal {:.1f} to {:.1f}°, external {:.1f} "
-                     "to {:.1f}°\n",
-                     ilo, ihi, elo, ehi);
+    s += fmt::format("read-out sensitivity (bins 0.5-2 d_eq, bands 0.15-0.25 trimmed): internal {}, external {}\n", span(ilo, ihi),
+                     span(elo, ehi));
   return s;
 }
 

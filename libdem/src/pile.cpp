@@ -28,9 +28,10 @@ std::string pile_fingerprint(const PilingConfig& c, const shape::Clump& clump, P
 
 namespace {
 
-// What run_pile and collect_pile write beside a pile: result.json and profile.svg.
+// What run_pile and collect_pile write beside a pile: result.json, profile.svg and pile.toml.
 ReposeResult finish_pile(ReposeResult r, const PilingConfig& c, const shape::Clump& clump, const PileRequest& request) {
   r.fingerprint = pile_fingerprint(c, clump, request.engine);
+  write_file_atomically(request.dir / "pile.toml", piling_config_toml(c));
   write_file_atomically(request.dir / "result.json", repose_json(r, c));
   write_file_atomically(request.dir / "profile.svg", repose_svg(r, c));
   return r;
@@ -59,6 +60,8 @@ ReposeResult collect_pile(const PilingConfig& c, const shape::Clump& clump, cons
 
 ReposeResult run_pile(const PilingConfig& c, const shape::Clump& clump, const PileRequest& request) {
   check_piling_engine(request.engine, request.processes);
+  std::filesystem::create_directories(request.dir);
+  write_file_atomically(request.dir / "pile.toml", piling_config_toml(c));  // what `clumpkit repose DIR` measures with
   ReposeResult r;
   if (request.engine == PilingEngine::liggghts) {
     r = run_piling_liggghts(c, clump, deck_options(request));

@@ -1,6 +1,7 @@
 // profile.svg: a side view of the final state through the front glass (as the laboratory's
 // photographs show a pile), the surface profiles, the bins each fit used and its line.
 #include "clumpkit/dem/piling_readout.hpp"
+#include "clumpkit/value_text.hpp"
 
 #include <fmt/format.h>
 
@@ -57,9 +58,9 @@ std::string repose_svg(const ReposeResult& r, const PilingConfig& c) {
   line(r.internal.right, "#1060c0");
   line(r.external.left, "#c02020");
   line(r.external.right, "#c02020");
-  s += fmt::format("<text x=\"{:.1f}\" y=\"{:.1f}\">internal {:.1f}° (blue), external {:.1f}° (red), fitted bins marked; {} seeds, "
+  s += fmt::format("<text x=\"{:.1f}\" y=\"{:.1f}\">internal {} (blue), external {} (red), fitted bins marked; {} seeds, "
                    "box {:.0f} x {:.0f} x {:.0f} mm (scale {:g})</text>\n",
-                   margin, 2 * margin + Hpx + 10, r.internal.mean_deg(), r.external.mean_deg(), r.particles, c.L() * 1e3,
+                   margin, 2 * margin + Hpx + 10, value_or_none(r.internal.mean_deg()), value_or_none(r.external.mean_deg()), r.particles, c.L() * 1e3,
                    c.H() * 1e3, c.W() * 1e3, c.scale);
   return s + "</svg>\n";
 }

@@ -86,6 +86,36 @@ std::vector<ReadoutVariant> repose_sensitivity(const PilingConfig& c, const std:
   return out;
 }
 
+void check_state_is_a_pile_of(const PilingConfig& c, const std::vector<SeedSphere>& state, const std::string& what) {
+  if (state.empty()) throw Error(fmt::format("{}: no seeds in the state", what));
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(INFINITY), hi = -lo;
+  double r_max = 0;
+  int on_plates = 0;
+  for (const SeedSphere& s : state) {
+    const Eigen::Vector3d x = s.xyzr.head<3>();
+    lo = lo.cwiseMin(x), hi = hi.cwiseMax(x), r_max = std::max(r_max, s.xyzr[3]);
+    if (x.z() > c.divider() && (x.x() < c.plate() || x.x() > c.L() - c.plate())) ++on_plates;
+  }
+  const double strike = c.divider() + c.fill();  // no sphere centre stays above it after the strike-off
+  const std::string box = fmt::format("the box {:.1f} x {:.1f} x {:.1f} mm (scale {:g})", c.L() * 1e3, c.H() * 1e3, c.W() * 1e3, c.scale);
+  const std::string fix = "give the preset, config and scale the pile ran with (--preset, --config, --scale), or the pile's directory";
+  const double tol = 2 * r_max;
+  if ((lo.array() < -tol).any() || hi.x() > c.L() + tol || hi.y() > c.W() + tol)
+    throw Error(fmt::format("{}: seeds lie outside {} (centres x {:.1f} to {:.1f} mm, y {:.1f} to {:.1f} mm): it is not this box's pile; {}",
+                            what, box, lo.x() * 1e3, hi.x() * 1e3, lo.y() * 1e3, hi.y() * 1e3, fix));
+  if (hi.x() - lo.x() < 0.5 * c.L() || hi.y() - lo.y() < 0.5 * c.W())
+    throw Error(fmt::format("{}: the seeds fill only x {:.1f} to {:.1f} mm, y {:.1f} to {:.1f} mm of {}: a smaller box's pile; {}", what,
+                            lo.x() * 1e3, hi.x() * 1e3, lo.y() * 1e3, hi.y() * 1e3, box, fix));
+  if (hi.z() > strike + tol)
+    throw Error(fmt::format("{}: seeds stand up to {:.1f} mm, above the strike-off level {:.1f} mm of {}: a state from before the "
+                            "strike-off (the fill), not a drained pile; give the pile's final state (final.vtp, or its last frame), or {}",
+                            what, hi.z() * 1e3, strike * 1e3, box, fix));
+  if (on_plates == 0)
+    throw Error(fmt::format("{}: no seed rests on either plate (above z = {:.1f} mm, within {:.1f} mm of an end wall) of {}: not a drained "
+                            "pile (a pour), so there is no internal slope to measure",
+                            what, c.divider() * 1e3, c.plate() * 1e3, box));
+}
+
 void read_out(const PilingConfig& c, const std::vector<SeedSphere>& state, double d_eq, ReposeResult& r) {
   RestingSpheres rest = resting_spheres(state, c.moving_speed);
   r.seeds_in_state = rest.seeds;

@@ -4,6 +4,7 @@
 #include "clumpkit/dem/checkpoint.hpp"
 #include "clumpkit/dem/piling_liggghts.hpp"
 #include "clumpkit/error.hpp"
+#include "clumpkit/value_text.hpp"
 #include "clumpkit/study/job_pool.hpp"
 
 #include <fmt/format.h>
@@ -38,9 +39,9 @@ int threads_per_pile(int configured, int jobs) {
 std::string pile_line(const std::string& label, const dem::ReposeResult& r, const std::string& how) {
   if (r.failed) return fmt::format("{}: failed{}", label, how);
   if (r.pending) return fmt::format("{}: pending{}", label, how);
-  return fmt::format("{}: internal {:.1f} ± {:.1f}°, external {:.1f} ± {:.1f}°, bulk {:.0f} kg/m³, {} seeds, {:.0f} s{}", label,
-                     r.internal.mean_deg(), r.internal.se_deg(), r.external.mean_deg(), r.external.se_deg(), r.bulk_density,
-                     r.particles, r.wall_seconds, how);
+  return fmt::format("{}: internal {}, external {}, bulk {:.0f} kg/m³, {} seeds, {:.0f} s{}", label,
+                     plus_minus(r.internal.mean_deg(), r.internal.se_deg()), plus_minus(r.external.mean_deg(), r.external.se_deg()),
+                     r.bulk_density, r.particles, r.wall_seconds, how);
 }
 
 void check_pile_options(const PileJobOptions& o) {

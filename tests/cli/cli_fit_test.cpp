@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <fstream>
 
 using namespace clumpkit;
@@ -70,6 +71,45 @@ TEST(CliFit, AutoCountReachesTheTarget) {
   const auto j = read_json(dir / "auto.json");
   EXPECT_GE(j["metrics"]["precision"].get<double>(), 0.7);
   EXPECT_LE(j["spheres"].size(), 15u);
+  // The ladder it climbed, as a table: every count tried once, the chosen one marked.
+  const std::string csv = test::read_text(dir / "auto-ladder.csv");
+  EXPECT_EQ(csv.substr(0, csv.find('\n')), "spheres,precision,inertia_error,time_step_s,fit_seconds,note");
+  EXPECT_NE(csv.find(std::to_string(j["spheres"].size()) + ","), std::string::npos) << csv;
+  EXPECT_NE(csv.find(",chosen"), std::string::npos) << csv;
+  EXPECT_TRUE(std::filesystem::exists(dir / "auto-ladder.svg"));
+}
+
+TEST(CliFit, AutoCountStopsAtTheCapAndWritesTheBestFit) {
+  // An unreachable target with a small cap: the climb ends at the cap, says so, and keeps the best.
+  const auto dir = test::scratch_dir();
+  const auto r = run_clumpkit("fit " + sesame + " -n auto --target-precision 0.99 --max-spheres 5 --no-preview -o " +
+                              q(dir / "auto.json") + quick);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.err.find("not reached"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("largest count allowed (5)"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--max-spheres"), std::string::npos) << r.err;
+  const auto j = read_json(dir / "auto.json");
+  EXPECT_LE(j["spheres"].size(), 5u);
+  const std::string csv = test::read_text(dir / "auto-ladder.csv");
+  for (const char* n : {"\n1,", "\n2,", "\n3,", "\n4,", "\n5,"}) EXPECT_NE(csv.find(n), std::string::npos) << n << csv;
+  EXPECT_EQ(csv.find("\n6,"), std::string::npos) << csv;
+}
+
+TEST(CliFit, AListOfCountsWritesEachClumpAndTheTable) {
+  const auto dir = test::scratch_dir();
+  const auto r = run_clumpkit("fit " + sesame + " -n 3,6 -o " + q(dir / "s.json") + quick);
+  ASSERT_EQ(r.status, 0) << r.err;
+  for (int n : {3, 6}) {
+    const auto j = read_json(dir / ("s-" + std::to_string(n) + ".json"));
+    EXPECT_EQ(j["spheres"].size(), static_cast<std::size_t>(n));
+    EXPECT_EQ(j["fit"]["settings"]["n"], std::to_string(n));
+    EXPECT_TRUE(std::filesystem::exists(dir / ("s-" + std::to_string(n) + ".svg")));
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir / "s.json"));
+  const std::string csv = test::read_text(dir / "s-ladder.csv");
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 3) << csv;
+  EXPECT_NE(r.out.find("inertia error"), std::string::npos) << r.out;
+  EXPECT_TRUE(std::filesystem::exists(dir / "s-ladder.svg"));
 }
 
 TEST(CliFit, BadRequests) {
@@ -81,7 +121,11 @@ TEST(CliFit, BadRequests) {
       {"fit " + sesame + " -n 0 -o " + q(dir / "x.json"), "out of range"},
       {"fit " + sesame + " -n 5000 -o " + q(dir / "x.json"), "out of range"},
       {"fit " + sesame + " -n many -o " + q(dir / "x.json"), "not a sphere count"},
-      {"fit " + sesame + " -n auto -o " + q(dir / "x.json"), "--target-precision"},
+      {"fit " + sesame + " -n auto --target-precision 1.5 -o " + q(dir / "x.json"), "--target-precision"},
+      {"fit " + sesame + " -n auto --max-spheres 0 -o " + q(dir / "x.json"), "--max-spheres"},
+      {"fit " + sesame + " -n 9 --target-precision 0.8 -o " + q(dir / "x.json"), "belong to -n auto"},
+      {"fit " + sesame + " -n 9,9 -o " + q(dir / "x.json"), "names 9 twice"},
+      {"fit " + sesame + " -n 9,x -o " + q(dir / "x.json"), "not a sphere count"},
       {"fit " + sesame + " -n 5 --min-radius 0.9 -o " + q(dir / "x.json"), "more than half the mesh thickness"},
       {"fit " + q(dir / "open.stl") + " -n 5 -o " + q(dir / "x.json"), "not a closed solid"},
       {"fit " + sesame + " -n 5 -o /nonexistent-dir/x.json", "does not exist"},

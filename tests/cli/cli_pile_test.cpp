@@ -4,6 +4,7 @@
 #include "support/run_command.hpp"
 #include "support/test_meshes.hpp"
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -34,11 +35,59 @@ TEST_P(FittedSesameOnQuick, PilesWithoutBlowingUpAndMeasuresBothSlopes) {
   EXPECT_TRUE(j["came_to_rest"].get<bool>());
   EXPECT_TRUE(j["external_angle_deg"].is_number()) << j.dump();
   EXPECT_TRUE(std::filesystem::exists(dir / "pile" / "final.vtp"));
-  // The last state is what `repose` reads back: the same angles from final.vtp.
-  r = run_clumpkit("repose " + q(dir / "pile" / "final.vtp") + " --preset quick --clump " + q(dir / "clump.json") + " --json");
+  // The pile's directory is what `repose` reads back: its final state, box and d_eq, the same angles.
+  r = run_clumpkit("repose " + q(dir / "pile") + " --json");
   ASSERT_EQ(r.status, 0) << r.err;
   const auto k = nlohmann::json::parse(r.out);
-  EXPECT_NEAR(k["external_angle_deg"].get<double>(), j["external_angle_deg"].get<double>(), 1e-6);
+  EXPECT_EQ(k["external_angle_deg"], j["external_angle_deg"]);
+  EXPECT_EQ(k["internal_angle_deg"], j["internal_angle_deg"]);
+  EXPECT_EQ(k["box_mm"], j["box_mm"]);
+}
+
+TEST(CliRepose, ReadsThePilesOwnBoxAndRefusesAStateThatIsNotAPileOfTheBoxItMeasures) {
+  const auto dir = test::scratch_dir();
+  const std::string paper9 = test::source_path("examples/paper9.json");
+  auto r = run_clumpkit("pile " + paper9 + " --preset quick --threads 1 -o " + q(dir / "pile"));
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = test::read_json(dir / "pile" / "result.json");
+  // A frame inside the pile's directory: measured in the pile's box without options.
+  std::filesystem::path last;
+  for (const auto& e : std::filesystem::directory_iterator(dir / "pile" / "frames"))
+    if (e.path().filename().string().starts_with("frame_0") && e.path() > last) last = e.path();
+  r = run_clumpkit("repose " + q(last) + " --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["box_mm"], j["box_mm"]);
+  r = run_clumpkit("repose " + q(dir / "pile" / "final.vtp"));
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("the pile's own"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("nan"), std::string::npos) << r.out;
+  // The same state measured in the paper's box (a copy outside the pile's directory): refused, with the fix.
+  std::filesystem::copy_file(dir / "pile" / "final.vtp", dir / "loose.vtp");
+  r = run_clumpkit("repose " + q(dir / "loose.vtp"));
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("a smaller box's pile"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--preset"), std::string::npos) << r.err;
+  // In a smaller box than its own: seeds outside it.
+  r = run_clumpkit("repose " + q(dir / "loose.vtp") + " --preset quick --scale 0.1");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("seeds lie outside"), std::string::npos) << r.err;
+  // The first frame: the seeds still in the insertion region, above the strike-off level.
+  r = run_clumpkit("repose " + q(dir / "pile" / "frames" / "frame_00000.vtp"));
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("not a drained pile"), std::string::npos) << r.err;
+  // A pour: seeds spread over the floor of the box, nothing on the plates.
+  std::string pour = "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n76\nITEM: BOX BOUNDS ff ff ff\n0 0.04\n0 0.0068\n0 0.04\n"
+                     "ITEM: ATOMS id mol x y z radius\n";
+  for (int k = 0; k < 76; ++k)
+    pour += fmt::format("{} {} {} {} 0.0004 0.0004\n", k + 1, k + 1, 0.001 + 0.001 * (k / 2), k % 2 ? 0.0055 : 0.0013);
+  test::write_text(dir / "pour.dump", pour);
+  r = run_clumpkit("repose " + q(dir / "pour.dump") + " --preset quick");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("no seed rests on either plate"), std::string::npos) << r.err;
+  // A directory that is no pile's.
+  r = run_clumpkit("repose " + q(dir));
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("not a pile's"), std::string::npos) << r.err;
 }
 
 INSTANTIATE_TEST_SUITE_P(Sesame, FittedSesameOnQuick,

@@ -110,7 +110,7 @@ TEST(CliCalibrate, TinyRealCalibrationWritesItsReportAndReusesItsPiles) {
   const auto dir = test::scratch_dir();
   const std::string cmd = "calibrate " + test::source_path("examples/sesame9.json") +
                           " --measured-internal 35 --measured-external 30 --factor seed_seed.rolling_friction=0.02:0.08 "
-                          "--centre-points 2 --confirm 2 --jobs 2 --preset quick --scale 0.15 -o " +
+                          "--centre-points 2 --confirm 2 --jobs 2 --preset quick -o " +
                           test::shell_quote(dir / "cal");
   auto r = run_clumpkit(cmd);
   ASSERT_EQ(r.status, 0) << r.err << r.out;

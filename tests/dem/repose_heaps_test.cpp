@@ -225,3 +225,28 @@ TEST(ReposeHeaps, ResultJsonReadsBackForAStudyToReuse) {
   clump.spheres[0].radius = std::nextafter(clump.spheres[0].radius, 1.0);
   EXPECT_NE(piling_fingerprint(c, clump), before);
 }
+
+// A state is measured only in a box it can be a drained pile of: the built heap passes in its
+// own box; in a larger or smaller one, above the strike-off level, or with the plates bare it is
+// refused, each time with the reason.
+TEST(ReposeHeaps, AStateIsRefusedInABoxItCannotBeAPileOf) {
+  const PilingConfig c = study_piling_config();
+  const Heap h;
+  std::vector<SeedSphere> state;
+  for (const auto& q : build_heap(c, h)) state.push_back({q, static_cast<long>(state.size()), 0.0});
+  check_state_is_a_pile_of(c, state, "the heap");
+  PilingConfig larger = c;
+  larger.scale = 1.0;
+  clumpkit::test::expect_error([&] { check_state_is_a_pile_of(larger, state, "the heap"); }, "a smaller box's pile");
+  PilingConfig smaller = c;
+  smaller.scale = 0.2;
+  clumpkit::test::expect_error([&] { check_state_is_a_pile_of(smaller, state, "the heap"); }, "seeds lie outside");
+  auto high = state;
+  high.push_back({{0.5 * c.L(), 0.5 * c.W(), c.divider() + 3 * c.fill(), r}, static_cast<long>(high.size()), 0.0});
+  clumpkit::test::expect_error([&] { check_state_is_a_pile_of(c, high, "the heap"); }, "above the strike-off level");
+  std::vector<SeedSphere> pour;
+  for (const auto& s : state)
+    if (s.xyzr.z() < c.divider()) pour.push_back(s);
+  clumpkit::test::expect_error([&] { check_state_is_a_pile_of(c, pour, "the pour"); }, "no seed rests on either plate");
+  clumpkit::test::expect_error([&] { check_state_is_a_pile_of(c, {}, "nothing"); }, "no seeds");
+}

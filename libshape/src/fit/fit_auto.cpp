@@ -25,6 +25,7 @@ AutoFit fit_to_precision(const ClumpFitter& fitter, double target, const AutoFit
   if (!(target > 0 && target < 1))
     throw Error(fmt::format("the target precision must lie between 0 and 1 (got {}), e.g. 0.95", target));
   AutoFit out;
+  out.target = target;
   std::map<int, Fitted> cache;
   // The fit of n, once; nothing when n does not fit (the reason goes into `tried`).
   const auto fit = [&](int n) -> const Fitted* {
@@ -34,11 +35,11 @@ AutoFit fit_to_precision(const ClumpFitter& fitter, double target, const AutoFit
     try {
       Fitted f{fitter.fit(n), 0};
       f.precision = clump_metrics(canonical_clump(f.fit.spheres), fitter.mesh()).precision;
-      out.tried.push_back({n, f.precision, ""});
+      out.tried.push_back({n, f.precision, "", f.fit});
       if (options.on_fit) options.on_fit(n, f.precision);
       return &cache.emplace(n, std::move(f)).first->second;
     } catch (const Error& e) {
-      out.tried.push_back({n, 0, e.what()});
+      out.tried.push_back({n, 0, e.what(), {}});
       if (options.on_fit) options.on_fit(n, 0);
       return nullptr;
     }
@@ -53,11 +54,12 @@ AutoFit fit_to_precision(const ClumpFitter& fitter, double target, const AutoFit
   int fail = 0, pass = 0;
   double best = 0;
   int flat_steps = 0;
-  for (int n : ladder) {
-    if (n > options.max_spheres) {
-      out.stopped = fmt::format("the ladder's last count ({}) did not reach it", fail);
-      break;
-    }
+  if (options.max_spheres < 1) throw Error(fmt::format("the largest sphere count must be at least 1 (got {})", options.max_spheres));
+  std::vector<int> rungs;
+  for (int n : ladder)
+    if (n < options.max_spheres) rungs.push_back(n);
+  rungs.push_back(options.max_spheres);  // the cap is the last rung
+  for (int n : rungs) {
     const Fitted* f = fit(n);
     if (!f) {
       out.stopped = fmt::format("{} spheres do not fit ({})", n, out.tried.back().error);
@@ -74,6 +76,8 @@ AutoFit fit_to_precision(const ClumpFitter& fitter, double target, const AutoFit
       out.stopped = fmt::format("the precision stopped rising (best {:.4f}; {:.4f} at N = {})", best, f->precision, n);
       break;
     }
+    if (n == options.max_spheres)
+      out.stopped = fmt::format("the largest count allowed ({}) reaches only {:.4f}", n, f->precision);
   }
   if (pass > 0) {
     // Bisect for the smallest count that reaches the target; a count that does not fit counts

@@ -29,6 +29,12 @@ void read_out(const PilingConfig& c, const std::vector<SeedSphere>& state, doubl
 // Throws clumpkit::Error naming the file and what is missing.
 std::vector<SeedSphere> read_final_state(const std::filesystem::path& path);
 
+// Throws clumpkit::Error, naming `what` (the file) and the fix, when the state cannot be a
+// drained pile of this box: seeds outside the box, seeds that fill only a part of it (a smaller
+// box's pile, or the preset and scale not the pile's), seeds above the strike-off level (a state
+// of the fill, before the panels opened), or no seed on either plate (a pour: no internal slope).
+void check_state_is_a_pile_of(const PilingConfig& c, const std::vector<SeedSphere>& state, const std::string& what);
+
 // The equivalent-volume diameter of the seeds in a state: the median of the exact union
 // volumes of up to 25 of its seeds (for states without their clump file).
 double state_equivalent_diameter(const std::vector<SeedSphere>& state);

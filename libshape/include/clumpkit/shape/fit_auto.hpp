@@ -8,8 +8,13 @@
 
 namespace clumpkit::shape {
 
+// The target -n auto climbs to when none is given: 0.85, where the precision of the shipped seed
+// meshes flattens (sesame: 0.76 at 15 spheres, 0.86 at 28, then under 0.03 a rung of about 1.4
+// times the spheres and the cost; docs/fitting.md).
+constexpr double default_target_precision = 0.85;
+
 struct AutoFitOptions {
-  int max_spheres = 200;      // the ladder's last count
+  int max_spheres = 100;      // the largest count tried (the ladder's last rung at or below it)
   double min_gain = 0.002;    // climbing stops when two ladder steps in a row raise the best precision by less
   std::function<void(int spheres, double precision)> on_fit;  // after each count fitted
 };
@@ -18,9 +23,11 @@ struct AutoFitStep {
   int spheres = 0;
   double precision = 0;  // 1 - |C △ T| / |T| (clump_metrics); 0 when the count did not fit
   std::string error;     // why the count did not fit, "" when it did
+  FitResult fit;         // the fit, when the count fitted
 };
 
 struct AutoFit {
+  double target = 0;        // the precision asked for
   int spheres = 0;          // the count chosen
   FitResult fit;            // its fit
   double precision = 0;     // its precision
@@ -29,8 +36,8 @@ struct AutoFit {
   std::string stopped;      // why the search ended
 };
 
-// Climbs the ladder 1, 2, 3, 4, 6, 8, 11, 15, 20, 28, 38, 50, 70, 100, 140, 200 (about 1.4x
-// apart) until a count reaches `target`, then bisects down to the smallest count that reaches
+// Climbs the ladder 1, 2, 3, 4, 6, 8, 11, 15, 20, 28, 38, 50, 70, 100 (about 1.4x apart; on to
+// 1000 with a larger max_spheres, the cap itself its last rung) until a count reaches `target`, then bisects down to the smallest count that reaches
 // it. Every count is fitted once (cached). The climb stops early when the best precision stops
 // rising (less than min_gain over two steps) or a count does not fit; the result is then the
 // best fit found, with `reached` false and `stopped` saying why. Throws clumpkit::Error only
