@@ -1,5 +1,7 @@
 #pragma once
 // Shared pieces of the `clumpkit` subcommands.
+#include "clumpkit/shape/mesh.hpp"
+
 #include <CLI/CLI.hpp>
 
 #include <string>
@@ -32,5 +34,9 @@ double parse_mass(const std::string& text);
 
 // Warnings go to stderr as "warning: ...".
 void warn(const std::string& message);
+
+// A mesh file loaded in `units`, its loader's warnings (an implausible size for the unit, primitives
+// ignored) printed as warnings naming the file.
+shape::Mesh load_mesh_warned(const std::string& path, const std::string& units);
 
 }  // namespace clumpkit::cli

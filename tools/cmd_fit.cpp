@@ -191,7 +191,7 @@ void run_fit(const FitArgs& a) {
   }
   if (automatic || listed) check_output_path(beside(out, "-ladder.csv")), check_output_path(beside(out, "-ladder.svg"));
 
-  Mesh mesh = load_mesh(a.mesh, unit);
+  Mesh mesh = load_mesh_warned(a.mesh, a.units);
   std::string warning;
   require_closed_solid(mesh, fmt::format("'{}'", a.mesh), &warning);
   if (!warning.empty()) warn(warning);

@@ -26,7 +26,7 @@ void run_info(const InfoArgs& a) {
   ClumpDocument doc = read_clump_file(a.clump);
   const LengthUnit unit = parse_length_unit(a.units);
   if (!a.against.empty()) {
-    Mesh mesh = load_mesh(a.against, unit);
+    Mesh mesh = load_mesh_warned(a.against, a.units);
     std::string warning;
     require_closed_solid(mesh, fmt::format("'{}'", a.against), &warning);
     if (!warning.empty()) warn(warning);

@@ -33,12 +33,7 @@ struct MeshArgs {
   int rings = 0, segments = 0;
 };
 
-Mesh load_with_warnings(const MeshArgs& a) {
-  LoadReport rep;
-  Mesh m = load_mesh(a.file, parse_length_unit(a.units), &rep);
-  for (const auto& w : rep.warnings) warn(a.file + ": " + w);
-  return m;
-}
+Mesh load_with_warnings(const MeshArgs& a) { return load_mesh_warned(a.file, a.units); }
 
 std::string yes_no(bool b) { return b ? "yes" : "no"; }
 

@@ -113,7 +113,7 @@ void study(const StudyArgs& a) {
   spec.seed_mass = parse_mass(a.mass);
   spec.dir = choice.dir;
 
-  shape::Mesh mesh = shape::load_mesh(a.mesh, shape::parse_length_unit(a.units));
+  shape::Mesh mesh = load_mesh_warned(a.mesh, a.units);
   std::string warning;
   shape::require_closed_solid(mesh, fmt::format("'{}'", a.mesh), &warning);
   if (!warning.empty()) warn(warning);

@@ -3,6 +3,7 @@
 #include "clumpkit/atomic_file.hpp"
 #include "clumpkit/error.hpp"
 #include "clumpkit/progress.hpp"
+#include "clumpkit/shape/mesh_io.hpp"
 
 #include <chrono>
 #include <cstdio>
@@ -19,6 +20,13 @@ CLI::Option* add_units_option(CLI::App& cmd, std::string& units) {
 }
 
 void warn(const std::string& message) { std::cerr << "warning: " << message << "\n"; }
+
+shape::Mesh load_mesh_warned(const std::string& path, const std::string& units) {
+  shape::LoadReport report;
+  shape::Mesh mesh = shape::load_mesh(path, shape::parse_length_unit(units), &report);
+  for (const auto& w : report.warnings) warn(path + ": " + w);
+  return mesh;
+}
 
 namespace {
 

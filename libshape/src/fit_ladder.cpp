@@ -57,8 +57,13 @@ std::string ladder_svg(const std::vector<LadderRow>& rows, const std::string& ti
     s += fmt::format("<text x=\"{:.1f}\" y=\"{:.1f}\" text-anchor=\"end\">{:.1f}</text>\n", left - 6, Y(v) + 4, v);
   for (int k = 0; k <= 4; ++k)
     s += fmt::format("<text x=\"{:.1f}\" y=\"{:.1f}\">{:.2g} µs</text>\n", left + pw + 6, Yt(dt_max * k / 4) + 4, dt_max * k / 4 * 1e6);
-  for (const auto& r : fitted)
-    s += fmt::format("<text x=\"{:.1f}\" y=\"{:.1f}\" text-anchor=\"middle\">{}</text>\n", X(r.spheres), top + ph + 16, r.spheres);
+  double last_label = -1e9;  // N labels at least 22 px apart (the ladder's bisection packs counts together)
+  for (std::size_t k = 0; k < fitted.size(); ++k) {
+    const double x = X(fitted[k].spheres);
+    if (x - last_label < 22 && k + 1 != fitted.size()) continue;
+    s += fmt::format("<text x=\"{:.1f}\" y=\"{:.1f}\" text-anchor=\"middle\">{}</text>\n", x, top + ph + 16, fitted[k].spheres);
+    last_label = x;
+  }
   s += fmt::format("<text x=\"{:.1f}\" y=\"{:.1f}\" text-anchor=\"middle\">spheres N</text>\n", left + pw / 2, H - 12);
   const auto series = [&](auto y, const char* colour, const char* dash) {
     std::string pts;
@@ -77,7 +82,7 @@ std::string ladder_svg(const std::vector<LadderRow>& rows, const std::string& ti
       s += fmt::format("<circle cx=\"{:.1f}\" cy=\"{:.1f}\" r=\"7\" fill=\"none\" stroke=\"black\"/>\n", X(r.spheres), Y(r.precision));
   s += fmt::format("<text x=\"{}\" y=\"{}\" fill=\"#1f4e8c\">precision</text><text x=\"{}\" y=\"{}\" fill=\"#c02020\">inertia error "
                    "(worst axis, mass-matched)</text><text x=\"{}\" y=\"{}\" fill=\"#2a8a2a\">time step (right axis)</text>\n",
-                   left + 10, top - 8, left + 90, top - 8, left + 330, top - 8);
+                   left + 10, top - 8, left + 100, top - 8, left + 390, top - 8);
   return s + "</svg>\n";
 }
 

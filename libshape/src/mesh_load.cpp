@@ -171,7 +171,29 @@ Mesh load_mesh(const std::filesystem::path& path, LengthUnit unit, LoadReport* r
       i = used[i];
     }
   compact.faces = std::move(mesh.faces);
+  if (auto w = implausible_size_warning(compact, unit); !w.empty()) rep.warnings.push_back(std::move(w));
   return compact;
+}
+
+std::string implausible_size_warning(const Mesh& mesh, LengthUnit unit) {
+  if (mesh.vertices.empty()) return "";
+  Eigen::Vector3d lo = mesh.vertices.front(), hi = lo;
+  for (const auto& v : mesh.vertices) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
+  const double extent = (hi - lo).maxCoeff();  // m
+  constexpr double smallest = 5e-5, largest = 0.5;  // a particle: a fine powder grain to a boulder
+  if (extent >= smallest && extent <= largest) return "";
+  // The unit that puts the extent nearest a seed's 3 mm.
+  const double file_value = extent / metres_per(unit);
+  LengthUnit best = unit;
+  double best_gap = INFINITY;
+  for (const LengthUnit u : {LengthUnit::mm, LengthUnit::cm, LengthUnit::m, LengthUnit::in}) {
+    const double gap = std::abs(std::log(file_value * metres_per(u) / 3e-3));
+    if (gap < best_gap) best = u, best_gap = gap;
+  }
+  const std::string size = extent < 1e-3 ? fmt::format("{:.3g} µm", extent * 1e6) : fmt::format("{:.3g} m", extent);
+  return fmt::format("the mesh is {} across read as {}, implausible for a particle{}", size, to_string(unit),
+                     best != unit ? fmt::format("; if its coordinates are in {}, give --units {}", to_string(best), to_string(best))
+                                  : std::string("; check --units"));
 }
 
 }  // namespace clumpkit::shape

@@ -59,6 +59,21 @@ TEST(CliMesh, InfoTextSaysTheUnits) {
   EXPECT_NE(r.out.find("closed solid        yes"), std::string::npos) << r.out;
 }
 
+TEST(CliMesh, AMeshInMetresReadAsMillimetresIsNamedWithTheUnitThatFits) {
+  const auto dir = test::scratch_dir();
+  const shape::Mesh sesame = shape::load_mesh(test::source_path("meshes/sesame.stl"));
+  shape::save_mesh(sesame, dir / "in_metres.stl", shape::LengthUnit::m);
+  for (const std::string& cmd : {std::string("mesh info "), "fit -n 2 -q --no-preview -o " + q(dir / "c.json") + " "}) {
+    const auto r = run_clumpkit(cmd + q(dir / "in_metres.stl"));
+    EXPECT_NE(r.err.find("3.25 µm across read as mm"), std::string::npos) << cmd << r.err;
+    EXPECT_NE(r.err.find("give --units m"), std::string::npos) << cmd << r.err;
+  }
+  auto r = run_clumpkit("mesh info " + q(dir / "in_metres.stl") + " --units m");
+  EXPECT_EQ(r.err.find("implausible"), std::string::npos) << r.err;
+  r = run_clumpkit("mesh info " + test::source_path("meshes/sesame.stl"));
+  EXPECT_EQ(r.err.find("implausible"), std::string::npos) << r.err;
+}
+
 TEST(CliMesh, CheckExitStatus) {
   const auto dir = test::scratch_dir();
   shape::Mesh m = test::box(1, 1, 1);

@@ -9,8 +9,9 @@
 namespace clumpkit::shape {
 
 // The target -n auto climbs to when none is given: 0.85, where the precision of the shipped seed
-// meshes flattens (sesame: 0.76 at 15 spheres, 0.86 at 28, then under 0.03 a rung of about 1.4
-// times the spheres and the cost; docs/fitting.md).
+// meshes flattens: sesame reaches it at 28 spheres (the paper's largest clump; 0.76 at 15), and
+// above it each rung of the ladder, about 1.4 times the spheres and the cost, gains only
+// 0.02-0.03 (0.89 at 38, 0.91 at 50, 0.93 at 70; docs/fitting.md).
 constexpr double default_target_precision = 0.85;
 
 struct AutoFitOptions {

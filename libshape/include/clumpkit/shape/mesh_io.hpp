@@ -19,9 +19,15 @@ struct LoadReport {
 };
 
 // Loads every triangle of the file, scaled from `unit` to metres, with exactly coincident
-// vertices merged. Throws clumpkit::Error for a missing, empty, unreadable or oversized file,
+// vertices merged; a size implausible for a particle in that unit is a warning of the report
+// (implausible_size_warning). Throws clumpkit::Error for a missing, empty, unreadable or oversized file,
 // an unknown format, a mesh with no faces, or non-finite coordinates.
 Mesh load_mesh(const std::filesystem::path& path, LengthUnit unit = LengthUnit::mm, LoadReport* report = nullptr);
+
+// "" when the mesh's longest extent is a plausible particle's (0.05 mm to 0.5 m); else a warning
+// with the size and the --units that would make it one (a mesh in metres read as millimetres is a
+// few micrometres long).
+std::string implausible_size_warning(const Mesh& mesh, LengthUnit unit);
 
 // Writes the mesh in the format named by the extension (.stl binary, .obj, .ply, .off),
 // converting metres to `unit`; atomic (temporary file, then rename).
