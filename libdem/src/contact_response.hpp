@@ -5,6 +5,7 @@
 // contact, inside their loops.
 #include "clumpkit/dem/contact_laws.hpp"
 #include "clumpkit/dem/world.hpp"
+#include "contact_state.hpp"
 
 #include <Eigen/Dense>
 
@@ -17,8 +18,7 @@ struct ContactResponse {
 
 // The two bodies of a contact as the laws see them (j absent for a wall).
 struct BodySide {
-  const Body* body = nullptr;
-  Eigen::Vector3d omega = Eigen::Vector3d::Zero();
+  const BodyMotion* body = nullptr;
 };
 
 // E*, G*, beta and the friction coefficients of materials ma and mb.
@@ -30,9 +30,7 @@ inline PairParameters pair_parameters(const World& w, int ma, int mb) {
 }
 
 // v + w x (c - x): the velocity of body b's material point at c.
-inline Eigen::Vector3d point_velocity(const Body& b, const Eigen::Vector3d& omega, const Eigen::Vector3d& c) {
-  return b.v + omega.cross(c - b.x);
-}
+inline Eigen::Vector3d point_velocity(const BodyMotion& b, const Eigen::Vector3d& c) { return b.v + b.omega.cross(c - b.x); }
 
 // Hertz-Mindlin with the world's rolling model; updates the contact's shear and rolling spring.
 inline ContactResponse respond(const World& w, const ContactGeometry& g, const PairParameters& p,
@@ -47,17 +45,18 @@ inline ContactResponse respond(const World& w, const ContactGeometry& g, const P
   r.torque_j = j.body ? Eigen::Vector3d(-(g.point - j.body->x).cross(r.f)) : Eigen::Vector3d::Zero();
   if (p.rolling_friction <= 0 || w.rolling == RollingModel::none) return r;
   if (w.rolling == RollingModel::standard) {
-    r.torque_i += rolling_standard(p.rolling_friction, fn.total, (g.point - i.body->x).norm(), i.omega);
-    if (j.body) r.torque_j += rolling_standard(p.rolling_friction, fn.total, (g.point - j.body->x).norm(), j.omega);
+    r.torque_i += rolling_standard(p.rolling_friction, fn.total, (g.point - i.body->x).norm(), i.body->omega);
+    if (j.body) r.torque_j += rolling_standard(p.rolling_friction, fn.total, (g.point - j.body->x).norm(), j.body->omega);
     return r;
   }
   Eigen::Vector3d tau;
+  const Eigen::Vector3d omega_rel = j.body ? Eigen::Vector3d(i.body->omega - j.body->omega) : i.body->omega;
   if (w.rolling == RollingModel::cdt) {
-    tau = rolling_cdt(p.rolling_friction, fn, g, i.omega - j.omega);
+    tau = rolling_cdt(p.rolling_friction, fn, g, omega_rel);
   } else {
     const double inertia_r = epsd_rolling_inertia(i.body->mass * g.r_i * g.r_i,
                                                   j.body ? j.body->mass * g.r_j * g.r_j : INFINITY);
-    tau = rolling_epsd(spring, p, fn, g, inertia_r, i.omega - j.omega, w.dt);
+    tau = rolling_epsd(spring, p, fn, g, inertia_r, omega_rel, w.dt);
   }
   r.torque_i += tau;
   r.torque_j -= tau;

@@ -25,6 +25,24 @@ struct WallContact {
 };
 static_assert(sizeof(WallContact) == 16 + 4 * sizeof(Eigen::Vector3d), "the overlap fills the padding after wall");
 
+// A body as its contacts read it, in one record (the pair loop reads it for every touching pair,
+// so one cache line or two instead of a whole Body and a spin array beside it).
+struct BodyMotion {
+  Eigen::Vector3d x, v, omega;  // centre of mass, velocity, spin (space frame), this evaluation
+  double mass;                  // kg
+  double contact_mass;          // the mass a contact's reduced mass takes: infinite for a fixed body
+};
+
+// The force and torque summed on a sphere (the pair loop scatters both into one record).
+struct SphereLoad {
+  Eigen::Vector3d force, torque;
+};
+
+// The body and material of a sphere, packed for the same reason.
+struct SphereOwner {
+  int body, material;
+};
+
 struct ContactState {
   static constexpr int wall_slots = 8;  // wall contacts a sphere may have at once
 
@@ -57,9 +75,10 @@ struct ContactState {
 
   // Per sphere and per body, the force and torque of the last evaluation (work arrays).
   std::vector<Eigen::Vector4d> sphere_xr;        // centre (space frame) and radius, this evaluation
-  std::vector<Eigen::Vector3d> sphere_force, sphere_torque;
+  std::vector<SphereLoad> sphere_load;
+  std::vector<SphereOwner> sphere_owner;         // body and material per sphere, this evaluation
   std::vector<Eigen::Matrix3d> body_rotation;
-  std::vector<Eigen::Vector3d> body_omega;
+  std::vector<BodyMotion> body_motion;
   std::vector<int> body_first;                   // spheres of body b: [body_first[b], body_first[b+1])
   std::vector<PairParameters> parameters;        // per material pair, row-major
 

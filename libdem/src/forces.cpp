@@ -19,24 +19,29 @@ void compute_forces(World& w) {
   const std::size_t n = w.spheres.size(), nb = w.bodies.size();
   const int nt = thread_count(w);
   cs.body_rotation.resize(nb);
-  cs.body_omega.resize(nb);
+  cs.body_motion.resize(nb);
   cs.sphere_xr.resize(n);
-  // Each body's rotation and spin, then (when the list knows which spheres are whose) its
+  cs.sphere_owner.resize(n);
+  // Each body's rotation and motion, then (when the list knows which spheres are whose) its
   // spheres' centres in the same pass.
   const bool grouped = body_spheres_known(w);
   parallel_for(nb, nt, [&](std::size_t b) {
     const Body& body = w.bodies[b];
     const Eigen::Matrix3d R = body.q.toRotationMatrix();
     cs.body_rotation[b] = R;
-    cs.body_omega[b] = R * (R.transpose() * body.L).cwiseQuotient(body.inertia);  // w = R I^-1 R^T L
+    const Eigen::Vector3d omega = R * (R.transpose() * body.L).cwiseQuotient(body.inertia);  // w = R I^-1 R^T L
+    cs.body_motion[b] = {body.x, body.v, omega, body.mass, body.fixed ? INFINITY : body.mass};
     if (grouped)
-      for (int i = cs.body_first[b]; i < cs.body_first[b + 1]; ++i)
+      for (int i = cs.body_first[b]; i < cs.body_first[b + 1]; ++i) {
         cs.sphere_xr[i] << body.x + R * w.spheres[i].offset, w.spheres[i].radius;
+        cs.sphere_owner[i] = {w.spheres[i].body, w.spheres[i].material};
+      }
   });
   if (!grouped)
     parallel_for(n, nt, [&](std::size_t i) {
       const Sphere& s = w.spheres[i];
       cs.sphere_xr[i] << w.bodies[s.body].x + cs.body_rotation[s.body] * s.offset, s.radius;
+      cs.sphere_owner[i] = {s.body, s.material};
     });
   if (needs_rebuild(w)) build_neighbours(w);
 
@@ -54,8 +59,7 @@ void compute_forces(World& w) {
   // barrier each thread starts its spheres from the cross entries that reach them (rows below
   // lo, which come first in that order), then walks its rows, scattering the rest and adding
   // its cross entries' kept results at the end of each row. One thread: no cross entries.
-  cs.sphere_force.resize(n);
-  cs.sphere_torque.resize(n);
+  cs.sphere_load.resize(n);
   // Evaluates entry e of row i: false when the spheres do not touch (the history then ends).
   const auto evaluate = [&](std::size_t i, int e, ContactResponse& r, double& worst) __attribute__((always_inline)) {
     const int j = cs.other[e];
@@ -66,23 +70,22 @@ void compute_forces(World& w) {
       if (cs.touching[e]) cs.shear[e].setZero(), cs.roll[e].setZero(), cs.touching[e] = 0;
       return false;
     }
-    const Sphere& si = w.spheres[i];
-    const Sphere& sj = w.spheres[j];
+    const SphereOwner oi = cs.sphere_owner[i], oj = cs.sphere_owner[j];
+    const double ri = cs.sphere_xr[i][3], rj = cs.sphere_xr[j][3];
     const double dist = std::sqrt(dist2);
     ContactGeometry g;
     g.delta = reach - dist;
     g.n = d4.head<3>() / dist;
-    g.point = cs.centre(j) + g.n * (sj.radius - 0.5 * g.delta);
-    g.r_eff = harmonic(si.radius, sj.radius);
-    g.r_i = si.radius, g.r_j = sj.radius;
-    const Body& bi = w.bodies[si.body];
-    const Body& bj = w.bodies[sj.body];
-    const BodySide side_i{&bi, cs.body_omega[si.body]}, side_j{&bj, cs.body_omega[sj.body]};
-    g.m_eff = harmonic(bi.fixed ? INFINITY : bi.mass, bj.fixed ? INFINITY : bj.mass);
-    g.v_rel = point_velocity(bi, side_i.omega, g.point) - point_velocity(bj, side_j.omega, g.point);
-    r = respond(w, g, table[si.material * nm + sj.material], cs.shear[e], cs.roll[e], side_i, side_j);
+    g.point = cs.centre(j) + g.n * (rj - 0.5 * g.delta);
+    g.r_eff = harmonic(ri, rj);
+    g.r_i = ri, g.r_j = rj;
+    const BodyMotion& bi = cs.body_motion[oi.body];
+    const BodyMotion& bj = cs.body_motion[oj.body];
+    g.m_eff = harmonic(bi.contact_mass, bj.contact_mass);
+    g.v_rel = point_velocity(bi, g.point) - point_velocity(bj, g.point);
+    r = respond(w, g, table[oi.material * nm + oj.material], cs.shear[e], cs.roll[e], BodySide{&bi}, BodySide{&bj});
     cs.touching[e] = 1;
-    worst = std::max(worst, g.delta / std::min(si.radius, sj.radius));
+    worst = std::max(worst, g.delta / std::min(ri, rj));
     return true;
   };
   const int pair_threads = (nt <= 1 || n < parallel_min) ? 1 : nt;
@@ -100,16 +103,17 @@ void compute_forces(World& w) {
         const int e = cs.rev_entry[k];
         if (cs.touching[e]) f -= cs.force[e], tq += cs.torque_j[e];
       }
-      cs.sphere_force[j] = f, cs.sphere_torque[j] = tq;
+      cs.sphere_load[j] = {f, tq};
     }
     for (std::size_t i = lo; i < hi; ++i)
       for (int e = cs.first[i]; e < cs.first[i + 1]; ++e) {
         const auto j = static_cast<std::size_t>(cs.other[e]);
         if (j >= hi) {
-          if (cs.touching[e]) cs.sphere_force[i] += cs.force[e], cs.sphere_torque[i] += cs.torque_i[e];
+          if (cs.touching[e]) cs.sphere_load[i].force += cs.force[e], cs.sphere_load[i].torque += cs.torque_i[e];
         } else if (evaluate(i, e, r, worst)) {
-          cs.sphere_force[i] += r.f, cs.sphere_torque[i] += r.torque_i;
-          cs.sphere_force[j] -= r.f, cs.sphere_torque[j] += r.torque_j;
+          SphereLoad &li = cs.sphere_load[i], &lj = cs.sphere_load[j];
+          li.force += r.f, li.torque += r.torque_i;
+          lj.force -= r.f, lj.torque += r.torque_j;
         }
       }
     return worst;
@@ -141,7 +145,7 @@ void compute_forces(World& w) {
     body.force = body.mass * w.gravity;
     body.torque.setZero();
     for (int i = cs.body_first[b]; i < cs.body_first[b + 1]; ++i) {
-      Eigen::Vector3d f = cs.sphere_force[i], t = cs.sphere_torque[i];
+      Eigen::Vector3d f = cs.sphere_load[i].force, t = cs.sphere_load[i].torque;
       const WallContact* slot = &cs.wall[static_cast<std::size_t>(i) * ContactState::wall_slots];
       for (int k = 0; k < cs.wall_count[i]; ++k) f += slot[k].force, t += slot[k].torque;
       body.force += f, body.torque += t;

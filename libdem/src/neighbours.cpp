@@ -335,8 +335,8 @@ std::size_t memory_bytes(const World& w) {
   m += bytes(cs.reference) + bytes(cs.first) + bytes(cs.other) + bytes(cs.shear) + bytes(cs.roll) + bytes(cs.touching) +
        bytes(cs.force) + bytes(cs.torque_i) + bytes(cs.torque_j) + bytes(cs.sphere_xr) +
        bytes(cs.mesh_first) + bytes(cs.plane_mask) + bytes(cs.rev_first) + bytes(cs.rev_entry) + bytes(cs.rev_row) + bytes(cs.mesh_id) + bytes(cs.mesh_triangle) + bytes(cs.wall) + bytes(cs.wall_count) + bytes(cs.wall_spheres) +
-       bytes(cs.sphere_force) + bytes(cs.sphere_torque) + bytes(cs.body_rotation) +
-       bytes(cs.body_omega) + bytes(cs.body_first);
+       bytes(cs.sphere_load) + bytes(cs.body_rotation) +
+       bytes(cs.body_motion) + bytes(cs.sphere_owner) + bytes(cs.body_first);
   return m;
 }
 

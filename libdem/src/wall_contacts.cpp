@@ -32,9 +32,9 @@ void wall_contacts(World& w, const std::vector<PairParameters>& table, std::size
   ContactState& cs = *w.contacts;
   const std::uint64_t planes_near = cs.plane_mask[i];
   const Sphere& si = w.spheres[i];
-  const Body& b = w.bodies[si.body];
+  const BodyMotion& b = cs.body_motion[si.body];
   const Eigen::Vector3d p = cs.centre(i);
-  const BodySide side{&b, cs.body_omega[si.body]};
+  const BodySide side{&b};
   WallContact* slots = &cs.wall[i * ContactState::wall_slots];
   const int old_count = cs.wall_count[i];
   WallContact now[ContactState::wall_slots];  // uninitialised scratch
@@ -66,7 +66,7 @@ void wall_contacts(World& w, const std::vector<PairParameters>& table, std::size
     g.point = p - g.n * (si.radius - 0.5 * delta);
     g.r_eff = g.r_i = si.radius;
     g.m_eff = b.mass;
-    g.v_rel = point_velocity(b, side.omega, g.point);
+    g.v_rel = point_velocity(b, g.point);
     add(k, static_cast<int>(k), g, pl.material, Eigen::Vector3d::Zero());
   }
   // Mesh walls: candidates come grouped by mesh, each mesh's triangles one span.
@@ -84,7 +84,7 @@ void wall_contacts(World& w, const std::vector<PairParameters>& table, std::size
       g.point = mc.point - 0.5 * g.delta * g.n;  // midway between the wall and the sphere surface
       g.r_eff = g.r_i = si.radius;
       g.m_eff = b.mass;
-      g.v_rel = point_velocity(b, side.omega, g.point);
+      g.v_rel = point_velocity(b, g.point);
       add(mesh_feature_key(k, mc), static_cast<int>(w.planes.size()) + k, g, mw.material,
           wall_velocity(mw, mc.point, w.time));
     }
