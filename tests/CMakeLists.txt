@@ -48,7 +48,7 @@ clumpkit_test(cli_tests integration cli/cli_mesh_test.cpp cli/cli_fit_test.cpp c
 add_dependencies(cli_tests clumpkit)
 target_link_libraries(cli_tests PRIVATE clumpkit::dem)
 
-clumpkit_test(study_tests unit study/statistics_test.cpp study/sphere_count_choice_test.cpp study/calibration_test.cpp
+clumpkit_test(study_tests unit study/statistics_test.cpp study/sequential_study_test.cpp study/sphere_count_choice_test.cpp study/calibration_test.cpp
                study/sample_comparison_test.cpp)
 target_link_libraries(study_tests PRIVATE clumpkit::study)
 

@@ -11,8 +11,11 @@
 #include "clumpkit/study/calibration.hpp"
 #include "pile_run.hpp"
 #include "progress_line.hpp"
+#include "clumpkit/study/sequential_study.hpp"
 
 #include <fmt/format.h>
+
+#include <chrono>
 
 #include <algorithm>
 #include <memory>
@@ -28,7 +31,9 @@ struct StudyArgs {
   double tolerance = 2;
   std::optional<double> scale;
   int repeats = 3, jobs = 1, processes = 1, calibrate_at = 0;
-  bool frames = false, calibrate = false;
+  bool frames = false, calibrate = false, until_decided = false;
+  std::optional<double> budget_hours;
+  int max_piles = 30;
   CalibrationOptions calibration;
 };
 
@@ -89,6 +94,55 @@ std::vector<int> parse_counts(const std::string& text) {
   return out;
 }
 
+// --until-decided: after the first piles, one pile at a time for the count whose comparison is the
+// least settled (study::sequential_state), until every comparison is decided, the budget is spent,
+// or the open ones' counts are at --max-piles. Every pile added is said and listed in the report.
+// A run stopped here and started again goes on where it was (finished piles are reused).
+std::vector<study::StudyRow> until_decided(const StudyArgs& a, study::StudySpec& spec, const shape::Mesh& mesh, std::vector<study::StudyRow> rows,
+                                           const std::function<void(const study::StudyProgress&)>& say,
+                                           std::vector<std::filesystem::path>& pending) {
+  const study::SequentialRule rule{.alpha = spec.alpha, .tolerance = spec.tolerance, .max_piles = a.max_piles};
+  const auto start = std::chrono::steady_clock::now();
+  spec.piles_per_count.assign(spec.counts.size(), spec.repeats);
+  for (;;) {
+    if (!pending.empty()) return rows;  // --collect: the decks of this batch run elsewhere first
+    std::vector<study::CountPiles> counts;
+    for (const auto& r : rows) {
+      study::CountPiles c{r.spheres, {}, {}};
+      for (const auto& p : r.piles) c.internal.push_back(p.internal.mean_deg()), c.external.push_back(p.external.mean_deg());
+      counts.push_back(std::move(c));
+    }
+    const study::SequentialState state = study::sequential_state(counts, spec.internal, spec.external, rule);
+    int open = 0;
+    for (const auto& c : state.comparisons) open += c.decided == study::Decided::open;
+    const double hours = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() / 3600;
+    if (state.decided) {
+      spec.sequence.push_back(fmt::format("every comparison decided after {} piles", [&] {
+        int n = 0;
+        for (int k : spec.piles_per_count) n += k;
+        return n;
+      }()));
+      fmt::print("until decided: every comparison is decided\n");
+      return rows;
+    }
+    const std::string stop = state.next < 0 ? fmt::format("the counts of the {} open comparisons have --max-piles {} piles", open, a.max_piles)
+                             : a.budget_hours && hours >= *a.budget_hours ? fmt::format("the budget of {:g} h is spent", *a.budget_hours)
+                                                                           : std::string();
+    if (!stop.empty()) {
+      spec.sequence.push_back(fmt::format("stopped with {} comparison(s) open: {}", open, stop));
+      fmt::print("until decided: stopped with {} comparison(s) open: {}\n", open, stop);
+      return rows;
+    }
+    const auto r = static_cast<std::size_t>(state.next);
+    ++spec.piles_per_count[r];
+    const std::string why = fmt::format("N = {} pile {}: for {} ({} comparison(s) open)", spec.counts[r], spec.piles_per_count[r],
+                                        state.next_for, open);
+    spec.sequence.push_back(why);
+    fmt::print("until decided: {}\n", why);
+    rows = study::run_study(spec, mesh, say, &pending);
+  }
+}
+
 void study(const StudyArgs& a) {
   study::StudySpec spec;
   spec.mesh_name = a.mesh;
@@ -99,6 +153,12 @@ void study(const StudyArgs& a) {
   if (a.repeats < 1 || a.repeats > 1000 || a.jobs < 1 || a.jobs > 256)
     throw Error("--repeats must be 1 to 1000 and --jobs 1 to 256");
   spec.counts = parse_counts(a.counts);
+  if (a.until_decided && a.repeats < 2) throw Error("--until-decided needs --repeats of at least 2 (a count's first piles give its spread)");
+  if (a.until_decided && (a.max_piles < a.repeats || a.max_piles > 1000))
+    throw Error(fmt::format("--max-piles {} must lie from --repeats ({}) to 1000", a.max_piles, a.repeats));
+  if (a.budget_hours && !(std::isfinite(*a.budget_hours) && *a.budget_hours > 0))
+    throw Error("--budget must be a positive number of hours");
+  if (!a.until_decided && (a.budget_hours || a.max_piles != 30)) throw Error("--budget and --max-piles belong to --until-decided; add it");
   spec.tolerance = a.tolerance, spec.repeats = a.repeats, spec.jobs = a.jobs, spec.frames = a.frames;
   // --collect DIR: the piles are LIGGGHTS decks in DIR that run elsewhere; nothing runs here.
   const PileEngineChoice choice = pile_engine_choice(a.engine, a.collect, a.dir);
@@ -131,13 +191,12 @@ void study(const StudyArgs& a) {
   std::vector<std::filesystem::path> pending;
   ProgressLine line(false);
   spec.pile_progress = [&line](const std::string& label, const dem::PilingProgress& p) { line.show(pile_progress_text(p, label)); };
-  const auto rows = study::run_study(
-      spec, mesh,
-      [&line](const study::StudyProgress& p) {
-        line.clear();
-        fmt::print("{}\n", p.message);
-      },
-      &pending);
+  const auto say = [&line](const study::StudyProgress& p) {
+    line.clear();
+    fmt::print("{}\n", p.message);
+  };
+  auto rows = study::run_study(spec, mesh, say, &pending);
+  if (a.until_decided) rows = until_decided(a, spec, mesh, std::move(rows), say, pending);
   line.end();
   if (!pending.empty()) return print_pending_decks(spec.dir, pending, spec.processes, "the study's piles", "study");
   const study::StudySummary s = study::summarise(spec, rows);
@@ -156,7 +215,11 @@ void add_study_command(CLI::App& app, Status&) {
   cmd->add_option("--measured-internal", a->measured_internal, "measured internal (drained) angle, degrees: MEAN[:SD[:N]]")->required();
   cmd->add_option("--measured-external", a->measured_external, "measured external (poured) angle, degrees: MEAN[:SD[:N]]")->required();
   cmd->add_option("--tolerance", a->tolerance, "degrees: the largest 95 % CI half-width that decides")->default_val(2);
-  cmd->add_option("--repeats", a->repeats, "piles per count (insertion seeds 1..R)")->default_val(3);
+  cmd->add_option("--repeats", a->repeats, "piles per count (insertion seeds 1..R); with --until-decided, the first piles")->default_val(3);
+  cmd->add_flag("--until-decided", a->until_decided, "after the first piles, add one pile at a time where the decision is least "
+                                                   "settled until every comparison is decided (docs/piling.md)");
+  cmd->add_option("--budget", a->budget_hours, "with --until-decided: stop adding piles after this many hours");
+  cmd->add_option("--max-piles", a->max_piles, "with --until-decided: the most piles a count gets")->default_val(30);
   cmd->add_option("--jobs", a->jobs, "piles run at once (threads are shared out)")->default_val(1);
   cmd->add_option("--scale", a->scale, "box scale (the seeds keep their size)");
   cmd->add_option("--config", a->config, "piling config (TOML) over the study's defaults (docs/piling.md)");

@@ -12,6 +12,10 @@
 
 namespace clumpkit::study {
 
+int piles_of(const StudySpec& spec, std::size_t row) {
+  return spec.piles_per_count.empty() ? spec.repeats : spec.piles_per_count.at(row);
+}
+
 PileJobOptions pile_options(const StudySpec& spec) {
   return {.engine = spec.engine, .processes = spec.processes, .frames = spec.frames, .jobs = spec.jobs, .hand_off = spec.hand_off,
           .progress = spec.pile_progress};
@@ -37,6 +41,10 @@ std::vector<StudyRow> run_study(const StudySpec& spec, const shape::Mesh& mesh,
                                 std::vector<std::filesystem::path>* pending) {
   if (spec.counts.empty()) throw Error("the study needs at least one sphere count");
   if (spec.repeats < 1 || spec.jobs < 1) throw Error("the study needs at least one repeat and one job");
+  if (!spec.piles_per_count.empty() && spec.piles_per_count.size() != spec.counts.size())
+    throw Error("the study's piles per count need one number for each count");
+  for (std::size_t r = 0; r < spec.piles_per_count.size(); ++r)
+    if (spec.piles_per_count[r] < 1) throw Error("every count needs at least one pile");
   check_pile_options(pile_options(spec));  // before the fits
   const auto say = [&](const std::string& m) {
     if (progress) progress({m});
@@ -57,7 +65,7 @@ std::vector<StudyRow> run_study(const StudySpec& spec, const shape::Mesh& mesh,
     const dem::PilingPlan plan = dem::plan_piling(config, row.doc.clump);
     say(fmt::format("N={:<3} precision {:.3f}, fitted in {:.1f} s; {} seeds to insert", n, row.doc.metrics->precision, row.fit_seconds,
                     plan.bodies));
-    row.piles.resize(spec.repeats);
+    row.piles.resize(piles_of(spec, rows.size()));
     rows.push_back(std::move(row));
   }
 
@@ -69,14 +77,17 @@ std::vector<StudyRow> run_study(const StudySpec& spec, const shape::Mesh& mesh,
   };
   std::vector<Slot> slots;
   std::vector<PileJob> jobs;
-  for (int k = 0; k < spec.repeats; ++k)
+  int most = 0;
+  for (std::size_t r = 0; r < rows.size(); ++r) most = std::max(most, piles_of(spec, r));
+  for (int k = 0; k < most; ++k)
     for (std::size_t r = rows.size(); r-- > 0;) {
+      if (k >= piles_of(spec, r)) continue;
       PileJob job;
       job.config = config;
       job.config.seed = config.seed + static_cast<std::uint64_t>(k);
       job.clump = &rows[r].doc.clump;
       job.dir = spec.dir / fmt::format("N{:02d}", rows[r].spheres) / fmt::format("pile{}", k + 1);
-      job.label = fmt::format("N={:<3} pile {}/{}", rows[r].spheres, k + 1, spec.repeats);
+      job.label = fmt::format("N={:<3} pile {}/{}", rows[r].spheres, k + 1, piles_of(spec, r));
       jobs.push_back(std::move(job));
       slots.push_back({r, k});
     }

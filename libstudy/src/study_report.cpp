@@ -152,6 +152,7 @@ void write_study_report(const StudySpec& spec, const std::vector<StudyRow>& rows
                    {"tolerance_deg", spec.tolerance},
                    {"alpha", spec.alpha},
                    {"repeats", spec.repeats},
+                   {"sequence", spec.sequence},
                    {"scale", spec.config.scale},
                    {"engine", dem::piling_engine_name(spec.engine)},
                    {"quick_preset", spec.quick},
@@ -189,12 +190,15 @@ void write_study_report(const StudySpec& spec, const std::vector<StudyRow>& rows
   if (!spec.calibration.empty()) j["calibration"] = spec.calibration;
   write_file_atomically(spec.dir / "study.json", j.dump(2) + "\n");
   const dem::PilingConfig& c = spec.config;
+  int fewest = piles_of(spec, 0), most = fewest;
+  for (std::size_t r = 1; r < rows.size(); ++r) fewest = std::min(fewest, piles_of(spec, r)), most = std::max(most, piles_of(spec, r));
+  const std::string per_count = fewest == most ? std::to_string(most) : fmt::format("{}-{}", fewest, most);
   std::string md = fmt::format("# Sphere-count study: {}\n\nBox {:.0f} × {:.0f} × {:.0f} mm (scale {:g} of the paper's 200 × 200 × 34 mm), "
                                "{} pile(s) per count (insertion seeds {} to {}), engine {}; angles as mean ± the half-width of the "
                                "95 % confidence interval (Student t over the piles that gave a value); p: Welch's t-test against the "
                                "measured value (α {:g}); tolerance ±{:g}°.\n\n",
-                               spec.mesh_name, c.L() * 1e3, c.H() * 1e3, c.W() * 1e3, c.scale, spec.repeats, c.seed,
-                               c.seed + spec.repeats - 1, dem::piling_engine_name(spec.engine), spec.alpha, spec.tolerance);
+                               spec.mesh_name, c.L() * 1e3, c.H() * 1e3, c.W() * 1e3, c.scale, per_count, c.seed,
+                               c.seed + most - 1, dem::piling_engine_name(spec.engine), spec.alpha, spec.tolerance);
   if (!spec.calibration.empty()) md += "Contact parameters: " + spec.calibration + "\n\n";
   md += study_table(spec, rows, s) + "\n" + s.verdict + "\n\n";
   for (std::size_t i = 0; i < s.rows.size(); ++i) {
@@ -210,6 +214,10 @@ void write_study_report(const StudySpec& spec, const std::vector<StudyRow>& rows
     for (std::size_t k = 0; k < r.piles.size(); ++k)
       for (const auto& note : r.piles[k].notes) notes += fmt::format("- N = {}, pile {}: {}\n", r.spheres, k + 1, note);
   if (!notes.empty()) md += "## Notes from the piles\n\n" + notes;
+  if (!spec.sequence.empty()) {
+    md += "\n## The piles added until decided (one at a time, each where the decision was least settled)\n\n";
+    for (const auto& line : spec.sequence) md += "- " + line + "\n";
+  }
   write_file_atomically(spec.dir / "study.md", md);
 }
 

@@ -165,6 +165,42 @@ TEST(CliCalibrate, CollectWritesTheDesignsDecksAndRunsNone) {
 // `study --collect DIR`: every count's piles written as LIGGGHTS decks for another machine (a
 // study in a box too large for this one), none run here, a script to run them, no statistics
 // yet; the same again leaves them pending; with --calibrate the calibration's design waits first.
+// --until-decided on real (tiny) piles: after the first two piles a count, one pile at a time
+// where the decision is least settled, each said and listed in the report, no count past
+// --max-piles; run again, it reuses every pile and comes to the same place.
+TEST(CliStudy, UntilDecidedAddsPilesOneAtATimeAndSaysWhatEachIsFor) {
+  const auto dir = test::scratch_dir();
+  const std::string cmd = "study " + test::source_path("meshes/sesame.stl") +
+                          " --counts 3,4 --repeats 2 --until-decided --max-piles 3 --jobs 2 --preset quick --scale 0.15 "
+                          "--measured-internal 41.1 --measured-external 46.8 -o " + q(dir / "s");
+  auto r = run_clumpkit(cmd);
+  ASSERT_EQ(r.status, 0) << r.err << r.out;
+  EXPECT_NE(r.out.find("until decided: N = "), std::string::npos) << r.out;
+  const auto j = read_json(dir / "s" / "study.json");
+  ASSERT_EQ(j["rows"].size(), 2u);
+  int total = 0;
+  for (const auto& row : j["rows"]) {
+    EXPECT_GE(row["piles"].size(), 2u);
+    EXPECT_LE(row["piles"].size(), 3u);
+    total += static_cast<int>(row["piles"].size());
+  }
+  const auto& sequence = j["sequence"];
+  ASSERT_FALSE(sequence.empty());
+  EXPECT_EQ(static_cast<int>(sequence.size()), total - 4 + 1) << sequence.dump();  // one line a pile added, and how it ended
+  const std::string last = sequence.back().get<std::string>();
+  EXPECT_TRUE(last.find("decided") != std::string::npos || last.find("--max-piles") != std::string::npos) << last;
+  EXPECT_NE(read_text(dir / "s" / "study.md").find("## The piles added until decided"), std::string::npos);
+  r = run_clumpkit(cmd);
+  ASSERT_EQ(r.status, 0) << r.err << r.out;
+  EXPECT_NE(r.out.find("(finished before: reused)"), std::string::npos) << r.out;
+  EXPECT_EQ(read_json(dir / "s" / "study.json")["sequence"], sequence);
+  // Its options belong to it.
+  r = run_clumpkit("study " + test::source_path("meshes/sesame.stl") + " --counts 3 --budget 1 --measured-internal 41.1 "
+                   "--measured-external 46.8 -o " + q(dir / "t"));
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("belong to --until-decided"), std::string::npos) << r.err;
+}
+
 TEST(CliStudy, CollectWritesEveryCountsDecksAndRunsNone) {
   const auto dir = test::scratch_dir();
   const std::string base = "study " + test::source_path("meshes/sesame.stl") +

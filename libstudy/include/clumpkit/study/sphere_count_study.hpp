@@ -27,6 +27,7 @@ struct StudySpec {
   double tolerance = 2;             // degrees
   double alpha = 0.05;              // of the t-tests
   int repeats = 3;                  // piles per N, insertion seeds config.seed + 0 .. R - 1
+  std::vector<int> piles_per_count; // when given (one per count): that count's piles instead of `repeats` (--until-decided)
   int jobs = 1;                     // piles at once (the cores are shared out)
   dem::PilingConfig config;
   dem::PilingEngine engine = dem::PilingEngine::native;
@@ -39,7 +40,11 @@ struct StudySpec {
   std::string calibration;          // when the contact set came from `study --calibrate`: where and what (said in the report)
   std::filesystem::path dir;        // N09/clump.json, N09/pile1/..., the report
   std::function<void(const std::string& label, const dem::PilingProgress&)> pile_progress;  // each running pile's
+  std::vector<std::string> sequence;  // --until-decided: each pile added and what it was for (the report lists them)
 };
+
+// The piles of count `row`: spec.piles_per_count[row] when given, else spec.repeats.
+int piles_of(const StudySpec& spec, std::size_t row);
 
 struct StudyRow {
   int spheres = 0;
