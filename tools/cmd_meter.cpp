@@ -4,6 +4,7 @@
 // The oscillating seed meter (docs/seed-meter.md): seeds counted per oscillation, the flow rate,
 // factor sweeps and the paper's Box-Behnken design.
 #include "cli.hpp"
+#include "progress_line.hpp"
 #include "clumpkit/atomic_file.hpp"
 #include "clumpkit/dem/seed_meter.hpp"
 #include "clumpkit/error.hpp"
@@ -14,6 +15,8 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include <algorithm>
+#include <cmath>
 #include <iostream>
 #include <memory>
 #include <optional>
@@ -68,8 +71,18 @@ void meter(const MeterArgs& a) {
   const shape::ClumpDocument doc = shape::read_clump_file(a.clump);
   const dem::PilingEngine engine = dem::parse_piling_engine(a.engine, "--engine");
   dem::check_piling_engine(engine, a.processes);
-  const study::MeterCampaignSpec spec{.base = c, .repeats = a.repeats, .jobs = a.jobs, .dir = a.dir, .engine = engine, .processes = a.processes};
-  const auto say = [](const std::string& line) { fmt::print("{}\n", line), std::fflush(stdout); };
+  ProgressLine line(false);
+  const study::MeterProgressSink progress = [&line](const std::string& label, const dem::MeterProgress& p) {
+    const double eta = p.time > 0 ? p.wall_seconds * std::max(0.0, p.expected - p.time) / p.time : NAN;
+    line.show(fmt::format("{}  {}  t {:.3f} s of about {:.2f} s  {} seeds counted  ETA {}", label, p.phase, p.time, p.expected, p.counted,
+                          human_duration(eta)));
+  };
+  const study::MeterCampaignSpec spec{.base = c, .repeats = a.repeats, .jobs = a.jobs, .dir = a.dir, .engine = engine, .processes = a.processes,
+                                      .progress = progress};
+  const auto say = [&line](const std::string& text) {
+    line.clear();
+    fmt::print("{}\n", text);
+  };
   fmt::print("{}: {} spheres per seed; {} seeds in the hopper, {} oscillations of {:g}° in {:g} s (period {:g} s), clearance {:g} mm\n", a.clump,
              doc.clump.spheres.size(), c.seeds, c.oscillations, c.oscillation_angle_deg, c.opening_time, c.period, c.clearance * 1e3);
   if (!a.sweep.empty() || !a.design.empty()) {
@@ -94,7 +107,8 @@ void meter(const MeterArgs& a) {
     return;
   }
   const study::MeterJob job{.config = c, .dir = a.dir, .label = "meter", .engine = engine, .processes = a.processes};
-  const auto runs = study::run_meter_jobs({job}, doc.clump, 1, {});
+  const auto runs = study::run_meter_jobs({job}, doc.clump, 1, {}, progress);
+  line.end();
   if (runs[0].failed) throw Error(runs[0].error);
   const dem::MeterResult& r = runs[0].result;
   for (const auto& n : r.notes) warn(n);

@@ -59,7 +59,7 @@ void run_points(MeterCampaign& c, const MeterCampaignSpec& spec, const shape::Cl
                       fmt::format("{} run {}/{}", values_text(c.factors, c.points[p].values), r + 1, spec.repeats), spec.engine,
                       spec.processes});
     }
-  c.runs = run_meter_jobs(jobs, clump, spec.jobs, say);
+  c.runs = run_meter_jobs(jobs, clump, spec.jobs, say, spec.progress);
   summarise_points(c);
 }
 
@@ -119,7 +119,7 @@ std::string meter_line(const std::string& label, const dem::MeterResult& r) {
 }
 
 std::vector<MeterRun> run_meter_jobs(const std::vector<MeterJob>& jobs, const shape::Clump& clump, int at_once,
-                                     const std::function<void(const std::string&)>& say) {
+                                     const std::function<void(const std::string&)>& say, const MeterProgressSink& progress) {
   std::vector<MeterRun> runs(jobs.size());
   std::mutex io;
   run_job_pool(jobs.size(), at_once, [&](std::size_t j) {
@@ -139,6 +139,7 @@ std::vector<MeterRun> run_meter_jobs(const std::vector<MeterJob>& jobs, const sh
         write_file_atomically(job.dir / "config.toml", dem::meter_config_toml(cfg));
         dem::MeterControl control;
         control.dir = job.dir;
+        if (progress) control.progress = [&progress, &job](const dem::MeterProgress& p) { progress(job.label, p); };
         run.result = job.engine == dem::PilingEngine::native
                          ? dem::run_meter(cfg, clump, control)
                          : dem::run_meter_liggghts(cfg, clump, {.dir = job.dir / "liggghts", .processes = job.processes}, control);

@@ -51,8 +51,11 @@ struct MeterRun {
 
 // The jobs, `at_once` at a time; each writes meter.json, counts.csv, crossings.csv and
 // config.toml into its directory, or is reused from there. One line per run through `say`.
+// A running meter's progress, with its job's label (from the run's own thread).
+using MeterProgressSink = std::function<void(const std::string& label, const dem::MeterProgress&)>;
+
 std::vector<MeterRun> run_meter_jobs(const std::vector<MeterJob>& jobs, const shape::Clump& clump, int at_once,
-                                     const std::function<void(const std::string&)>& say = {});
+                                     const std::function<void(const std::string&)>& say = {}, const MeterProgressSink& progress = {});
 std::string meter_line(const std::string& label, const dem::MeterResult& r);
 
 struct MeterPoint {
@@ -84,6 +87,7 @@ struct MeterCampaignSpec {
   std::filesystem::path dir;
   dem::PilingEngine engine = dem::PilingEngine::native;
   int processes = 1;  // MPI processes per LIGGGHTS run
+  MeterProgressSink progress;  // each running meter's
 };
 
 MeterCampaign run_meter_sweep(const MeterCampaignSpec& spec, const MeterSweep& sweep, const shape::Clump& clump,
