@@ -39,8 +39,13 @@ TEST_P(FittedSesameOnQuick, PilesWithoutBlowingUpAndMeasuresBothSlopes) {
   r = run_clumpkit("repose " + q(dir / "pile") + " --json");
   ASSERT_EQ(r.status, 0) << r.err;
   const auto k = nlohmann::json::parse(r.out);
-  EXPECT_EQ(k["external_angle_deg"], j["external_angle_deg"]);
-  EXPECT_EQ(k["internal_angle_deg"], j["internal_angle_deg"]);
+  // final.vtp holds 9 significant digits a coordinate: the angles agree to far below a read-out's error.
+  for (const char* key : {"external_angle_deg", "internal_angle_deg"}) {
+    ASSERT_EQ(k[key].is_number(), j[key].is_number()) << key;  // an angle the pile had none of, repose has none of
+    if (j[key].is_number()) {
+      EXPECT_NEAR(k[key].get<double>(), j[key].get<double>(), 1e-6) << key;
+    }
+  }
   EXPECT_EQ(k["box_mm"], j["box_mm"]);
 }
 
