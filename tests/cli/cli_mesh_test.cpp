@@ -63,7 +63,7 @@ TEST(CliMesh, AMeshInMetresReadAsMillimetresIsNamedWithTheUnitThatFits) {
   const auto dir = test::scratch_dir();
   const shape::Mesh sesame = shape::load_mesh(test::source_path("meshes/sesame.stl"));
   shape::save_mesh(sesame, dir / "in_metres.stl", shape::LengthUnit::m);
-  for (const std::string& cmd : {std::string("mesh info "), "fit -n 2 -q --no-preview -o " + q(dir / "c.json") + " "}) {
+  for (const std::string& cmd : {std::string("mesh info "), "fit -n 2 -q --no-preview --volume-samples 15000 --surface-samples 1500 -o " + q(dir / "c.json") + " "}) {
     const auto r = run_clumpkit(cmd + q(dir / "in_metres.stl"));
     EXPECT_NE(r.err.find("3.25 µm across read as mm"), std::string::npos) << cmd << r.err;
     EXPECT_NE(r.err.find("give --units m"), std::string::npos) << cmd << r.err;
