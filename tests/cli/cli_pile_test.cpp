@@ -105,7 +105,7 @@ TEST(CliPile, PrintsItsPlanAndCostAndStartsAnHourLongPileOnlyWhenTold) {
   const auto dir = test::scratch_dir();
   const std::string paper9 = test::source_path("examples/paper9.json");
   // The default is the study's box: minutes.
-  auto r = run_clumpkit("pile " + paper9 + " --dry-run -o " + q(dir / "s"));
+  auto r = run_clumpkit("pile " + paper9 + " --threads 1 --dry-run -o " + q(dir / "s"));
   ASSERT_EQ(r.status, 0) << r.out << r.err;
   EXPECT_NE((r.out + r.err).find("(scale 0.4, preset study)"), std::string::npos) << r.out << r.err;
   EXPECT_NE((r.out + r.err).find(" min on "), std::string::npos) << r.out << r.err;
