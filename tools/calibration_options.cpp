@@ -2,6 +2,7 @@
 
 #include "clumpkit/error.hpp"
 #include "pile_run.hpp"
+#include "progress_line.hpp"
 
 #include <fmt/format.h>
 
@@ -39,6 +40,12 @@ study::CalibrationSpec calibration_spec(const CalibrationOptions& o, const study
   study::check_pile_options(spec.piles);
   spec.dir = dir;
   return spec;
+}
+
+study::CalibrationResult run_calibration_shown(study::CalibrationSpec spec, const shape::Clump& clump) {
+  ProgressLine line(false);
+  spec.piles.progress = campaign_pile_progress(line);
+  return study::run_calibration(spec, clump, {}, [&line](const study::CalibrationProgress& p) { line.out(p.message); });
 }
 
 }  // namespace clumpkit::cli

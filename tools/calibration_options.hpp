@@ -24,4 +24,7 @@ study::CalibrationSpec calibration_spec(const CalibrationOptions& o, const study
                                         double tolerance, const dem::PilingConfig& config, const study::PileJobOptions& piles,
                                         const std::filesystem::path& dir);
 
+// Runs the calibration with its piles' progress on a progress line and its messages on stdout.
+study::CalibrationResult run_calibration_shown(study::CalibrationSpec spec, const shape::Clump& clump);
+
 }  // namespace clumpkit::cli

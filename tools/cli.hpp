@@ -5,6 +5,7 @@
 #include <CLI/CLI.hpp>
 
 #include <string>
+#include <vector>
 
 namespace clumpkit::cli {
 
@@ -31,6 +32,10 @@ CLI::Option* add_units_option(CLI::App& cmd, std::string& units);
 
 // A mass: "2.7mg", "0.0027g", "2.7e-6kg" or a bare number of kg. Throws clumpkit::Error naming the fix.
 double parse_mass(const std::string& text);
+
+// Sphere counts written "9,15,28" (each 1 to 1000, none twice); errors name `option` (and, for a
+// word that is no count, say what else it may be: `alternatives`, e.g. " or 'auto'").
+std::vector<int> parse_sphere_counts(const std::string& text, const std::string& option, const std::string& alternatives = "");
 
 // Warnings go to stderr as "warning: ...".
 void warn(const std::string& message);

@@ -7,7 +7,6 @@
 #include "clumpkit/study/calibration.hpp"
 #include "calibration_options.hpp"
 #include "pile_run.hpp"
-#include "progress_line.hpp"
 
 #include <fmt/format.h>
 
@@ -49,14 +48,7 @@ void calibrate(const CalibrateArgs& a) {
   fmt::print("box {:.0f} x {:.0f} x {:.0f} mm (scale {:g}), {} at a time, engine {}\n", c.L() * 1e3, c.H() * 1e3, c.W() * 1e3, c.scale,
              spec.piles.jobs, hand_off ? "liggghts, handed off (--collect)" : dem::piling_engine_name(choice.engine));
   std::fflush(stdout);
-  ProgressLine line(false);
-  study::CalibrationSpec with_progress = spec;
-  with_progress.piles.progress = [&line](const std::string& label, const dem::PilingProgress& p) { line.show(pile_progress_text(p, label)); };
-  const study::CalibrationResult r = study::run_calibration(with_progress, clump, {}, [&line](const study::CalibrationProgress& p) {
-    line.clear();
-    fmt::print("{}\n", p.message);
-  });
-  line.end();
+  const study::CalibrationResult r = run_calibration_shown(spec, clump);
   if (!r.pending.empty()) {
     print_pending_decks(dir, r.pending, a.processes, r.confirmations.empty() ? "the design" : "the confirmation at the optimum",
                         "calibrate");

@@ -21,7 +21,6 @@
 #include <iostream>
 #include <memory>
 #include <optional>
-#include <sstream>
 #include <unistd.h>
 
 namespace clumpkit::cli {
@@ -61,27 +60,6 @@ void check_fit_numbers(const FitArgs& a) {
   if (a.tolerance && !(std::isfinite(*a.tolerance) && *a.tolerance >= 0))
     throw Error(fmt::format("--tolerance must be a length >= 0 in mesh units (got {}); leave it out for the default "
                             "1% of r_eq", *a.tolerance));
-}
-
-// -n: one count, 'auto', or a list "9,15,28" (each 1 to 1000).
-std::vector<int> parse_counts(const std::string& text) {
-  std::vector<int> counts;
-  std::stringstream ss(text);
-  for (std::string item; std::getline(ss, item, ',');) {
-    int n = 0;
-    try {
-      std::size_t used = 0;
-      n = std::stoi(item, &used);
-      if (used != item.size()) throw std::invalid_argument("trailing");
-    } catch (const std::exception&) {
-      throw Error(fmt::format("-n '{}' is not a sphere count; give a whole number, a list (9,15,28) or 'auto'", text));
-    }
-    if (n < 1 || n > 1000) throw Error(fmt::format("-n {} is out of range; use 1 to 1000 spheres", n));
-    if (std::find(counts.begin(), counts.end(), n) != counts.end()) throw Error(fmt::format("-n '{}' names {} twice", text, n));
-    counts.push_back(n);
-  }
-  if (counts.empty()) throw Error("-n is empty; give a sphere count, a list (9,15,28) or 'auto'");
-  return counts;
 }
 
 // STEM-SUFFIX beside `out` (s.json -> s-ladder.csv).
@@ -162,7 +140,7 @@ void run_fit(const FitArgs& a) {
   const LengthUnit unit = parse_length_unit(a.units);
   const double s = metres_per(unit);
   const bool automatic = a.count == "auto";
-  const std::vector<int> counts = automatic ? std::vector<int>{} : parse_counts(a.count);
+  const std::vector<int> counts = automatic ? std::vector<int>{} : parse_sphere_counts(a.count, "-n", " or 'auto'");
   const bool listed = counts.size() > 1;
   if (!automatic && (a.target || a.max_spheres))
     throw Error("--target-precision and --max-spheres belong to -n auto; give -n auto, or leave them out");
@@ -262,7 +240,7 @@ void run_fit(const FitArgs& a) {
   if (search) {
     std::vector<LadderRow> rows;
     for (const auto& step : search->tried) {
-      if (step.precision > 0) {
+      if (step.error.empty()) {
         rows.push_back(ladder_row(fitted_document(f, step.fit, std::to_string(step.spheres), nullptr), step.fit.seconds));
         if (step.spheres == search->spheres) rows.back().note = "chosen";
       } else {

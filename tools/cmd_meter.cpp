@@ -15,8 +15,6 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
-#include <algorithm>
-#include <cmath>
 #include <iostream>
 #include <memory>
 #include <optional>
@@ -73,16 +71,12 @@ void meter(const MeterArgs& a) {
   dem::check_piling_engine(engine, a.processes);
   ProgressLine line(false);
   const study::MeterProgressSink progress = [&line](const std::string& label, const dem::MeterProgress& p) {
-    const double eta = p.time > 0 ? p.wall_seconds * std::max(0.0, p.expected - p.time) / p.time : NAN;
     line.show(fmt::format("{}  {}  t {:.3f} s of about {:.2f} s  {} seeds counted  ETA {}", label, p.phase, p.time, p.expected, p.counted,
-                          human_duration(eta)));
+                          human_duration(eta_seconds(p.time, p.expected, p.wall_seconds))));
   };
   const study::MeterCampaignSpec spec{.base = c, .repeats = a.repeats, .jobs = a.jobs, .dir = a.dir, .engine = engine, .processes = a.processes,
                                       .progress = progress};
-  const auto say = [&line](const std::string& text) {
-    line.clear();
-    fmt::print("{}\n", text);
-  };
+  const auto say = [&line](const std::string& text) { line.out(text); };
   fmt::print("{}: {} spheres per seed; {} seeds in the hopper, {} oscillations of {:g}° in {:g} s (period {:g} s), clearance {:g} mm\n", a.clump,
              doc.clump.spheres.size(), c.seeds, c.oscillations, c.oscillation_angle_deg, c.opening_time, c.period, c.clearance * 1e3);
   if (!a.sweep.empty() || !a.design.empty()) {

@@ -29,8 +29,8 @@ void run(const RunArgs& a) {
   control.resume = a.resume;
   control.until = a.until;
   const auto summary = dem::run_scenario(s, a.dir, [&line](const dem::RunProgress& p) {
-    const double eta = p.time > 0 ? p.wall_seconds * (p.duration - p.time) / p.time : NAN;
-    line.show(fmt::format("t {:.4f}/{:.4f} s  KE {:.3e} J  ETA {}", p.time, p.duration, p.kinetic_energy, human_duration(eta)));
+    line.show(fmt::format("t {:.4f}/{:.4f} s  KE {:.3e} J  ETA {}", p.time, p.duration, p.kinetic_energy,
+                          human_duration(eta_seconds(p.time, p.duration, p.wall_seconds))));
   }, control);
   line.end();
   fmt::print("{} steps in {:.2f} s; final kinetic energy {:.4g} J; {} frames, frame.pvd, series.csv and "

@@ -20,7 +20,6 @@
 #include <algorithm>
 #include <memory>
 #include <optional>
-#include <sstream>
 
 namespace clumpkit::cli {
 namespace {
@@ -52,14 +51,7 @@ std::optional<std::string> calibrate_first(const StudyArgs& a, study::StudySpec&
   shape::write_clump_file(dir / "clump.json", doc);
   fmt::print("calibration at N={} (precision {:.3f}, fitted in {:.1f} s), {}\n", n, doc.metrics->precision, seconds, study::design_name(cal.design));
   std::fflush(stdout);
-  ProgressLine line(false);
-  study::CalibrationSpec with_progress = cal;
-  with_progress.piles.progress = [&line](const std::string& label, const dem::PilingProgress& p) { line.show(pile_progress_text(p, label)); };
-  const study::CalibrationResult r = study::run_calibration(with_progress, doc.clump, {}, [&line](const study::CalibrationProgress& p) {
-    line.clear();
-    fmt::print("{}\n", p.message);
-  });
-  line.end();
+  const study::CalibrationResult r = run_calibration_shown(cal, doc.clump);
   if (!r.pending.empty()) {
     print_pending_decks(dir, r.pending, spec.processes, r.confirmations.empty() ? "the calibration's design" : "the calibration's confirmation",
                         "study");
@@ -73,25 +65,6 @@ std::optional<std::string> calibrate_first(const StudyArgs& a, study::StudySpec&
   return fmt::format("calibrated at N = {} ({}; calibration/calibration.md), {}", n, values,
                      r.confirmed ? "its confirmation piles within the tolerance of the measured angles"
                                  : "its confirmation piles NOT within the tolerance of the measured angles (the verdict there says why)");
-}
-
-std::vector<int> parse_counts(const std::string& text) {
-  std::vector<int> out;
-  std::stringstream ss(text);
-  for (std::string item; std::getline(ss, item, ',');) {
-    std::size_t used = 0;
-    int n = 0;
-    try {
-      n = std::stoi(item, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used != item.size() || n < 1 || n > 1000)
-      throw Error(fmt::format("--counts '{}': '{}' is not a sphere count from 1 to 1000; write e.g. 9,11,15,19,28", text, item));
-    out.push_back(n);
-  }
-  if (out.empty()) throw Error("--counts is empty; write e.g. 9,11,15,19,28");
-  return out;
 }
 
 // --until-decided: after the first piles, one pile at a time for the count whose comparison is the
@@ -152,7 +125,7 @@ void study(const StudyArgs& a) {
     throw Error(fmt::format("--tolerance {} is out of range; give degrees from 0 to 45", a.tolerance));
   if (a.repeats < 1 || a.repeats > 1000 || a.jobs < 1 || a.jobs > 256)
     throw Error("--repeats must be 1 to 1000 and --jobs 1 to 256");
-  spec.counts = parse_counts(a.counts);
+  spec.counts = parse_sphere_counts(a.counts, "--counts");
   if (a.until_decided && a.repeats < 2) throw Error("--until-decided needs --repeats of at least 2 (a count's first piles give its spread)");
   if (a.until_decided && (a.max_piles < a.repeats || a.max_piles > 1000))
     throw Error(fmt::format("--max-piles {} must lie from --repeats ({}) to 1000", a.max_piles, a.repeats));
@@ -190,11 +163,8 @@ void study(const StudyArgs& a) {
   std::fflush(stdout);
   std::vector<std::filesystem::path> pending;
   ProgressLine line(false);
-  spec.pile_progress = [&line](const std::string& label, const dem::PilingProgress& p) { line.show(pile_progress_text(p, label)); };
-  const auto say = [&line](const study::StudyProgress& p) {
-    line.clear();
-    fmt::print("{}\n", p.message);
-  };
+  spec.pile_progress = campaign_pile_progress(line);
+  const auto say = [&line](const study::StudyProgress& p) { line.out(p.message); };
   auto rows = study::run_study(spec, mesh, say, &pending);
   if (a.until_decided) rows = until_decided(a, spec, mesh, std::move(rows), say, pending);
   line.end();

@@ -5,10 +5,14 @@
 #include "clumpkit/progress.hpp"
 #include "clumpkit/shape/mesh_io.hpp"
 
+#include <fmt/format.h>
+
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <exception>
 #include <iostream>
+#include <sstream>
 #include <string>
 
 namespace clumpkit::cli {
@@ -20,6 +24,28 @@ CLI::Option* add_units_option(CLI::App& cmd, std::string& units) {
 }
 
 void warn(const std::string& message) { std::cerr << "warning: " << message << "\n"; }
+
+std::vector<int> parse_sphere_counts(const std::string& text, const std::string& option, const std::string& alternatives) {
+  std::vector<int> counts;
+  std::stringstream ss(text);
+  for (std::string item; std::getline(ss, item, ',');) {
+    std::size_t used = 0;
+    int n = 0;
+    try {
+      n = std::stoi(item, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used == 0 || used != item.size())
+      throw Error(fmt::format("{} '{}': '{}' is not a sphere count; give a whole number or a list such as 9,15,28{}", option, text, item,
+                              alternatives));
+    if (n < 1 || n > 1000) throw Error(fmt::format("{} {} is out of range; use 1 to 1000 spheres", option, n));
+    if (std::find(counts.begin(), counts.end(), n) != counts.end()) throw Error(fmt::format("{} '{}' names {} twice", option, text, n));
+    counts.push_back(n);
+  }
+  if (counts.empty()) throw Error(fmt::format("{} is empty; give a sphere count or a list such as 9,15,28", option));
+  return counts;
+}
 
 shape::Mesh load_mesh_warned(const std::string& path, const std::string& units) {
   shape::LoadReport report;

@@ -16,13 +16,16 @@
 namespace clumpkit::cli {
 
 std::string pile_progress_text(const dem::PilingProgress& p, const std::string& label) {
-  const double eta = p.time > 0 ? p.wall_seconds * std::max(0.0, p.expected - p.time) / p.time : NAN;
   return fmt::format("{}{:5s} t {:.3f} s of about {:.2f} s  rms speed {:.2e} m/s  ETA {}", label.empty() ? "" : label + "  ", p.phase,
-                     p.time, p.expected, p.rms_speed, human_duration(eta));
+                     p.time, p.expected, p.rms_speed, human_duration(eta_seconds(p.time, p.expected, p.wall_seconds)));
 }
 
 std::function<void(const dem::PilingProgress&)> pile_progress(ProgressLine& line, const std::string& label) {
   return [&line, label](const dem::PilingProgress& p) { line.show(pile_progress_text(p, label)); };
+}
+
+std::function<void(const std::string&, const dem::PilingProgress&)> campaign_pile_progress(ProgressLine& line) {
+  return [&line](const std::string& label, const dem::PilingProgress& p) { line.show(pile_progress_text(p, label)); };
 }
 
 std::string repose_summary(const dem::ReposeResult& r) {

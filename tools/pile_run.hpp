@@ -19,6 +19,8 @@ class ProgressLine;
 // planned, rms speed, ETA), shown on `line` (a live line on a terminal, a line every 30 s in a log).
 std::string pile_progress_text(const dem::PilingProgress& p, const std::string& label = "");
 std::function<void(const dem::PilingProgress&)> pile_progress(ProgressLine& line, const std::string& label = "");
+// The same for the piles of a campaign (a study, a calibration), each with its job's label.
+std::function<void(const std::string&, const dem::PilingProgress&)> campaign_pile_progress(ProgressLine& line);
 
 // The read-out in lines: each angle with its standard error and sides, the bins, the
 // sensitivity range.

@@ -4,6 +4,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 
@@ -44,10 +45,19 @@ void ProgressLine::clear() {
   drawn_ = false;
 }
 
+void ProgressLine::out(const std::string& text) {
+  clear();
+  fmt::print("{}\n", text);
+}
+
 void ProgressLine::end() {
   const std::lock_guard lock(mutex_);
   if (drawn_) std::cerr << "\n" << std::flush;
   drawn_ = false;
+}
+
+double eta_seconds(double done, double total, double wall) {
+  return done > 0 ? wall * std::max(0.0, total - done) / done : NAN;
 }
 
 std::string human_duration(double s) {

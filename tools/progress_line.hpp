@@ -23,9 +23,10 @@ class ProgressLine {
   void say(const std::string& text);
   // Erases a live line on a terminal, so that a line printed on stdout next is not written over it.
   void clear();
+  // A line of the command's output (a pile done, a stage reached) on stdout, the live line cleared first.
+  void out(const std::string& text);
   // Ends a live line on a terminal, so that what is printed next starts on a line of its own.
   void end();
-  bool on_terminal() const { return terminal_; }
 
  private:
   bool quiet_, terminal_;
@@ -37,5 +38,9 @@ class ProgressLine {
 
 // "42 s", "12 min", "2.4 h": a duration as a person reads it.
 std::string human_duration(double seconds);
+
+// The wall time still to go when `done` of `total` (simulated seconds) took `wall` seconds:
+// wall (total - done) / done, never below 0; NaN before any is done.
+double eta_seconds(double done, double total, double wall);
 
 }  // namespace clumpkit::cli

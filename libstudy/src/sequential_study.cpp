@@ -2,7 +2,6 @@
 
 #include "clumpkit/error.hpp"
 
-#include <boost/math/distributions/students_t.hpp>
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -12,48 +11,21 @@
 namespace clumpkit::study {
 namespace {
 
-// A sample's mean, its variance of the mean and its degrees of freedom (n - 1); nothing below 2 values.
-struct MeanSe {
-  double mean = NAN, var = NAN, dof = NAN;
-};
-MeanSe mean_se(const Estimate& e) {
-  if (e.n < 2) return {};
-  return {e.mean, e.sd * e.sd / e.n, static_cast<double>(e.n - 1)};
-}
-MeanSe mean_se(const Measured& m) {
-  if (!m.has_spread()) return {m.mean, 0, INFINITY};  // the measured value taken as exact
-  return {m.mean, m.sd * m.sd / m.n, static_cast<double>(m.n - 1)};
-}
-
-// Decides a - b from two means with their variances: Welch-Satterthwaite degrees of freedom.
-void decide(Comparison& c, const MeanSe& a, const MeanSe& b, const SequentialRule& rule) {
-  if (!std::isfinite(a.var) || !std::isfinite(b.mean)) return;  // fewer than two piles with a value: open
-  const double var = a.var + b.var;
-  c.difference = a.mean - b.mean;
-  const double num = var * var;
-  const double den = a.var * a.var / a.dof + (std::isfinite(b.dof) ? b.var * b.var / b.dof : 0.0);
-  const double dof = den > 0 ? num / den : a.dof;  // Welch-Satterthwaite
-  const double se = std::sqrt(var);
-  if (!(se > 0)) {  // identical values: the difference is exact
-    c.half_width = 0, c.p = c.difference == 0 ? 1.0 : 0.0;
+// Decides a comparison from Welch's test of it (study/statistics) and the difference of the means.
+void decide(Comparison& c, const TTest& test, double difference, const SequentialRule& rule) {
+  if (!std::isfinite(test.se)) return;  // fewer than two piles with a value: open
+  c.difference = difference;
+  if (test.se == 0) {  // identical values: the difference is exact
+    c.half_width = 0, c.p = difference == 0 ? 1.0 : 0.0;
   } else {
-    const double t = std::abs(c.difference) / se;
-    c.p = 2 * boost::math::cdf(boost::math::complement(boost::math::students_t_distribution<double>(dof), t));
-    c.half_width = student_t_quantile(1 - rule.look_alpha(), dof) * se;  // TOST: two one-sided tests at the look's level
+    c.p = test.p;
+    c.half_width = student_t_quantile(1 - rule.look_alpha(), test.dof) * test.se;  // TOST: two one-sided tests at the look's level
   }
   if (c.p < rule.look_alpha()) c.decided = Decided::different;
   else if (std::abs(c.difference) + c.half_width <= rule.tolerance) c.decided = Decided::equal;
 }
 
 }  // namespace
-
-const char* decided_name(Decided d) {
-  switch (d) {
-    case Decided::different: return "different";
-    case Decided::equal: return "equal within the tolerance";
-    default: return "open";
-  }
-}
 
 double SequentialRule::look_alpha() const { return alpha / (1 + std::log(static_cast<double>(std::max(1, max_piles)))); }
 
@@ -70,7 +42,8 @@ SequentialState sequential_state(const std::vector<CountPiles>& counts, const Me
       c.row = c.other = r, c.internal = is_internal;
       const Measured& m = is_internal ? internal : external;
       c.what = fmt::format("N = {}, {} against the measured {:.1f}°", counts[r].spheres, is_internal ? "internal" : "external", m.mean);
-      decide(c, mean_se(is_internal ? in[r] : ex[r]), mean_se(m), rule);
+      const Estimate& e = is_internal ? in[r] : ex[r];
+      decide(c, welch_test(e, m), e.mean - m.mean, rule);
       s.comparisons.push_back(c);
     }
   for (std::size_t r = 0; r + 1 < counts.size(); ++r)
@@ -79,15 +52,15 @@ SequentialState sequential_state(const std::vector<CountPiles>& counts, const Me
       c.row = r, c.other = r + 1, c.internal = is_internal;
       c.what = fmt::format("N = {} against N = {}, {}", counts[r].spheres, counts[r + 1].spheres, is_internal ? "internal" : "external");
       const auto& e = is_internal ? in : ex;
-      decide(c, mean_se(e[r]), mean_se(e[r + 1]), rule);
+      decide(c, welch_test(e[r], e[r + 1]), e[r].mean - e[r + 1].mean, rule);
       s.comparisons.push_back(c);
     }
   // The next pile: for the open comparison least settled (the widest interval; fewer than two
   // values first), to the count of the two whose mean is the less certain.
   const auto pile_count = [&](std::size_t r) { return static_cast<int>(counts[r].internal.size()); };
-  const auto uncertainty = [&](std::size_t r, bool is_internal) {
-    const MeanSe m = mean_se(is_internal ? in[r] : ex[r]);
-    return std::isfinite(m.var) ? m.var : std::numeric_limits<double>::infinity();
+  const auto uncertainty = [&](std::size_t r, bool is_internal) {  // the variance of the count's mean
+    const Estimate& e = is_internal ? in[r] : ex[r];
+    return e.n >= 2 ? e.sd * e.sd / e.n : std::numeric_limits<double>::infinity();
   };
   double widest = -1;
   s.decided = true;

@@ -84,9 +84,15 @@ TTest two_sided(double t, double dof) {
 TTest welch(double m1, double s1, int n1, double m2, double s2, int n2) {
   const double v1 = s1 * s1 / n1, v2 = n2 > 0 ? s2 * s2 / n2 : 0;
   const double se = std::sqrt(v1 + v2);
-  if (!(se > 0)) return {};
+  if (!(se > 0)) {
+    TTest r;
+    r.se = se;
+    return r;
+  }
   const double dof = (v1 + v2) * (v1 + v2) / (v1 * v1 / (n1 - 1) + (n2 > 1 ? v2 * v2 / (n2 - 1) : 0));
-  return two_sided((m1 - m2) / se, dof);
+  TTest r = two_sided((m1 - m2) / se, dof);
+  r.se = se;
+  return r;
 }
 
 }  // namespace

@@ -14,11 +14,6 @@ namespace {
 
 constexpr int ladder[] = {1, 2, 3, 4, 6, 8, 11, 15, 20, 28, 38, 50, 70, 100, 140, 200, 280, 400, 560, 800, 1000};
 
-struct Fitted {
-  FitResult fit;
-  double precision = 0;
-};
-
 }  // namespace
 
 AutoFit fit_to_precision(const ClumpFitter& fitter, double target, const AutoFitOptions& options) {
@@ -26,28 +21,29 @@ AutoFit fit_to_precision(const ClumpFitter& fitter, double target, const AutoFit
     throw Error(fmt::format("the target precision must lie between 0 and 1 (got {}), e.g. 0.95", target));
   AutoFit out;
   out.target = target;
-  std::map<int, Fitted> cache;
-  // The fit of n, once; nothing when n does not fit (the reason goes into `tried`).
-  const auto fit = [&](int n) -> const Fitted* {
-    if (const auto it = cache.find(n); it != cache.end()) return &it->second;
+  std::map<int, std::size_t> fitted;  // count -> its step in out.tried, for the counts that fitted
+  // The fit of n, once (every count tried is a step of out.tried); nothing when n does not fit.
+  const auto fit = [&](int n) -> const AutoFitStep* {
+    if (const auto it = fitted.find(n); it != fitted.end()) return &out.tried[it->second];
     for (const auto& t : out.tried)
       if (t.spheres == n) return nullptr;  // tried and failed
     try {
-      Fitted f{fitter.fit(n), 0};
-      f.precision = clump_metrics(canonical_clump(f.fit.spheres), fitter.mesh()).precision;
-      out.tried.push_back({n, f.precision, "", f.fit});
-      if (options.on_fit) options.on_fit(n, f.precision);
-      return &cache.emplace(n, std::move(f)).first->second;
+      AutoFitStep step{n, 0, "", fitter.fit(n)};
+      step.precision = clump_metrics(canonical_clump(step.fit.spheres), fitter.mesh()).precision;
+      out.tried.push_back(std::move(step));
+      fitted.emplace(n, out.tried.size() - 1);
+      if (options.on_fit) options.on_fit(n, out.tried.back().precision);
+      return &out.tried.back();
     } catch (const Error& e) {
       out.tried.push_back({n, 0, e.what(), {}});
       if (options.on_fit) options.on_fit(n, 0);
       return nullptr;
     }
   };
-  const auto best_fitted = [&]() -> std::optional<int> {
+  const auto best_fitted = [&]() -> std::optional<int> {  // the best precision; the smallest count among equals
     std::optional<int> best;
-    for (const auto& [n, f] : cache)
-      if (!best || f.precision > cache.at(*best).precision) best = n;
+    for (const auto& [n, k] : fitted)
+      if (!best || out.tried[k].precision > out.tried[fitted.at(*best)].precision) best = n;
     return best;
   };
 
@@ -60,7 +56,7 @@ AutoFit fit_to_precision(const ClumpFitter& fitter, double target, const AutoFit
     if (n < options.max_spheres) rungs.push_back(n);
   rungs.push_back(options.max_spheres);  // the cap is the last rung
   for (int n : rungs) {
-    const Fitted* f = fit(n);
+    const AutoFitStep* f = fit(n);
     if (!f) {
       out.stopped = fmt::format("{} spheres do not fit ({})", n, out.tried.back().error);
       break;
@@ -84,7 +80,7 @@ AutoFit fit_to_precision(const ClumpFitter& fitter, double target, const AutoFit
     // as not reaching it.
     while (pass - fail > 1) {
       const int mid = (pass + fail) / 2;
-      const Fitted* f = fit(mid);
+      const AutoFitStep* f = fit(mid);
       (f && f->precision >= target ? pass : fail) = mid;
     }
     out.spheres = pass;
@@ -96,8 +92,9 @@ AutoFit fit_to_precision(const ClumpFitter& fitter, double target, const AutoFit
     if (!b) throw Error(fmt::format("no sphere count fits the mesh: {}", out.tried.back().error));
     out.spheres = *b;
   }
-  out.fit = cache.at(out.spheres).fit;
-  out.precision = cache.at(out.spheres).precision;
+  const AutoFitStep& chosen = out.tried[fitted.at(out.spheres)];
+  out.fit = chosen.fit;
+  out.precision = chosen.precision;
   return out;
 }
 

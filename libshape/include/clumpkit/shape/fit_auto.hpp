@@ -33,7 +33,7 @@ struct AutoFit {
   FitResult fit;            // its fit
   double precision = 0;     // its precision
   bool reached = false;     // precision >= target
-  std::vector<AutoFitStep> tried;  // each count fitted once, in the order fitted
+  std::vector<AutoFitStep> tried;  // each count tried once, in the order tried
   std::string stopped;      // why the search ended
 };
 

@@ -49,11 +49,12 @@ struct MeterRun {
   std::string error;
 };
 
-// The jobs, `at_once` at a time; each writes meter.json, counts.csv, crossings.csv and
-// config.toml into its directory, or is reused from there. One line per run through `say`.
 // A running meter's progress, with its job's label (from the run's own thread).
 using MeterProgressSink = std::function<void(const std::string& label, const dem::MeterProgress&)>;
 
+// The jobs, `at_once` at a time; each writes meter.json, counts.csv, crossings.csv and
+// config.toml into its directory, or is reused from there. One line per run through `say`, and
+// each running native meter's progress through `progress`.
 std::vector<MeterRun> run_meter_jobs(const std::vector<MeterJob>& jobs, const shape::Clump& clump, int at_once,
                                      const std::function<void(const std::string&)>& say = {}, const MeterProgressSink& progress = {});
 std::string meter_line(const std::string& label, const dem::MeterResult& r);

@@ -21,7 +21,6 @@ struct CountPiles {
 };
 
 enum class Decided { open, different, equal };
-const char* decided_name(Decided d);
 
 struct Comparison {
   std::string what;             // "N = 9, internal against the measured 41.1°", "N = 9 against N = 15, external"

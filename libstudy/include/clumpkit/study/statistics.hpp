@@ -39,6 +39,7 @@ Measured parse_measured(const std::string& text, const std::string& what, double
 
 struct TTest {
   double t = NAN, dof = NAN, p = NAN;  // two-sided p
+  double se = NAN;                     // standard error of the difference; 0 when every value is the same (t, p then NaN)
   bool significant(double alpha = 0.05) const { return std::isfinite(p) && p < alpha; }
 };
 // Welch's unequal-variance t-test of the piles against the measured value (when the
