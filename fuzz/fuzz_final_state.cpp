@@ -1,5 +1,6 @@
-// libFuzzer harness: the final-state reader of `clumpkit repose` (a clumpkit VTP frame or a
-// LIGGGHTS/LAMMPS text dump), and the read-out of what it read in the study preset's box.
+// libFuzzer harness: the final-state reader of `clumpkit repose` (a VTK XML file in any data
+// mode, its XML parsed by expat and its blocks base64- and zlib-decoded, or a LIGGGHTS/LAMMPS
+// text dump), and the read-out of what it read in the study preset's box.
 // A clumpkit::Error is the reader refusing the file; anything else is a defect.
 #include "fuzz_input.hpp"
 

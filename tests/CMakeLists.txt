@@ -35,7 +35,7 @@ clumpkit_test(shape_fit_tests unit
 
 clumpkit_test(dem_tests unit dem/contact_validation_test.cpp dem/scenario_test.cpp dem/mesh_wall_test.cpp dem/repose_test.cpp
   dem/repose_heaps_test.cpp dem/size_classes_test.cpp dem/piling_test.cpp dem/sort_bodies_test.cpp dem/seed_meter_test.cpp
-  dem/neighbours_test.cpp dem/checkpoint_test.cpp dem/time_step_test.cpp dem/output_test.cpp)
+  dem/neighbours_test.cpp dem/checkpoint_test.cpp dem/time_step_test.cpp dem/output_test.cpp dem/vtk_files_test.cpp)
 add_dependencies(dem_tests clumpkit)
 target_link_libraries(dem_tests PRIVATE clumpkit::dem)
 

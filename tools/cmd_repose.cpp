@@ -86,8 +86,9 @@ void repose(const ReposeArgs& a) {
 void add_repose_command(CLI::App& app, Status&) {
   auto a = std::make_shared<ReposeArgs>();
   CLI::App* cmd = app.add_subcommand("repose", "measure the angles of a piling test's final state written by any engine");
-  cmd->add_option("FILE", a->file, "a pile's directory (its final state, box and read-out), a clumpkit VTP frame, or a "
-                                   "LIGGGHTS/LAMMPS text dump (id mol x y z radius [vx vy vz])")
+  cmd->add_option("FILE", a->file, "a pile's directory (its final state, box and read-out), a VTK XML file (.vtp/.vtu in any data "
+                                   "mode) with radius and body_id point arrays, or a LIGGGHTS/LAMMPS text dump (id mol x y z "
+                                   "radius [vx vy vz])")
       ->required();
   cmd->add_option("--preset", a->preset, "the preset the pile ran with: paper, study or quick (default: the pile's own when FILE is "
                                          "in a pile's directory, else paper)");

@@ -3,6 +3,7 @@
 #include "clumpkit/error.hpp"
 #include "clumpkit/input_file.hpp"
 #include "clumpkit/shape/sphere_union.hpp"
+#include "vtk_xml_read.hpp"
 
 #include <fmt/format.h>
 
@@ -17,39 +18,6 @@ namespace {
 
 constexpr std::uintmax_t max_state_bytes = std::uintmax_t{4} << 30;  // 4 GiB: larger is not a pile's final state
 
-// The numbers inside <DataArray ... Name="name" ...> ... </DataArray> (name empty: the first
-// DataArray inside <Points>).
-std::vector<double> vtp_array(const std::string& text, const std::string& name, const std::filesystem::path& p) {
-  std::size_t at = std::string::npos;
-  if (name.empty()) {
-    const auto points = text.find("<Points>");
-    if (points != std::string::npos) at = text.find("<DataArray", points);
-  } else {
-    for (auto k = text.find("<DataArray"); k != std::string::npos; k = text.find("<DataArray", k + 1)) {
-      const auto end = text.find('>', k);
-      if (text.substr(k, end - k).find("Name=\"" + name + "\"") != std::string::npos) {
-        at = k;
-        break;
-      }
-    }
-  }
-  if (at == std::string::npos)
-    throw Error(fmt::format("'{}' has no {} array; a clumpkit frame has Points, radius, body_id and velocity", p.string(),
-                            name.empty() ? "Points" : name));
-  const auto open = text.find('>', at), close = text.find("</DataArray>", at);
-  if (open == std::string::npos || close == std::string::npos || close < open)
-    throw Error(fmt::format("'{}': the {} array is not closed (a truncated file?)", p.string(), name.empty() ? "Points" : name));
-  if (text.substr(at, open - at).find("format=\"ascii\"") == std::string::npos)
-    throw Error(fmt::format("'{}': only ASCII VTP arrays are read (ParaView: Save Data, Data Mode Ascii)", p.string()));
-  std::vector<double> v;
-  std::stringstream ss(text.substr(open + 1, close - open - 1));
-  for (double x; ss >> x;) {
-    if (!std::isfinite(x)) throw Error(fmt::format("'{}': a non-finite number in the {} array", p.string(), name));
-    v.push_back(x);
-  }
-  return v;
-}
-
 // A body id: a whole number a double holds exactly (a larger one, or 1e300, cannot be cast).
 long body_id(double v, const std::filesystem::path& p) {
   if (!(std::abs(v) <= 9007199254740992.0 && v == std::floor(v)))
@@ -57,19 +25,23 @@ long body_id(double v, const std::filesystem::path& p) {
   return static_cast<long>(v);
 }
 
+// A clumpkit frame, or any VTK XML PolyData or UnstructuredGrid with its arrays (re-saved by
+// ParaView or VTK in any data mode): Points, radius and body_id, optionally velocity.
 std::vector<SeedSphere> read_vtp(const std::string& text, const std::filesystem::path& p) {
-  const auto xyz = vtp_array(text, "", p), radius = vtp_array(text, "radius", p), body = vtp_array(text, "body_id", p);
-  const std::size_t n = radius.size();
-  if (xyz.size() != 3 * n || body.size() != n)
-    throw Error(fmt::format("'{}': {} points, {} radii and {} body ids do not match", p.string(), xyz.size() / 3, n, body.size()));
-  std::vector<double> vel;
-  if (text.find("Name=\"velocity\"") != std::string::npos) vel = vtp_array(text, "velocity", p);
-  if (!vel.empty() && vel.size() != 3 * n) throw Error(fmt::format("'{}': the velocity array has the wrong length", p.string()));
-  std::vector<SeedSphere> out(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    out[i].xyzr = {xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2], radius[i]};
+  const VtkPointArrays a = read_vtk_xml_points(text, {"radius", "body_id", "velocity"}, p);
+  for (const char* name : {"radius", "body_id"})
+    if (!a.point_data.count(name))
+      throw Error(fmt::format("'{}' has no {} point array; a clumpkit frame has Points, radius, body_id and velocity", p.string(), name));
+  for (const auto& [name, components] : a.components)
+    if (components != (name == "velocity" ? 3 : 1))
+      throw Error(fmt::format("'{}': the {} array has {} components, not {}", p.string(), name, components, name == "velocity" ? 3 : 1));
+  const std::vector<double>&radius = a.point_data.at("radius"), &body = a.point_data.at("body_id");
+  const auto v = a.point_data.find("velocity");
+  std::vector<SeedSphere> out(a.points);
+  for (std::size_t i = 0; i < a.points; ++i) {
+    out[i].xyzr = {a.xyz[3 * i], a.xyz[3 * i + 1], a.xyz[3 * i + 2], radius[i]};
     out[i].body = body_id(body[i], p);
-    if (!vel.empty()) out[i].speed = Eigen::Vector3d(vel[3 * i], vel[3 * i + 1], vel[3 * i + 2]).norm();
+    if (v != a.point_data.end()) out[i].speed = Eigen::Vector3d(v->second[3 * i], v->second[3 * i + 1], v->second[3 * i + 2]).norm();
   }
   return out;
 }

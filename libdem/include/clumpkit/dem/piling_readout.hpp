@@ -23,8 +23,9 @@ std::vector<ReadoutVariant> repose_sensitivity(const PilingConfig& c, const std:
 // (counted in r.moving_seeds), both angles, the sensitivity block, the spheres for the picture.
 void read_out(const PilingConfig& c, const std::vector<SeedSphere>& state, double d_eq, ReposeResult& r);
 
-// A final state written by any engine: a clumpkit VTP frame (Points, radius, body_id and
-// velocity arrays) or a LIGGGHTS/LAMMPS text dump whose ATOMS columns include x y z radius and
+// A final state written by any engine: a VTK XML PolyData or UnstructuredGrid file in any data
+// mode VTK writes (a clumpkit frame, or one re-saved by ParaView: Points, radius, body_id and
+// optionally velocity point arrays) or a LIGGGHTS/LAMMPS text dump whose ATOMS columns include x y z radius and
 // a body column (mol, or id_multisphere), optionally vx vy vz; the last snapshot is read.
 // Throws clumpkit::Error naming the file and what is missing.
 std::vector<SeedSphere> read_final_state(const std::filesystem::path& path);
