@@ -14,6 +14,16 @@ option(CLUMPKIT_BUILD_BENCH "Build the benchmarks" ON)
 # tests run under it, and the libFuzzer harnesses of fuzz/ built beside them.
 set(CLUMPKIT_SANITIZE "" CACHE STRING "Sanitizers for every target, e.g. address,undefined")
 option(CLUMPKIT_FUZZ "Build the libFuzzer harnesses in fuzz/ (clang only)" OFF)
+# The Python module (python/): on when pybind11 is found, off under the sanitizers (an
+# instrumented module cannot load into an uninstrumented interpreter).
+if(CLUMPKIT_SANITIZE)
+  option(CLUMPKIT_PYTHON "Build the Python module clumpkit (pybind11)" OFF)
+else()
+  option(CLUMPKIT_PYTHON "Build the Python module clumpkit (pybind11)" ON)
+endif()
+if(CLUMPKIT_PYTHON)
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)  # the static libraries go into the module
+endif()
 
 add_compile_options(-Wall -Wextra)
 if(CLUMPKIT_SANITIZE)
@@ -48,6 +58,18 @@ add_subdirectory(libshape)
 add_subdirectory(libdem)
 add_subdirectory(libstudy)
 add_subdirectory(tools)
+if(CLUMPKIT_PYTHON)
+  add_subdirectory(python)
+endif()
+
+# The libraries as a CMake package: find_package(clumpkit) and clumpkit::shape, ::dem, ::study.
+include(CMakePackageConfigHelpers)
+install(TARGETS clumpkit_shape clumpkit_dem clumpkit_study EXPORT clumpkitTargets ARCHIVE DESTINATION lib)
+install(DIRECTORY libshape/include/ libdem/include/ libstudy/include/ DESTINATION include)
+install(EXPORT clumpkitTargets NAMESPACE clumpkit:: DESTINATION lib/cmake/clumpkit)
+configure_package_config_file(cmake/clumpkitConfig.cmake.in ${CMAKE_BINARY_DIR}/clumpkitConfig.cmake INSTALL_DESTINATION lib/cmake/clumpkit)
+write_basic_package_version_file(${CMAKE_BINARY_DIR}/clumpkitConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_BINARY_DIR}/clumpkitConfig.cmake ${CMAKE_BINARY_DIR}/clumpkitConfigVersion.cmake DESTINATION lib/cmake/clumpkit)
 
 if(CLUMPKIT_BUILD_TESTS)
   enable_testing()

@@ -41,7 +41,8 @@ add_library(clumpkit_shape
   src/sphere_masses.cpp
 )
 add_library(clumpkit::shape ALIAS clumpkit_shape)
-target_include_directories(clumpkit_shape PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(clumpkit_shape PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
+set_target_properties(clumpkit_shape PROPERTIES EXPORT_NAME shape)
 target_link_libraries(clumpkit_shape
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
   PRIVATE CGAL::CGAL assimp::assimp ${CLUMPKIT_NLOPT} fmt::fmt OpenMP::OpenMP_CXX)

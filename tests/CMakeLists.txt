@@ -54,3 +54,7 @@ target_link_libraries(study_tests PRIVATE clumpkit::study)
 
 clumpkit_test(bad_input_tests bad_input cli/bad_input_test.cpp)
 add_dependencies(bad_input_tests clumpkit)
+
+# Another project links the installed libraries (find_package(clumpkit)).
+add_test(NAME Package.AConsumerProjectLinksTheInstalledLibraries COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/consumer/check ${CMAKE_BINARY_DIR})
+set_tests_properties(Package.AConsumerProjectLinksTheInstalledLibraries PROPERTIES LABELS package)

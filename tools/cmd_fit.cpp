@@ -78,24 +78,10 @@ struct FitContext {
 
 // The clump document of one fit, with the notes and the record `clumpkit fit` writes.
 ClumpDocument fitted_document(const FitContext& f, const FitResult& result, const std::string& n_text, const AutoFit* search) {
-  const FitArgs& a = f.a;
-  const int n = static_cast<int>(result.spheres.size());
-  ClumpDocument doc = make_clump_document(f.mesh, result.spheres, f.mass, f.material);
-  if (result.min_radius < result.default_min_radius)
-    doc.notes.push_back(fmt::format("minimum radius {:.4g} {}: spheres of the default T/4 ({:.4g} {}) do not fit {} "
-                                    "times or cannot reach {:.0f} % of the volume, so it was lowered (it sets the DEM "
-                                    "time step)",
-                                    result.min_radius / f.metres, a.units, result.default_min_radius / f.metres, a.units, n,
-                                    100 * fit_defaults.min_reach));
-  for (const std::string& note : fit_notes(result)) doc.notes.push_back(note);
-  doc.source_mesh.path = a.mesh;
-  doc.source_mesh.hash_fnv1a64 = file_hash(a.mesh);
-  doc.source_mesh.file_units = a.units;
-  doc.source_mesh.properties = mesh_properties(f.mesh);
-  FitRecord record = fit_record(result, f.options);
-  record.n = n_text;
-  if (search) record.target_precision = search->target, record.target_reached = search->reached;
-  doc.fit = record;
+  ClumpDocument doc = fitted_clump_document(f.mesh, result, f.options, f.mass, f.material, parse_length_unit(f.a.units), n_text);
+  doc.source_mesh.path = f.a.mesh;
+  doc.source_mesh.hash_fnv1a64 = file_hash(f.a.mesh);
+  if (search) doc.fit->target_precision = search->target, doc.fit->target_reached = search->reached;
   return doc;
 }
 

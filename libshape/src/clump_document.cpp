@@ -1,6 +1,7 @@
 #include "clumpkit/shape/clump_document.hpp"
 
 #include "clumpkit/error.hpp"
+#include "clumpkit/shape/fit_record.hpp"
 #include "clumpkit/shape/mesh_properties.hpp"
 
 #include <fmt/format.h>
@@ -50,6 +51,25 @@ ClumpDocument make_clump_document(const Mesh& mesh, const std::vector<Sphere>& s
     doc.notes.push_back(fmt::format("the spheres form {} separate groups that do not touch: the clump moves as one rigid "
                                     "body across the gaps",
                                     doc.metrics->sphere_groups));
+  return doc;
+}
+
+ClumpDocument fitted_clump_document(const Mesh& mesh, const FitResult& result, const FitOptions& options, const MassSpec& spec,
+                                    const TimeStepMaterial& material, LengthUnit unit, const std::string& n) {
+  ClumpDocument doc = make_clump_document(mesh, result.spheres, spec, material);
+  const double per_unit = metres_per(unit);
+  if (result.min_radius < result.default_min_radius)
+    doc.notes.push_back(fmt::format("minimum radius {:.4g} {}: spheres of the default T/4 ({:.4g} {}) do not fit {} "
+                                    "times or cannot reach {:.0f} % of the volume, so it was lowered (it sets the DEM "
+                                    "time step)",
+                                    result.min_radius / per_unit, to_string(unit), result.default_min_radius / per_unit, to_string(unit),
+                                    result.spheres.size(), 100 * options.min_reach));
+  for (const std::string& note : fit_notes(result)) doc.notes.push_back(note);
+  doc.source_mesh.file_units = to_string(unit);
+  doc.source_mesh.properties = mesh_properties(mesh);
+  FitRecord record = fit_record(result, options);
+  record.n = n;
+  doc.fit = record;
   return doc;
 }
 

@@ -332,6 +332,8 @@ std::vector<FitStage> ClumpFitter::optimise(std::vector<double>& x, const std::v
     int evaluations = 0, stage = 0, stages = 0, n = 0, start = 0;
     const FitOptions* options;
     std::mutex* progress_lock;
+    nlopt_opt opt = nullptr;  // the stage's optimiser, for a stop
+    bool stopped = false;
   };
   const double h = I.sample_spacing;
   const std::vector<double> eps_stages = edge_stages(h);  // half-width of the soft ball's edge
@@ -357,6 +359,10 @@ std::vector<FitStage> ClumpFitter::optimise(std::vector<double>& x, const std::v
       const std::lock_guard lock(*c->progress_lock);
       c->options->progress({c->n, c->start, c->stage + 1, c->stages, c->evaluations, total, 1 - t.volume});
     }
+    if (c->options->stop && c->evaluations % 25 == 0 && c->options->stop()) {
+      c->stopped = true;
+      nlopt_force_stop(c->opt);
+    }
     return total;
   };
 
@@ -373,9 +379,11 @@ std::vector<FitStage> ClumpFitter::optimise(std::vector<double>& x, const std::v
     nlopt_set_min_objective(opt, objective, &ctx);
     nlopt_set_ftol_rel(opt, s + 1 < stage_count ? 1e-5 : 1e-7);
     nlopt_set_maxeval(opt, I.options.max_evaluations);
+    ctx.opt = opt;
     double f = 0;
     const nlopt_result status = nlopt_optimize(opt, x.data(), &f);
     nlopt_destroy(opt);
+    if (ctx.stopped) throw Stopped(fmt::format("the fit of {} spheres was stopped", n));
     if (status < 0 && status != NLOPT_ROUNDOFF_LIMITED)
       throw Error(fmt::format("the optimiser failed at stage {} (NLopt status {}); try another --seed", s + 1,
                               static_cast<int>(status)));

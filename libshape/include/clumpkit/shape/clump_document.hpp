@@ -3,6 +3,7 @@
 #include "clumpkit/shape/clump_file.hpp"
 #include "clumpkit/shape/fit_clump.hpp"
 #include "clumpkit/shape/mesh.hpp"
+#include "clumpkit/shape/units.hpp"
 
 #include <optional>
 
@@ -22,5 +23,11 @@ void apply_mass(ClumpDocument& doc, double mesh_volume, const MassSpec& spec);
 // Canonical clump + metrics against the mesh + effective density.
 ClumpDocument make_clump_document(const Mesh& mesh, const std::vector<Sphere>& mesh_frame_spheres,
                                   const MassSpec& spec, const TimeStepMaterial& material);
+
+// The document of fit `result` (made with `options`) as `clumpkit fit` writes it, less the
+// source file's path and hash: make_clump_document, the fit's notes (a lowered minimum radius
+// said in `unit`), the mesh's properties and the fit record with n = `n` (a count, or "auto").
+ClumpDocument fitted_clump_document(const Mesh& mesh, const FitResult& result, const FitOptions& options, const MassSpec& spec,
+                                    const TimeStepMaterial& material, LengthUnit unit, const std::string& n);
 
 }  // namespace clumpkit::shape

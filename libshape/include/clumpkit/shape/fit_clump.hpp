@@ -48,6 +48,9 @@ struct FitOptions {
   int relocation_rounds = 0;          // restarts that move buried spheres to empty places (measured: no gain on the benchmark shapes, so off)
   bool allow_components = false;      // fit a mesh of several separate solids as one rigid body
   std::function<void(const FitProgress&)> progress;
+  // Polled every 25 objective evaluations (from the thread of each start): true stops the fit,
+  // which throws clumpkit::Stopped (an interactive caller's Ctrl-C). Keep answering true once it has.
+  std::function<bool()> stop;
 };
 
 struct FitStage {
