@@ -4,10 +4,36 @@
 
 #include <CLI/CLI.hpp>
 
+#include <cmath>
+#include <cstdlib>
+
 #include <string>
 #include <vector>
 
 namespace clumpkit::cli {
+
+// The ranges of the whole-number options, in one place: every --threads, --jobs, --np,
+// --repeats and sphere count is checked against its range by CLI11 (a usage error, exit 2).
+inline const CLI::Range thread_range(0, 256);          // 0: every core
+inline const CLI::Range job_range(1, 256);             // runs at once
+inline const CLI::Range process_range(1, 4096);        // MPI processes
+inline const CLI::Range repeat_range(1, 100000);       // repeats, piles, oscillations
+inline const CLI::Range sphere_count_range(1, 1000);   // spheres in a clump (shape::max_clump_spheres)
+// Seeds: whole numbers >= 0 (a -1 was stored as 18446744073709551615); times: finite, >= 0.
+inline const CLI::Validator seed_number(
+    [](std::string& text) -> std::string {
+      const bool whole = !text.empty() && text.find_first_not_of("0123456789") == std::string::npos && text.size() <= 19;
+      return whole ? std::string() : "a seed is a whole number >= 0 (got " + text + ")";
+    },
+    "SEED >= 0");
+inline const CLI::Validator non_negative_seconds(
+    [](std::string& text) -> std::string {
+      char* end = nullptr;
+      const double v = std::strtod(text.c_str(), &end);
+      const bool ok = end && *end == '\0' && !text.empty() && std::isfinite(v) && v >= 0;
+      return ok ? std::string() : "a time in seconds is a finite number >= 0 (got " + text + ")";
+    },
+    "SECONDS >= 0");
 
 // Exit status a subcommand asks for (0 unless it sets one): 1 bad input or failed check.
 struct Status {

@@ -68,7 +68,7 @@ void add_calibrate_command(CLI::App& app, Status&) {
   cmd->add_option("--measured-external", a->measured_external, "measured external (poured) angle, degrees: MEAN[:SD[:N]]")->required();
   add_calibration_options(*cmd, a->calibration);
   cmd->add_option("--tolerance", a->tolerance, "degrees: how near the measured angles the confirmation must come")->default_val(2);
-  cmd->add_option("--jobs", a->jobs, "piles run at once (threads are shared out)")->default_val(1);
+  cmd->add_option("--jobs", a->jobs, "piles run at once (threads are shared out)")->default_val(1)->check(job_range);
   cmd->add_option("--scale", a->scale, "box scale (the seeds keep their size)");
   cmd->add_option("--config", a->config, "piling config (TOML) over the preset: every key not a factor");
   cmd->add_option("--preset", a->preset, "study (default), quick or paper")->default_val("study");
@@ -76,7 +76,7 @@ void add_calibrate_command(CLI::App& app, Status&) {
   cmd->add_option("--collect", a->collect,
                   "hand the piles to another machine: write each as a LIGGGHTS deck in DIR (with DIR/run-decks.sh), run none here, "
                   "and read back those that have run; run again until the calibration is complete");
-  cmd->add_option("--np", a->processes, "MPI processes per pile for --engine liggghts")->default_val(1);
+  cmd->add_option("--np", a->processes, "MPI processes per pile for --engine liggghts")->default_val(1)->check(process_range);
   cmd->add_option("-o,--output", a->dir, "output directory (run again to pick up where it stopped)")->default_val("out/calibration");
   cmd->callback([a] { calibrate(*a); });
 }

@@ -43,7 +43,8 @@ void run_export(const ExportArgs& a) {
     o.template_index = ++index;
     o.scale = scale;
     if (a.density > 0) o.density = a.density;
-    o.name = sizes.size() == 1 ? stem : fmt::format("{}_s{:.4f}", stem, scale);
+    // Named by its index, not its rounded scale: two classes of nearly one scale must not share files.
+    o.name = sizes.size() == 1 ? stem : fmt::format("{}_size{}", stem, index);
     for (ExportTarget t : targets) results.emplace_back(t, export_clump(doc, t, o));
     const double mass = (a.density > 0 ? a.density : doc.clump.density) * doc.clump.union_unit.volume * std::pow(scale, 3);
     family += fmt::format("{:.6f} {:.6f} {:.9g} {}\n", scale, fraction, mass, o.name);
@@ -73,7 +74,7 @@ void run_export(const ExportArgs& a) {
                                  fmt::format("fix pdd_{} all particledistribution/discrete 32452867 {}{}\n", stem,
                                              sizes.size(), distribution)});
     }
-    for (const auto& path : write_export(extra, a.dir)) fmt::print("{:<11} {}\n", "sizes", path.string());
+    for (const auto& path : write_export(extra, a.dir)) fmt::print("{:<11} {}\n", "sizes", path.string()), ++files;
   }
   fmt::print("wrote {} files for {} target{} and {} size{}\n", files, targets.size(), targets.size() == 1 ? "" : "s",
              sizes.size(), sizes.size() == 1 ? "" : "s");

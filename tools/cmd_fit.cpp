@@ -282,11 +282,11 @@ void add_fit_command(CLI::App& app, Status&) {
   cmd->add_option("--density", a->density, "density of the real particle, kg/m^3 (default 1000)");
   cmd->add_option("--shear-modulus", a->shear_modulus, "G for the stated Rayleigh time step, Pa")->default_val(material_defaults.shear_modulus);
   cmd->add_option("--poisson", a->poisson, "Poisson ratio for the stated time step")->default_val(material_defaults.poisson_ratio);
-  cmd->add_option("--seed", a->seed, "random seed (same input and seed give the same clump)")->default_val(fit_defaults.seed);
+  cmd->add_option("--seed", a->seed, "random seed (same input and seed give the same clump)")->default_val(fit_defaults.seed)->check(seed_number);
   cmd->add_option("--volume-samples", a->volume_samples, "volume samples of the objective")->default_val(fit_defaults.volume_samples);
   cmd->add_option("--surface-samples", a->surface_samples, "surface samples of the objective")->default_val(fit_defaults.surface_samples);
   cmd->add_option("--threads", a->threads, "threads for the fit's two starts (0: every core); the clump does not depend on it")
-      ->default_val(fit_defaults.threads);
+      ->default_val(fit_defaults.threads)->check(thread_range);
   cmd->add_flag("--allow-components", a->allow_components,
                 "fit a mesh of several separate solids as one rigid body (default: refused; see `mesh split`)");
   cmd->add_flag("--no-preview", a->no_preview, "do not write the .svg preview");

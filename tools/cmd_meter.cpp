@@ -128,19 +128,19 @@ void add_meter_command(CLI::App& app, Status&) {
   cmd->add_option("--clearance", a->clearance, "clearance cl, mm (Table 3: 3, 8, 13)");
   cmd->add_option("--angle", a->angle, "oscillation angle, degrees (18, 20, 22)");
   cmd->add_option("--opening-time", a->opening_time, "opening time, s (0.020, 0.025, 0.030)");
-  cmd->add_option("--oscillations", a->oscillations, "oscillations to count");
-  cmd->add_option("--seeds", a->seeds, "seeds in the hopper");
-  cmd->add_option("--seed", a->seed, "insertion seed (repeats use the next ones)");
-  cmd->add_option("--threads", a->threads, "threads per run (default: the cores shared among --jobs)");
+  cmd->add_option("--oscillations", a->oscillations, "oscillations to count")->check(repeat_range);
+  cmd->add_option("--seeds", a->seeds, "seeds in the hopper")->check(CLI::Range(1, 10000000));
+  cmd->add_option("--seed", a->seed, "insertion seed (repeats use the next ones)")->check(seed_number);
+  cmd->add_option("--threads", a->threads, "threads per run (default: the cores shared among --jobs)")->check(thread_range);
   cmd->add_option("--sweep", a->sweep, "a factor swept: clearance=-10:30:5, angle=18,20,22, opening-time=..., or KEY=...");
   cmd->add_option("--design", a->design, "bbd: the paper's Box-Behnken design over Table 3 with a flow-rate surface");
   cmd->add_option("--target-flow", a->target_flow, "g/min the design's optimum aims at (default the paper's 3.58)");
-  cmd->add_option("--repeats", a->repeats, "runs per point, with other insertion seeds")->default_val(1);
-  cmd->add_option("--jobs", a->jobs, "runs at once")->default_val(1);
+  cmd->add_option("--repeats", a->repeats, "runs per point, with other insertion seeds")->default_val(1)->check(repeat_range);
+  cmd->add_option("--jobs", a->jobs, "runs at once")->default_val(1)->check(job_range);
   cmd->add_option("--engine", a->engine, "native (clumpkit's DEM) or liggghts (writes and runs a deck: the path for the full case)")
       ->default_val("native");
-  cmd->add_option("--np", a->processes, "MPI processes for --engine liggghts")->default_val(1);
-  cmd->add_option("--frames", a->frames, "s between VTP frames (default none)");
+  cmd->add_option("--np", a->processes, "MPI processes for --engine liggghts")->default_val(1)->check(process_range);
+  cmd->add_option("--frames", a->frames, "s between VTP frames (default none)")->check(non_negative_seconds);
   cmd->add_option("--write-geometry", a->geometry, "write the device's walls (STL, mm) and its config to DIR, run nothing");
   cmd->add_option("-o,--output", a->dir, "output directory")->default_val("out/meter");
   cmd->callback([a] { meter(*a); });

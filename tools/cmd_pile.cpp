@@ -96,16 +96,16 @@ void add_pile_command(CLI::App& app, Status&) {
                                          "(the laboratory's full box and the starting set: hours)")
       ->default_val("study");
   cmd->add_option("--scale", a->scale, "shrink (or grow) the box by this factor; the seeds keep their size");
-  cmd->add_option("--seed", a->seed, "insertion seed");
+  cmd->add_option("--seed", a->seed, "insertion seed")->check(seed_number);
   cmd->add_option("--time-step-fraction", a->time_step_fraction, "time step as a fraction of the smallest sphere's Rayleigh step "
                                                                  "(simulation.time_step_fraction)");
   cmd->add_option("--shear-modulus", a->shear_modulus, "the seed's shear modulus in Pa (seed.shear_modulus)");
   cmd->add_flag("--yes", a->yes, "start a pile estimated above an hour without asking");
   cmd->add_flag("--dry-run", a->dry_run, "print the plan and its estimated cost, then stop");
-  cmd->add_option("--threads", a->threads, "threads for the DEM (default: all cores)");
+  cmd->add_option("--threads", a->threads, "threads for the DEM (default: all cores)")->check(thread_range);
   cmd->add_option("-o,--output", a->dir, "output directory")->default_val("out/pile");
   cmd->add_option("--engine", a->engine, "native (clumpkit's DEM) or liggghts (writes and runs a deck)")->default_val("native");
-  cmd->add_option("--np", a->processes, "MPI processes for --engine liggghts")->default_val(1);
+  cmd->add_option("--np", a->processes, "MPI processes for --engine liggghts")->default_val(1)->check(process_range);
   cmd->add_flag("--resume", a->resume, "continue an interrupted run from DIR/checkpoint.bin");
   cmd->add_flag("--no-frames", a->no_frames, "no VTP frames");
   cmd->add_flag("-q,--quiet", a->quiet, "no progress output");

@@ -185,12 +185,12 @@ void add_study_command(CLI::App& app, Status&) {
   cmd->add_option("--measured-internal", a->measured_internal, "measured internal (drained) angle, degrees: MEAN[:SD[:N]]")->required();
   cmd->add_option("--measured-external", a->measured_external, "measured external (poured) angle, degrees: MEAN[:SD[:N]]")->required();
   cmd->add_option("--tolerance", a->tolerance, "degrees: the largest 95 % CI half-width that decides")->default_val(2);
-  cmd->add_option("--repeats", a->repeats, "piles per count (insertion seeds 1..R); with --until-decided, the first piles")->default_val(3);
+  cmd->add_option("--repeats", a->repeats, "piles per count (insertion seeds 1..R); with --until-decided, the first piles")->default_val(3)->check(repeat_range);
   cmd->add_flag("--until-decided", a->until_decided, "after the first piles, add one pile at a time where the decision is least "
                                                    "settled until every comparison is decided (docs/piling.md)");
   cmd->add_option("--budget", a->budget_hours, "with --until-decided: stop adding piles after this many hours");
-  cmd->add_option("--max-piles", a->max_piles, "with --until-decided: the most piles a count gets")->default_val(30);
-  cmd->add_option("--jobs", a->jobs, "piles run at once (threads are shared out)")->default_val(1);
+  cmd->add_option("--max-piles", a->max_piles, "with --until-decided: the most piles a count gets")->default_val(30)->check(repeat_range);
+  cmd->add_option("--jobs", a->jobs, "piles run at once (threads are shared out)")->default_val(1)->check(job_range);
   cmd->add_option("--scale", a->scale, "box scale (the seeds keep their size)");
   cmd->add_option("--config", a->config, "piling config (TOML) over the study's defaults (docs/piling.md)");
   cmd->add_option("--preset", a->preset, "study (the default box and parameters), quick (a first look, too small to decide N) "
@@ -200,11 +200,11 @@ void add_study_command(CLI::App& app, Status&) {
   cmd->add_option("--collect", a->collect,
                   "hand the piles to another machine: write each as a LIGGGHTS deck in DIR (with DIR/run-decks.sh), run none here, "
                   "and read back those that have run; run again until the study is complete");
-  cmd->add_option("--np", a->processes, "MPI processes per pile for --engine liggghts")->default_val(1);
+  cmd->add_option("--np", a->processes, "MPI processes per pile for --engine liggghts")->default_val(1)->check(process_range);
   cmd->add_flag("--frames", a->frames, "write VTP frames of every pile");
   cmd->add_flag("--calibrate", a->calibrate, "calibrate the contact set at one N first (calibrate's design, surfaces and "
                                              "confirmation), then compare the counts with it");
-  cmd->add_option("--calibrate-at", a->calibrate_at, "the N to calibrate at (default the largest count)");
+  cmd->add_option("--calibrate-at", a->calibrate_at, "the N to calibrate at (default the largest count)")->check(sphere_count_range);
   add_calibration_options(*cmd, a->calibration);
   add_units_option(*cmd, a->units);
   cmd->add_option("-o,--output", a->dir, "output directory")->default_val("out/study");

@@ -11,6 +11,7 @@
 #include <chrono>
 #include <cstdio>
 #include <exception>
+#include <filesystem>
 #include <iostream>
 #include <sstream>
 #include <string>
@@ -119,6 +120,13 @@ int main(int argc, char** argv) {
     return 2;
   } catch (const clumpkit::Error& e) {
     std::cerr << "error: " << e.what() << "\n";
+    return 1;
+  } catch (const std::filesystem::filesystem_error& e) {
+    // A path the file system refused (not a directory, permission denied, a loop of links):
+    // the user's to fix, named with the path.
+    std::cerr << "error: " << e.code().message() << ": '" << e.path1().string() << "'"
+              << (e.path2().empty() ? "" : " -> '" + e.path2().string() + "'")
+              << "; check the path and its permissions\n";
     return 1;
   } catch (const std::bad_alloc&) {
     std::cerr << "error: out of memory; use a smaller mesh or fewer samples\n";

@@ -13,7 +13,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <regex>
+#include <cctype>
 #include <string_view>
 #include <optional>
 #include <set>
@@ -153,8 +153,47 @@ inline std::size_t first_bad_text_byte(std::string_view s) {
 // outside strings and comments must be ASCII (it reaches an unreachable branch on e.g. the bytes
 // C3 8C 5B 73 73), and a [table] header must be dotted bare or quoted keys (it asserts in
 // parse_key on e.g. `[{imulation]`). Returns what is wrong and the line, or "".
+// A table header, [a.b] or [[a.b]], whose names are bare (letters, digits, _ and -) or quoted,
+// with a comment after it: one pass over the line, so that no line, however long, can exhaust
+// the stack (a std::regex here recursed once a character; found by a 30,000-character header).
+inline bool is_table_header(std::string_view line) {
+  std::size_t i = 0;
+  const auto spaces = [&] {
+    while (i < line.size() && (line[i] == ' ' || line[i] == '\t')) ++i;
+  };
+  const auto bare = [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-'; };
+  spaces();
+  if (i == line.size() || line[i] != '[') return false;
+  ++i;
+  const bool array = i < line.size() && line[i] == '[';
+  if (array) ++i;
+  for (bool first = true;; first = false) {
+    spaces();
+    if (!first) {
+      if (i == line.size() || line[i] != '.') break;
+      ++i;
+      spaces();
+    }
+    if (i == line.size()) return false;
+    if (line[i] == '"' || line[i] == '\'') {
+      const auto close = line.find(line[i], i + 1);
+      if (close == std::string_view::npos) return false;
+      i = close + 1;
+    } else {
+      const std::size_t start = i;
+      while (i < line.size() && bare(line[i])) ++i;
+      if (i == start) return false;
+    }
+  }
+  for (int k = 0; k < (array ? 2 : 1); ++k) {
+    if (i == line.size() || line[i] != ']') return false;
+    ++i;
+  }
+  spaces();
+  return i == line.size() || line[i] == '#' || (line[i] == '\r' && i + 1 == line.size());
+}
+
 inline std::string toml_pre_check(std::string_view s) {
-  static const std::regex header(R"(^\s*\[\[?\s*([A-Za-z0-9_-]+|"[^"]*"|'[^']*')(\s*\.\s*([A-Za-z0-9_-]+|"[^"]*"|'[^']*'))*\s*\]\]?\s*(#.*)?$)");
   std::size_t line_no = 1;
   char quote = 0;          // inside a string: its quote character
   bool multi = false;      // a """ or \'\'\' string
@@ -168,7 +207,7 @@ inline std::string toml_pre_check(std::string_view s) {
         const std::string_view line = s.substr(line_start, i - line_start);
         const auto first = line.find_first_not_of(" \t");
         if (!quote && depth_at_line_start == 0 && first != std::string_view::npos && line[first] == '[' &&
-            !std::regex_match(std::string(line), header))
+            !is_table_header(line))
           return fmt::format("not valid TOML at line {}: '{}' is not a table header ([name] or [a.b], names of letters, digits, _ and -)",
                              line_no, line);
       }

@@ -2,6 +2,7 @@
 
 #include "clumpkit/atomic_file.hpp"
 #include "clumpkit/error.hpp"
+#include "clumpkit/input_file.hpp"
 
 #include <fmt/format.h>
 
@@ -13,10 +14,10 @@
 namespace clumpkit::shape {
 namespace {
 
+// The file's lines, read as every input is (read_input_file: a regular file, refused before
+// reading when it is a pipe, a device, a directory or a loop of links).
 std::vector<std::string> lines_of(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  if (!in) throw Error(fmt::format("cannot read '{}': no such file; check the path", path.string()));
-  protect_input(path);
+  std::stringstream in(read_input_file(path, std::uintmax_t{256} << 20, "clump file of another code (a sphere list)"));
   std::vector<std::string> lines;
   for (std::string l; std::getline(in, l);) {
     if (!l.empty() && l.back() == '\r') l.pop_back();

@@ -13,6 +13,8 @@ namespace clumpkit {
 std::string read_input_file(const std::filesystem::path& path, std::uintmax_t max_bytes, std::string_view kind) {
   std::error_code ec;
   const auto status = std::filesystem::status(path, ec);
+  if (ec && ec != std::errc::no_such_file_or_directory)  // a loop of links, a directory without permission
+    throw Error(fmt::format("cannot read '{}': {}; check the path", path.string(), ec.message()));
   if (ec || !std::filesystem::exists(status))
     throw Error(fmt::format("cannot read '{}': no such file; check the path", path.string()));
   if (std::filesystem::is_directory(status))

@@ -6,7 +6,10 @@
 
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
+
 #include <cstdint>
+#include <filesystem>
 #include <cstring>
 
 using namespace clumpkit;
@@ -291,4 +294,39 @@ TEST(BadInput, WhatFuzzingFoundIsRefusedWithTheReason) {
   // A body id beyond what a double holds exactly.
   test::write_text(dir / "e.dump", "ITEM: TIMESTEP\n0\nITEM: ATOMS id mol x y z radius\n1 1e300 0.1 0.01 0.002 0.0005\n");
   expect_refused("repose " + q(dir / "e.dump"), "body id 1e+300 is not a whole number");
+}
+
+TEST(BadInput, WhatCrashedHungOrEscapedAsInternalIsAnErrorNamingIt) {
+  const auto dir = test::scratch_dir();
+  const std::string clump = q(test::source_path("examples/sesame9.json"));
+  // A table header of 30,000 characters overflowed the stack of the pre-check's std::regex (a
+  // segfault of `run` and `pile --config`); the pre-check is one pass now, and valid long headers pass it.
+  test::write_text(dir / "long.toml", "[" + std::string(30000, 'a') + "\nseed = 1\n");
+  expect_refused("pile " + clump + " --config " + q(dir / "long.toml") + " -o " + q(dir / "p1"), "is not a table header");
+  test::write_text(dir / "long-valid.toml", "[" + std::string(30000, 'a') + "]\nseed = 1\n");
+  expect_refused("pile " + clump + " --config " + q(dir / "long-valid.toml") + " -o " + q(dir / "p2"), "aaaa");
+  // --threads 100000 segfaulted inside libgomp: every whole-number option has its range (usage, exit 2).
+  for (const std::string& args : {"pile " + clump + " --threads 100000", "pile " + clump + " --seed -5", "pile " + clump + " --threads -5",
+                                  "fit " + q(test::source_path("meshes/sesame.stl")) + " -n 3 -o x.json --seed -1",
+                                  "meter " + clump + " --frames -1", "meter " + clump + " --jobs 0",
+                                  "study " + q(test::source_path("meshes/sesame.stl")) + " --counts 9 --calibrate-at -5"}) {
+    SCOPED_TRACE(args);
+    const auto r = run_clumpkit(args);
+    EXPECT_EQ(r.status, 2) << r.out << r.err;
+    EXPECT_NE(r.err.find("error:"), std::string::npos) << r.err;
+  }
+  // A pipe where a sphere list was wanted blocked `import` for ever; a loop of links was "no such file".
+  ASSERT_EQ(::mkfifo((dir / "fifo.txt").c_str(), 0600), 0);
+  expect_refused("import " + q(dir / "fifo.txt") + " --from csv -o " + q(dir / "i.json"), "not a regular file");
+  expect_refused("mesh info " + q(dir / "fifo.txt"), "not a regular file");
+  std::filesystem::create_symlink(dir / "loop-a.stl", dir / "loop-b.stl");
+  std::filesystem::create_symlink(dir / "loop-b.stl", dir / "loop-a.stl");
+  expect_refused("mesh info " + q(dir / "loop-a.stl"), "symbolic links");
+  expect_refused("info " + q(dir / "loop-a.stl"), "symbolic links");
+  // `pile -o` onto a regular file let a std::filesystem error escape as "internal" (exit 3).
+  test::write_text(dir / "a-file", "x");
+  const auto r = run_clumpkit("pile " + clump + " --preset quick -o " + q(dir / "a-file" / "pile"));
+  EXPECT_EQ(r.status, 1) << r.out << r.err;
+  EXPECT_EQ(r.err.find("internal"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("a-file"), std::string::npos) << r.err;
 }

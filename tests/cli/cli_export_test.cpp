@@ -37,7 +37,14 @@ TEST(CliExport, SizeFamilyAndImportRoundTrip) {
   auto r = run_clumpkit("export " + q(clump_file(dir)) + " --to csv --sizes normal:1,0.1,3 -o " + q(dir / "fam"));
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_TRUE(std::filesystem::exists(dir / "fam" / "c_sizes.txt"));
-  EXPECT_TRUE(std::filesystem::exists(dir / "fam" / "c_s1.0000.csv"));
+  for (const char* f : {"c_size1.csv", "c_size2.csv", "c_size3.csv"}) EXPECT_TRUE(std::filesystem::exists(dir / "fam" / f)) << f;
+  // Two classes of nearly one scale (rounded alike to 4 digits) keep files of their own.
+  r = run_clumpkit("export " + q(dir / "c.json") + " --to liggghts --sizes 1.00001,1.00002 -o " + q(dir / "near"));
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::size_t files = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir / "near")) files += e.is_regular_file();
+  EXPECT_EQ(files, 6u);  // two templates, their two include files, the size list and the family's distribution
+  EXPECT_NE(r.out.find("wrote 6 files"), std::string::npos) << r.out;  // what is on disk, no more
   r = run_clumpkit("export " + q(dir / "c.json") + " --to liggghts -o " + q(dir / "lig"));
   ASSERT_EQ(r.status, 0) << r.err;
   r = run_clumpkit("import " + q(dir / "lig" / "c.multisphere") + " --from liggghts --density 1100 -o " +
