@@ -1,5 +1,6 @@
 // clumpkit export CLUMP.json --to TARGET|all [-o DIR] [--density RHO] [--scale S] [--sizes ...]
 #include "cli.hpp"
+#include "clumpkit/bounds.hpp"
 #include "clumpkit/error.hpp"
 #include "clumpkit/shape/clump_export.hpp"
 #include "clumpkit/shape/size_family.hpp"
@@ -23,6 +24,8 @@ struct ExportArgs {
 };
 
 void run_export(const ExportArgs& a) {
+  if (a.density != 0) checked(a.density, density_bound, "--density");  // 0: not given
+  checked(a.scale, length_scale_bound, "--scale");
   const ClumpDocument doc = read_clump_file(a.clump);
   std::vector<ExportTarget> targets;
   if (a.to == "all") targets = all_export_targets();

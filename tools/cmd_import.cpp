@@ -1,5 +1,6 @@
 // clumpkit import FILE --from liggghts|lammps|yade|csv -o CLUMP.json
 #include "cli.hpp"
+#include "clumpkit/bounds.hpp"
 #include "clumpkit/shape/clump_document.hpp"
 #include "clumpkit/shape/clump_import.hpp"
 #include "report.hpp"
@@ -20,6 +21,7 @@ struct ImportArgs {
 };
 
 void run_import(const ImportArgs& a) {
+  if (a.density != 0) checked(a.density, density_bound, "--density");  // 0: not given
   const LengthUnit unit = parse_length_unit(a.units);
   const ImportFormat format = parse_import_format(a.from);
   const auto spheres = import_spheres(a.file, format, unit);

@@ -47,7 +47,7 @@ void add_run_command(CLI::App& app, Status&) {
   cmd->add_option("-o,--output", a->dir, "output directory (frames, series.csv)")->default_val("out/run");
   cmd->add_flag("-q,--quiet", a->quiet, "no progress output");
   cmd->add_flag("--resume", a->resume, "continue from DIR/checkpoint.bin (written at every output time)");
-  cmd->add_option("--until", a->until, "stop at this simulated time (s), with a checkpoint");
+  cmd->add_option("--until", a->until, "stop at this simulated time (s), with a checkpoint")->check(non_negative_seconds);
   cmd->callback([a] { run(*a); });
 }
 

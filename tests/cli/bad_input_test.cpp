@@ -76,7 +76,7 @@ TEST(BadInput, BrokenMeshFilesAreRefusedNotCrashedOn) {
   expect_refused("mesh info " + q(dir / "bad_index.ply"), "out of range");
   expect_refused("mesh check " + q(dir / "claims.ply"), "header states 100000000 vertices");
   expect_refused("mesh info " + q(dir / "truncated.off"), "truncated");
-  expect_refused("mesh info " + q(dir / "short_face.off"), "cannot read");
+  expect_refused("mesh info " + q(dir / "short_face.off"), "face 3 lists 1 of its 3 vertices");
 }
 
 TEST(BadInput, RepairOptionsThatWouldCollapseOrExhaustTheMachineAreRefused) {
@@ -315,6 +315,21 @@ TEST(BadInput, WhatCrashedHungOrEscapedAsInternalIsAnErrorNamingIt) {
     EXPECT_EQ(r.status, 2) << r.out << r.err;
     EXPECT_NE(r.err.find("error:"), std::string::npos) << r.err;
   }
+  // Densities and scales that were taken silently (a negative density ignored, mass inf written).
+  for (const std::string bad : {"--density -5", "--density nan", "--density 1e300"})
+    expect_refused("export " + clump + " --to csv " + bad + " -o " + q(dir / "e"), "--density must be a density of a solid");
+  expect_refused("export " + clump + " --to csv --scale 1e300 -o " + q(dir / "e"), "--scale must be a length scale factor");
+  expect_refused("import " + q(test::source_path("examples/paper9.csv")) + " --from csv --density -5 -o " + q(dir / "i.json"),
+                 "--density must be a density of a solid");
+  for (const std::string until : {"nan", "-5"}) {
+    const auto r = run_clumpkit("run " + q(test::source_path("examples/pour.toml")) + " --until " + until + " -o " + q(dir / "run"));
+    EXPECT_EQ(r.status, 2) << r.err;
+    EXPECT_NE(r.err.find("a time in seconds is a finite number >= 0"), std::string::npos) << r.err;
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir / "e"));
+  // An OFF face naming a vertex past the file's passed as a valid closed solid.
+  test::write_text(dir / "index.off", "OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 9\n");
+  expect_refused("mesh check " + q(dir / "index.off"), "face 4 names vertex 9 and the file has vertices 0 to 3");
   // A pipe where a sphere list was wanted blocked `import` for ever; a loop of links was "no such file".
   ASSERT_EQ(::mkfifo((dir / "fifo.txt").c_str(), 0600), 0);
   expect_refused("import " + q(dir / "fifo.txt") + " --from csv -o " + q(dir / "i.json"), "not a regular file");

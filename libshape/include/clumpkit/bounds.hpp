@@ -29,6 +29,8 @@ inline constexpr Bound poisson_ratio_bound{0.0, 0.49, "", "a Poisson ratio of a 
 inline constexpr Bound particle_mass_bound{1e-15, 1e4, "kg", "the mass of one particle"};
 // Dimensions of a seed or grain: 1 um to 10 m.
 inline constexpr Bound seed_dimension_bound{1e-6, 10.0, "m", "a seed dimension"};
+// Length scale factors of an export (mass x s^3, inertia x s^5 must stay finite): 1e-6 to 1e6.
+inline constexpr Bound length_scale_bound{1e-6, 1e6, "", "a length scale factor"};
 // Weights of the fit objective's terms (0 switches a term off).
 inline constexpr Bound objective_weight_bound{0.0, 1e6, "", "a weight of the fit objective"};
 
