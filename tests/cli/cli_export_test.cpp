@@ -106,7 +106,7 @@ TEST(CliExport, BadInput) {
       {"export " + q(dir / "negative.json") + " --to csv -o " + q(dir / "x"), "must be positive"},
       {"export " + q(dir / "nan.json") + " --to csv -o " + q(dir / "x"), "not valid JSON"},
       {"export " + q(good) + " --to rocky -o " + q(dir / "x"), "unknown export target 'rocky'"},
-      {"export " + q(good) + " --to csv --scale -1 -o " + q(dir / "x"), "the export scale must be positive"},
+      {"export " + q(good) + " --to csv --scale -1 -o " + q(dir / "x"), "--scale must be a length scale factor from 1e-06"},
       {"export " + q(good) + " --to csv --sizes normal:1,2 -o " + q(dir / "x"), "--sizes normal"},
       {"export " + q(good) + " --to csv -o /proc/clumpkit-no", "cannot write"},
       {"import " + q(dir / "trunc.json") + " --from edem -o " + q(dir / "x" / "y.json"), "unknown import format"},
