@@ -94,28 +94,6 @@ Readout readout_now(const PilingConfig& c, const World& w, double d_eq) {
   return {w.time, r.internal.mean_deg(), r.external.mean_deg(), rest.seeds ? double(rest.moving) / rest.seeds : 0.0};
 }
 
-// Both angles within converge_angle over the last converge_window (an angle with no value at
-// every read-out of the window is steady too), and fewer than moving_fraction of the seeds moving.
-bool readout_converged(const PilingConfig& c, const std::vector<Readout>& history) {
-  if (history.empty() || history.back().moving_fraction >= c.moving_fraction) return false;
-  const double t = history.back().time;
-  if (history.front().time > t - c.converge_window + 1e-9) return false;  // the window is not covered yet
-  for (auto angle : {&Readout::internal_deg, &Readout::external_deg}) {
-    double lo = INFINITY, hi = -INFINITY;
-    int missing = 0, n = 0;
-    for (const auto& h : history) {
-      if (h.time < t - c.converge_window - 1e-9) continue;
-      ++n;
-      if (!std::isfinite(h.*angle)) ++missing;
-      else lo = std::min(lo, h.*angle), hi = std::max(hi, h.*angle);
-    }
-    if (missing == n) continue;
-    if (missing > 0 || hi - lo > c.converge_angle) return false;
-  }
-  return true;
-}
-
-
 struct RunState {
   int phase = 0;  // 0 fill and settle, 1 drain
   double open_time = 0, bulk_density = 0, wall_seconds = 0;
@@ -151,6 +129,40 @@ RunState load_state(const std::filesystem::path& dir) {
 }
 
 }  // namespace
+
+// Both angles steady over the last converge_window, and fewer than moving_fraction of the seeds
+// moving. Steady: the mean of the window's later half within converge_angle of the mean of its
+// earlier half, so that an angle still drifting is not steady and one that only jitters about a
+// constant value from read-out to read-out is (a large pile's external read-out moves by 1-2°
+// between read-outs 0.01 s apart as single seeds roll over its flank: at scale 0.6 its range over
+// 0.1 s stayed at 1.5-1.8° past t = 0.7 s, a bound on the range never ended the drain, and the
+// rest rule did at 1.05 s, where the halves agreed from 0.79 s).
+// An angle with no value at every read-out of the window is steady too; one missing at some is not.
+bool readout_converged(const PilingConfig& c, const std::vector<ReposeResult::DrainReadout>& history) {
+  if (history.empty() || history.back().moving_fraction >= c.moving_fraction) return false;
+  const double t = history.back().time;
+  if (history.front().time > t - c.converge_window + 1e-9) return false;  // the window is not covered yet
+  const double middle = t - 0.5 * c.converge_window;
+  for (auto angle : {&Readout::internal_deg, &Readout::external_deg}) {
+    double sum[2] = {0, 0};
+    int count[2] = {0, 0}, missing = 0, n = 0;
+    for (const auto& h : history) {
+      if (h.time < t - c.converge_window - 1e-9) continue;
+      ++n;
+      if (!std::isfinite(h.*angle)) {
+        ++missing;
+        continue;
+      }
+      const int half = h.time > middle + 1e-9 ? 1 : 0;
+      sum[half] += h.*angle, ++count[half];
+    }
+    if (missing == n) continue;
+    if (missing > 0 || count[0] < 2 || count[1] < 2) return false;
+    if (std::abs(sum[1] / count[1] - sum[0] / count[0]) > c.converge_angle) return false;
+  }
+  return true;
+}
+
 
 double equivalent_diameter(const shape::Clump& clump) { return std::cbrt(6 * clump.union_unit.volume / std::numbers::pi); }
 

@@ -34,8 +34,10 @@ PilingConfig quick_piling_config() {
 }
 
 std::string piling_fingerprint(const PilingConfig& c, const shape::Clump& clump) {
-  // The walls' geometry (piling_walls.hpp) by its version: 2, plates with their edge faces.
-  std::string t = "walls 2|" + fmt::format("{:a} {:a} {:a} {:a} {:a} {:a} {:a} {:a}|{:a} {:a} {:a} {:a} {:a} {:a}|", c.length, c.height, c.width,
+  // The walls' geometry (piling_walls.hpp) by its version: 2, plates with their edge faces; and
+  // the converged drain end's rule by its version: 2, the means of the window's halves (1 bounded
+  // the range, which a large pile's jittering external read-out never met).
+  std::string t = std::string(c.drain_end == DrainEnd::converged ? "drain 2|" : "") + "walls 2|" + fmt::format("{:a} {:a} {:a} {:a} {:a} {:a} {:a} {:a}|{:a} {:a} {:a} {:a} {:a} {:a}|", c.length, c.height, c.width,
                               c.plate_width, c.panel_gap, c.panel_speed, c.fill_height, c.scale, c.seed_shear_modulus,
                               c.seed_poisson, c.glass_shear_modulus, c.glass_poisson, c.steel_shear_modulus, c.steel_poisson);
   for (const Interaction& i : {c.seed_seed, c.seed_glass, c.seed_steel})

@@ -166,3 +166,40 @@ TEST(PilingDeck, InsertionSeedsFollowTheConfigSeed) {
   EXPECT_GT(prime, 10000);
   for (long d = 2; d * d <= prime; ++d) EXPECT_NE(prime % d, 0) << prime << " is divisible by " << d;
 }
+
+TEST(Piling, TheDrainEndsWhenBothAnglesAreSteadyNotWhenTheyStopJittering) {
+  const PilingConfig c = study_piling_config();  // window 0.1 s, 0.5°, fewer than 1 % moving
+  using R = ReposeResult::DrainReadout;
+  // Read-outs every 0.01 s: the internal angle steady, the external one jittering by ±0.9° about
+  // 34.5° (a range of 1.8°, as single seeds roll over a large pile's flank). The means of the
+  // window's halves agree: steady. A bound on the range (the rule before) never ended such a drain.
+  std::vector<R> jitter;
+  for (int k = 0; k <= 11; ++k) jitter.push_back({0.89 + 0.01 * k, 39.58, 34.5 + (k % 2 ? 0.9 : -0.9), 0.003});
+  EXPECT_TRUE(readout_converged(c, jitter));
+  // The last read-outs of a scale-0.6 pile of the study preset (t, internal, external, moving): its
+  // external angle still fell, the halves' means 34.85° and 34.15°: not steady yet.
+  const std::vector<R> pile06 = {{0.8886, 39.5896, 35.1944, 0.0053}, {0.8986, 39.5882, 35.5812, 0.0044},
+                                 {0.9086, 39.5862, 34.4839, 0.0042}, {0.9186, 39.5859, 34.7586, 0.0042},
+                                 {0.9286, 39.5850, 34.3625, 0.0034}, {0.9386, 39.5832, 35.1345, 0.0029},
+                                 {0.9485, 39.5891, 34.8124, 0.0027}, {0.9585, 39.5875, 34.3346, 0.0030},
+                                 {0.9685, 39.5805, 34.0442, 0.0019}, {0.9785, 39.5502, 34.3992, 0.0019},
+                                 {0.9885, 39.5742, 33.7483, 0.0016}, {0.9985, 39.5079, 34.2116, 0.0015}};
+  EXPECT_FALSE(readout_converged(c, pile06));
+  // The jittering angle drifting by 2° over the window as well: not steady.
+  std::vector<R> drifting = jitter;
+  for (std::size_t k = 0; k < drifting.size(); ++k) drifting[k].external_deg += 2.0 * k / (drifting.size() - 1);
+  EXPECT_FALSE(readout_converged(c, drifting));
+  // Steady angles with 2 % of the seeds still moving: not yet.
+  std::vector<R> moving = jitter;
+  moving.back().moving_fraction = 0.02;
+  EXPECT_FALSE(readout_converged(c, moving));
+  // Fewer read-outs than the window: not yet; an angle missing at some read-outs: not steady.
+  EXPECT_FALSE(readout_converged(c, {jitter.end() - 4, jitter.end()}));
+  std::vector<R> gap = jitter;
+  gap[6].internal_deg = NAN;
+  EXPECT_FALSE(readout_converged(c, gap));
+  // An angle absent at every read-out (a side with no slope) does not hold the drain.
+  std::vector<R> none = jitter;
+  for (auto& r : none) r.internal_deg = NAN;
+  EXPECT_TRUE(readout_converged(c, none));
+}

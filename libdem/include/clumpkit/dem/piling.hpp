@@ -175,6 +175,11 @@ struct PilingControl {
   std::function<void(const PilingProgress&)> progress;
 };
 
+// The drain's end by the read-out (drain_end converged): both angles steady over the last
+// converge_window (the means of its two halves within converge_angle) and fewer than
+// moving_fraction of the seeds moving.
+bool readout_converged(const PilingConfig& c, const std::vector<ReposeResult::DrainReadout>& history);
+
 // The clump in its canonical frame with its effective density. Throws clumpkit::Error before
 // any long work when the box cannot hold a pile of these seeds.
 ReposeResult run_piling(const PilingConfig& c, const shape::Clump& clump, const PilingControl& control = {});
