@@ -20,6 +20,7 @@
 #include <nlohmann/json.hpp>
 
 #include <chrono>
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <numbers>
@@ -224,11 +225,19 @@ double planned_sphere_steps(const PilingPlan& plan, const shape::Clump& clump) {
 }
 
 double estimated_pile_seconds(const PilingPlan& plan, const shape::Clump& clump, int threads) {
-  // Measured on the study preset's piling deck (bench/RESULTS.md): 14.3 M sphere-steps/s on one
-  // thread; two threads 1.6 times that. Further threads are taken at the same 60 % each.
-  constexpr double one_thread_rate = 14.3e6, each_further_thread = 0.6;
+  // Measured on the study preset's piling deck, the machine otherwise idle (bench/RESULTS.md):
+  // one thread 14.4 M sphere-steps/s at 9,000 spheres (scale 0.3: the arrays in L2) and 4.8 M/s
+  // at 77,000 (a scale-0.6 pile's drain: in memory), so the rate falls as the arrays outgrow the
+  // caches, as N^-0.47 between the two (N the inserted spheres), and is held at the larger pile's
+  // beyond it; the second thread gave 1.53x at 9,000 and 1.98x at 77,000 spheres, interpolated on
+  // log N between them. Further threads are taken at the same gain each.
+  const double n = static_cast<double>(plan.bodies) * static_cast<double>(clump.spheres.size());
+  constexpr double small = 9000, large = 94600;  // inserted spheres of the two measured piles
+  const double slow_down = std::clamp(std::pow(n / small, -0.47), 4.8 / 14.4, 1.0);
+  const double along = std::clamp(std::log(n / small) / std::log(large / small), 0.0, 1.0);
+  const double each_further_thread = 0.53 + (0.98 - 0.53) * along;
   const int nt = threads > 0 ? threads : omp_get_max_threads();
-  return planned_sphere_steps(plan, clump) / (one_thread_rate * (1 + each_further_thread * (nt - 1)));
+  return planned_sphere_steps(plan, clump) / (14.4e6 * slow_down * (1 + each_further_thread * (nt - 1)));
 }
 
 ReposeResult run_piling(const PilingConfig& c, const shape::Clump& clump, const PilingControl& control) {
