@@ -9,8 +9,11 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <fstream>
+#include <set>
 #include <sstream>
 
 namespace clumpkit::shape {
@@ -256,7 +259,9 @@ ClumpDocument document_from_json(const nlohmann::json& j, const std::string& whe
                         "tool's clump use `clumpkit import`");
   if (!j.contains("version") || !j["version"].is_number_integer())
     throw Error(where + " has no integer \"version\"");
-  const int version = j["version"].get<int>();
+  const std::int64_t version = j["version"].is_number_unsigned() && j["version"].get<std::uint64_t>() > INT64_MAX
+                                   ? INT64_MAX
+                                   : j["version"].get<std::int64_t>();  // not get<int>: 4294967297 read as 1
   if (version > clump_file_version)
     throw Error(fmt::format("{} is clump file version {}, newer than this clumpkit reads ({}); upgrade clumpkit",
                             where, version, clump_file_version));
@@ -297,6 +302,12 @@ ClumpDocument document_from_json(const nlohmann::json& j, const std::string& whe
     if (!v.is_number()) throw Error(fmt::format("{}: {} must be a number", where, key));
     return checked(v.get<double>(), b, where + ": " + key);
   };
+  // A section of the wrong kind is a damaged file, not one to read around.
+  for (const char* key : {"mass_properties", "metrics", "time_step", "body_from_mesh", "source_mesh", "fit"})
+    if (j.contains(key) && !j[key].is_object())
+      throw Error(fmt::format("{}: \"{}\" must be an object (a {{...}} section), not {}", where, key, j[key].type_name()));
+  if (j.contains("notes") && (!j["notes"].is_array() || !std::all_of(j["notes"].begin(), j["notes"].end(), [](const auto& n) { return n.is_string(); })))
+    throw Error(fmt::format("{}: \"notes\" must be a list of strings", where));
   double density = 1000;
   if (j.contains("mass_properties") && j["mass_properties"].contains("density"))
     density = number(j["mass_properties"]["density"], density_bound, "mass_properties.density");
@@ -337,9 +348,22 @@ ClumpDocument document_from_json(const nlohmann::json& j, const std::string& whe
 ClumpDocument read_clump_file(const std::filesystem::path& path) {
   constexpr std::uintmax_t max_bytes = 256u << 20;  // 1000 spheres take ~100 kB
   const std::string text = read_input_file(path, max_bytes, "clump file");
+  if (const auto nul = text.find('\0'); nul != std::string::npos)
+    throw Error(fmt::format("'{}' holds a NUL byte at offset {}: not a clump file (JSON text); re-run `clumpkit fit` to rewrite it",
+                            path.string(), nul));
   nlohmann::json j;
   try {
-    j = nlohmann::json::parse(text);
+    // A key twice in one object: nlohmann keeps the last, so a hand edit could be half ignored.
+    std::vector<std::set<std::string>> keys;  // of each object open
+    j = nlohmann::json::parse(text, [&](int, nlohmann::json::parse_event_t event, nlohmann::json& parsed) {
+      using E = nlohmann::json::parse_event_t;
+      if (event == E::object_start) keys.emplace_back();
+      else if (event == E::object_end && !keys.empty()) keys.pop_back();
+      else if (event == E::key && !keys.empty() && !keys.back().insert(parsed.get<std::string>()).second)
+        throw Error(fmt::format("'{}' names the key \"{}\" twice in one object; keep one of them", path.string(),
+                                parsed.get<std::string>()));
+      return true;
+    });
   } catch (const nlohmann::json::parse_error& e) {
     throw Error(fmt::format("'{}' is not valid JSON ({}); is it truncated? Re-run `clumpkit fit` to rewrite it",
                             path.string(), e.what()));

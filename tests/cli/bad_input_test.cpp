@@ -345,3 +345,27 @@ TEST(BadInput, WhatCrashedHungOrEscapedAsInternalIsAnErrorNamingIt) {
   EXPECT_EQ(r.err.find("internal"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("a-file"), std::string::npos) << r.err;
 }
+
+TEST(BadInput, ClumpFilesAreReadStrictly) {
+  const auto dir = test::scratch_dir();
+  const std::string spheres = R"("spheres": [[0, 0, 0, 0.001], [0.001, 0, 0, 0.001]])";
+  const auto info = [&](const std::string& name, const std::string& body) {
+    test::write_text(dir / name, body);
+    return "info " + q(dir / name);
+  };
+  // A key twice (the last won), a NUL byte, a version past int (4294967297 was read as 1), and
+  // sections of the wrong kind (ignored before) are refused with the key.
+  expect_refused(info("twice.json", R"({"format": "clumpkit-clump", "version": 1, )" + spheres + ", " + spheres + "}"),
+                 "names the key \"spheres\" twice");
+  expect_refused(info("nul.json", std::string(R"({"format": "clumpkit-clump", "version": 1, )") + spheres + "}\n" + std::string(1, '\0') + "x"),
+                 "holds a NUL byte");
+  expect_refused(info("version.json", R"({"format": "clumpkit-clump", "version": 4294967297, )" + spheres + "}"),
+                 "version 4294967297, newer than this clumpkit reads");
+  expect_refused(info("notes.json", R"({"format": "clumpkit-clump", "version": 1, "notes": 5, )" + spheres + "}"),
+                 "\"notes\" must be a list of strings");
+  expect_refused(info("mass.json", R"({"format": "clumpkit-clump", "version": 1, "mass_properties": [1, 2], )" + spheres + "}"),
+                 "\"mass_properties\" must be an object");
+  // The same file without them reads.
+  const auto r = run_clumpkit(info("good.json", R"({"format": "clumpkit-clump", "version": 1, )" + spheres + "}"));
+  EXPECT_EQ(r.status, 0) << r.err;
+}

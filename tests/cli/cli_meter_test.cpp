@@ -85,6 +85,6 @@ TEST(CliMeter, WritesItsGeometryAndSweepsTheClearanceWithReuse) {
   EXPECT_NE(r.err.find("--engine"), std::string::npos) << r.err;
   EXPECT_FALSE(std::filesystem::exists(dir / "bad-engine"));
   r = run_clumpkit("meter " + clump + " --engine liggghts --np 0 -o " + q(dir / "bad"));
-  EXPECT_EQ(r.status, 1);
-  EXPECT_NE(r.err.find("at least 1"), std::string::npos) << r.err;
+  EXPECT_EQ(r.status, 2);  // a usage error: --np has its range
+  EXPECT_NE(r.err.find("--np: Value 0 not in range 1 to 4096"), std::string::npos) << r.err;
 }
