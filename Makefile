@@ -18,7 +18,9 @@ configure: deps
 build: configure
 	@cmake --build $(BUILD) -j $(JOBS)
 
-# The clumpkit command into PREFIX/bin (default /usr/local).
+# The clumpkit command into PREFIX/bin (default /usr/local), the libraries, headers and CMake
+# package into PREFIX/lib, PREFIX/include and PREFIX/lib/cmake/clumpkit, the Python package beside
+# the interpreter's own (PREFIX/lib/python3.X/dist-packages for Debian's).
 PREFIX ?= /usr/local
 install: build
 	@cmake --install $(BUILD) --prefix $(PREFIX)
