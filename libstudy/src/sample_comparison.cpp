@@ -111,6 +111,18 @@ Comparison compare_samples(Sample a, Sample b, double alpha, int bins) {
   if (!(alpha > 0 && alpha < 0.5)) throw Error(fmt::format("significance level alpha {:g}: give one in (0, 0.5), e.g. 0.05", alpha));
   if (bins < 4 || bins > 1000)
     throw Error(fmt::format("normality test bins {}: give 4 to 1000 sections (the normality test needs bins - 3 >= 1 degrees of freedom)", bins));
+  // The tests' statistics must stay within a double: F = var_a / var_b, and Welch's degrees of
+  // freedom square var / n. Samples beyond that (1e300 against 1e-300) are refused, not reported
+  // as "no spread" (boost::math refused the infinite F as an internal error before).
+  for (const Sample* s : {&a, &b})
+    if (!(s->var / s->n <= 1e150 && (s->var == 0 || s->var / s->n >= 1e-150) && s->mean * s->mean <= 1e300))
+      throw Error(fmt::format("{}: a variance of {:g} (mean {:g}) is beyond what the tests can hold in a double; give the values "
+                              "in a unit that keeps them near 1 (mm instead of m, g instead of kg)",
+                              s->name, s->var, s->mean));
+  if (a.var > 0 && b.var > 0 && !(std::max(a.var, b.var) / std::min(a.var, b.var) <= 1e300))
+    throw Error(fmt::format("{} and {}: the variances {:g} and {:g} differ by more than a double can hold; the samples cannot be "
+                            "compared (check that both are in one unit)",
+                            a.name, b.name, a.var, b.var));
   Comparison c;
   c.alpha = alpha;
   c.f = f_test(a, b, alpha);

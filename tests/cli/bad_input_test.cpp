@@ -330,6 +330,10 @@ TEST(BadInput, WhatCrashedHungOrEscapedAsInternalIsAnErrorNamingIt) {
   // An OFF face naming a vertex past the file's passed as a valid closed solid.
   test::write_text(dir / "index.off", "OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 9\n");
   expect_refused("mesh check " + q(dir / "index.off"), "face 4 names vertex 9 and the file has vertices 0 to 3");
+  // Samples whose statistics leave a double: boost::math's refusal of an infinite F escaped as
+  // "internal" (exit 3); now refused naming the sample and the fix.
+  expect_refused("compare 1:1e-300:5 1:1e300:5", "beyond what the tests can hold in a double");
+  expect_refused("compare 1:1e-300:5 1:1e-290:5", "give the values in a unit that keeps them near 1");
   // A pipe where a sphere list was wanted blocked `import` for ever; a loop of links was "no such file".
   ASSERT_EQ(::mkfifo((dir / "fifo.txt").c_str(), 0600), 0);
   expect_refused("import " + q(dir / "fifo.txt") + " --from csv -o " + q(dir / "i.json"), "not a regular file");
