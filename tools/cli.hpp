@@ -1,5 +1,6 @@
 #pragma once
 // Shared pieces of the `clumpkit` subcommands.
+#include "clumpkit/bounds.hpp"
 #include "clumpkit/shape/mesh.hpp"
 
 #include <CLI/CLI.hpp>
@@ -14,7 +15,7 @@ namespace clumpkit::cli {
 
 // The ranges of the whole-number options, in one place: every --threads, --jobs, --np,
 // --repeats and sphere count is checked against its range by CLI11 (a usage error, exit 2).
-inline const CLI::Range thread_range(0, 256);          // 0: every core
+inline const CLI::Range thread_range(static_cast<int>(thread_count_bound.lo), static_cast<int>(thread_count_bound.hi));
 inline const CLI::Range job_range(1, 256);             // runs at once
 inline const CLI::Range process_range(1, 4096);        // MPI processes
 inline const CLI::Range repeat_range(1, 100000);       // repeats, piles, oscillations

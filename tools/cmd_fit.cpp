@@ -52,8 +52,6 @@ void check_fit_numbers(const FitArgs& a) {
   checked(a.poisson, poisson_ratio_bound, "--poisson");
   checked(a.waviness, objective_weight_bound, "--waviness-weight");
   checked(a.inertia, objective_weight_bound, "--inertia-weight");
-  if (a.threads < 0 || a.threads > 256)
-    throw Error(fmt::format("--threads must lie in 0 to 256 (got {}); 0 uses every core", a.threads));
   if (a.min_radius && !(std::isfinite(*a.min_radius) && *a.min_radius > 0))
     throw Error(fmt::format("--min-radius must be a positive length in mesh units (got {}); leave it out for the "
                             "default (T/4, lowered for N when N spheres of T/4 do not fit)", *a.min_radius));

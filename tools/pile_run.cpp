@@ -51,10 +51,7 @@ std::string repose_summary(const dem::ReposeResult& r) {
 }
 
 void apply_scale_option(dem::PilingConfig& c, const std::optional<double>& scale) {
-  if (!scale) return;
-  if (!std::isfinite(*scale) || *scale < 1e-3 || *scale > 100)
-    throw Error(fmt::format("--scale {} is out of range; give a box scale from 0.001 to 100 (1 is the paper's box)", *scale));
-  c.scale = *scale;
+  if (scale) dem::set_box_scale(c, *scale, "--scale");
 }
 
 study::Measured measured_option(const std::string& text, const std::string& option, double lo, double hi,

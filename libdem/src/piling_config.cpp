@@ -6,6 +6,8 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
+
 namespace clumpkit::dem {
 namespace {
 
@@ -67,6 +69,12 @@ PilingConfig load_piling_config(const std::filesystem::path& path, const PilingC
 
 PilingConfig parse_piling_config(const std::string& text, const std::string& origin, const PilingConfig& base) {
   return config_from_text(piling_config_from, text, origin, base);
+}
+
+void set_box_scale(PilingConfig& c, double scale, const std::string& what) {
+  if (!std::isfinite(scale) || scale < 1e-3 || scale > 100)
+    throw Error(fmt::format("{} {} is out of range; give a box scale from 0.001 to 100 (1 is the paper's box)", what, scale));
+  c.scale = scale;
 }
 
 PilingConfig with_piling_value(const PilingConfig& base, const std::string& key, double value, const std::string& origin) {

@@ -1,6 +1,7 @@
 // Mesh input through assimp: every format it reads, triangulated, units converted to metres.
 #include "clumpkit/atomic_file.hpp"
 #include "clumpkit/error.hpp"
+#include "clumpkit/input_file.hpp"
 #include "clumpkit/shape/mesh_io.hpp"
 #include "ply_check.hpp"
 
@@ -37,16 +38,8 @@ std::string lower(std::string s) {
 }
 
 void check_file(const std::filesystem::path& path, const Assimp::Importer& importer) {
+  check_input_path(path, "mesh file");
   std::error_code ec;
-  const auto status = std::filesystem::status(path, ec);
-  if (ec && ec != std::errc::no_such_file_or_directory)  // a loop of links, a directory without permission
-    throw Error(fmt::format("cannot read '{}': {}; check the path", path.string(), ec.message()));
-  if (!std::filesystem::exists(status))
-    throw Error(fmt::format("cannot read '{}': no such file; check the path", path.string()));
-  if (std::filesystem::is_directory(status))
-    throw Error(fmt::format("cannot read '{}': it is a directory, not a mesh file", path.string()));
-  if (!std::filesystem::is_regular_file(status))
-    throw Error(fmt::format("cannot read '{}': not a regular file (a device or a pipe); give a mesh file", path.string()));
   const auto size = std::filesystem::file_size(path, ec);
   if (ec) throw Error(fmt::format("cannot read '{}': {}", path.string(), ec.message()));
   if (size == 0) throw Error(fmt::format("'{}' is empty (0 bytes): it holds no mesh; check that the export finished", path.string()));

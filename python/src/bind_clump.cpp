@@ -5,6 +5,7 @@
 #include "call_guard.hpp"
 
 #include "clumpkit/atomic_file.hpp"
+#include "clumpkit/bounds.hpp"
 #include "clumpkit/error.hpp"
 #include "clumpkit/shape/clump_document.hpp"
 #include "clumpkit/shape/clump_export.hpp"
@@ -177,7 +178,7 @@ void bind_clump(py::module_& m) {
          double shear_modulus, double poisson, py::object progress) {
         if (containment != "inside" && containment != "free")
           throw Error(fmt::format("containment '{}' is unknown; use 'inside' or 'free'", containment));
-        if (threads < 0 || threads > 256) throw Error(fmt::format("threads must lie in 0 to 256 (got {}); 0 uses every core", threads));
+        checked(threads, thread_count_bound, "threads");
         FitArgs a{counts, target, max_spheres, mass, density, units};
         shape::FitOptions o;
         o.min_radius = min_radius, o.containment_tolerance = tolerance;

@@ -4,6 +4,7 @@
 #include "call_guard.hpp"
 
 #include "clumpkit/atomic_file.hpp"
+#include "clumpkit/bounds.hpp"
 #include "clumpkit/dem/pile.hpp"
 #include "clumpkit/dem/piling.hpp"
 #include "clumpkit/dem/piling_readout.hpp"
@@ -25,11 +26,7 @@ namespace {
 dem::PilingConfig config_of(const std::string& preset, const std::string& toml, std::optional<double> scale) {
   dem::PilingConfig c = dem::piling_preset(preset);
   if (!toml.empty()) c = dem::parse_piling_config(toml, "config", c);
-  if (scale) {
-    if (!std::isfinite(*scale) || *scale < 1e-3 || *scale > 100)
-      throw Error(fmt::format("scale {} is out of range; give a box scale from 0.001 to 100 (1 is the paper's box)", *scale));
-    c.scale = *scale;
-  }
+  if (scale) dem::set_box_scale(c, *scale, "scale");
   return c;
 }
 
@@ -60,7 +57,7 @@ void bind_pile(py::module_& m) {
           if (*seed < 0) throw Error(fmt::format("seed {} is negative; give a whole number >= 0", *seed));
           c.seed = static_cast<std::uint64_t>(*seed);
         }
-        if (threads < 0 || threads > 256) throw Error(fmt::format("threads must lie in 0 to 256 (got {}); 0 uses every core", threads));
+        checked(threads, thread_count_bound, "threads");
         if (threads > 0) c.threads = threads;
         dem::plan_piling(c, doc.clump);  // the box's errors before any work
         CallGuard guard(std::move(progress));

@@ -20,8 +20,7 @@ class CallGuard {
   bool stopped() {
     if (stop_) return true;
     py::gil_scoped_acquire gil;
-    if (PyErr_CheckSignals() != 0) keep_error();  // only the main thread sees signals: the one that called
-    return stop_;
+    return signalled();
   }
 
   // Calls the progress callable, if there is one, with `values` (converted under the GIL);
@@ -30,11 +29,7 @@ class CallGuard {
   bool report(const T&... values) {
     if (stop_) return true;
     py::gil_scoped_acquire gil;
-    if (PyErr_CheckSignals() != 0) {
-      keep_error();
-      return true;
-    }
-    if (progress_.is_none()) return false;
+    if (signalled() || progress_.is_none()) return stop_;
     try {
       progress_(values...);
     } catch (py::error_already_set& e) {
@@ -57,9 +52,13 @@ class CallGuard {
   }
 
  private:
-  void keep_error() {
+  // With the GIL held: true when a signal's handler raised (only the main thread, the one that
+  // called, sees signals), its exception kept for raise_if_stopped.
+  bool signalled() {
+    if (PyErr_CheckSignals() == 0) return false;
     error_.emplace();  // fetches the pending exception (KeyboardInterrupt from the signal handler)
     stop_ = true;
+    return true;
   }
 
   py::object progress_;

@@ -31,6 +31,8 @@ inline constexpr Bound particle_mass_bound{1e-15, 1e4, "kg", "the mass of one pa
 inline constexpr Bound seed_dimension_bound{1e-6, 10.0, "m", "a seed dimension"};
 // Length scale factors of an export (mass x s^3, inertia x s^5 must stay finite): 1e-6 to 1e6.
 inline constexpr Bound length_scale_bound{1e-6, 1e6, "", "a length scale factor"};
+// Threads of a fit or a DEM run: 0 (every core) to 256 (libgomp crashed on 100000).
+inline constexpr Bound thread_count_bound{0, 256, "", "a thread count (0: every core)"};
 // Weights of the fit objective's terms (0 switches a term off).
 inline constexpr Bound objective_weight_bound{0.0, 1e6, "", "a weight of the fit objective"};
 

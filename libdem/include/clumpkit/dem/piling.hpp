@@ -107,6 +107,9 @@ PilingConfig parse_piling_config(const std::string& text, const std::string& ori
 // `base` with one number set by its key ("seed_seed.friction"), checked as the config file's
 // reader checks it (unknown key, out of range: an error naming `origin` and the key).
 PilingConfig with_piling_value(const PilingConfig& base, const std::string& key, double value, const std::string& origin);
+// Sets c.scale, the box's scale: finite and in [0.001, 100], else clumpkit::Error naming `what`
+// (the option or argument that gave it).
+void set_box_scale(PilingConfig& c, double scale, const std::string& what);
 // Every key of the config as TOML that load_piling_config reads back to the same config.
 std::string piling_config_toml(const PilingConfig& c);
 
