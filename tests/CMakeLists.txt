@@ -52,7 +52,7 @@ clumpkit_test(study_tests unit study/statistics_test.cpp study/sequential_study_
                study/sample_comparison_test.cpp)
 target_link_libraries(study_tests PRIVATE clumpkit::study)
 
-clumpkit_test(bad_input_tests bad_input cli/bad_input_test.cpp)
+clumpkit_test(bad_input_tests bad_input cli/bad_input_test.cpp cli/every_option_test.cpp)
 add_dependencies(bad_input_tests clumpkit)
 
 # Another project links the installed libraries (find_package(clumpkit)).

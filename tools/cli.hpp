@@ -36,6 +36,13 @@ inline const CLI::Validator non_negative_seconds(
     },
     "SECONDS >= 0");
 
+// A number of a physical kind on the command line, within its bound (clumpkit/bounds.hpp): a
+// usage error (exit 2) naming the option, the kind and the range.
+CLI::Validator bounded(const Bound& bound);
+// Every FLOAT option of `app` and its subcommands refuses what is not a finite number (nan, inf,
+// 1e400) before any work; the walk is over CLI11's own option lists, so no option is missed.
+void require_finite_numbers(CLI::App& app);
+
 // Exit status a subcommand asks for (0 unless it sets one): 1 bad input or failed check.
 struct Status {
   int code = 0;

@@ -69,7 +69,7 @@ void add_calibrate_command(CLI::App& app, Status&) {
   add_calibration_options(*cmd, a->calibration);
   cmd->add_option("--tolerance", a->tolerance, "degrees: how near the measured angles the confirmation must come")->default_val(2);
   cmd->add_option("--jobs", a->jobs, "piles run at once (threads are shared out)")->default_val(1)->check(job_range);
-  cmd->add_option("--scale", a->scale, "box scale (the seeds keep their size)");
+  cmd->add_option("--scale", a->scale, "box scale (the seeds keep their size)")->check(bounded(box_scale_bound));
   cmd->add_option("--config", a->config, "piling config (TOML) over the preset: every key not a factor");
   cmd->add_option("--preset", a->preset, "study (default), quick or paper")->default_val("study");
   cmd->add_option("--engine", a->engine, "native (the default) or liggghts");

@@ -19,7 +19,7 @@ namespace {
 using namespace clumpkit::shape;
 
 struct ExportArgs {
-  std::string clump, to, dir = ".", sizes, name;
+  std::string clump, to, dir = ".", sizes, name, units = "m", frame = "body";
   double density = 0, scale = 1;
 };
 
@@ -48,6 +48,8 @@ void run_export(const ExportArgs& a) {
     if (a.density > 0) o.density = a.density;
     // Named by its index, not its rounded scale: two classes of nearly one scale must not share files.
     o.name = sizes.size() == 1 ? stem : fmt::format("{}_size{}", stem, index);
+    o.surface_unit = parse_length_unit(a.units);
+    o.surface_in_mesh_frame = a.frame == "mesh";
     for (ExportTarget t : targets) results.emplace_back(t, export_clump(doc, t, o));
     const double mass = (a.density > 0 ? a.density : doc.clump.density) * doc.clump.union_unit.volume * std::pow(scale, 3);
     family += fmt::format("{:.6f} {:.6f} {:.9g} {}\n", scale, fraction, mass, o.name);
@@ -62,7 +64,12 @@ void run_export(const ExportArgs& a) {
   for (const auto& [t, r] : results) {
     const auto paths = write_export(r, a.dir);
     files += paths.size();
-    for (const auto& p : paths) fmt::print("{:<11} {}\n", to_string(t), p.string());
+    for (const auto& p : paths)
+      fmt::print("{:<11} {}{}\n", to_string(t), p.string(),
+                 t == ExportTarget::stl ? fmt::format("  (union surface in {}, {})", a.units,
+                                                      a.frame == "mesh" ? "the seed mesh's frame: it lays over the mesh"
+                                                                        : "the body frame: COM at the origin, principal axes")
+                                        : "");
     for (const auto& w : r.warnings) warn(w);
   }
   if (sizes.size() > 1) {
@@ -97,6 +104,12 @@ void add_export_command(CLI::App& app, Status&) {
   cmd->add_option("--scale", a->scale, "length scale factor (mass x s^3, inertia x s^5)")->default_val(1.0);
   cmd->add_option("--sizes", a->sizes, "size family: 0.9,1,1.1 or normal:MEAN,SD,BINS (scale factors)");
   cmd->add_option("--name", a->name, "stem of the files (default: the clump file's)");
+  cmd->add_option("--units", a->units, "length unit of the union surface (stl); the DEM files are SI")
+      ->check(CLI::IsMember({"mm", "cm", "m", "in"}))
+      ->default_val("m");
+  cmd->add_option("--frame", a->frame, "frame of the union surface (stl): body, or mesh (the seed mesh's, to lay over it)")
+      ->check(CLI::IsMember({"body", "mesh"}))
+      ->default_val("body");
   cmd->callback([a] { run_export(*a); });
 }
 

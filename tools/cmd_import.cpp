@@ -24,9 +24,11 @@ void run_import(const ImportArgs& a) {
   if (a.density != 0) checked(a.density, density_bound, "--density");  // 0: not given
   const LengthUnit unit = parse_length_unit(a.units);
   const ImportFormat format = parse_import_format(a.from);
-  const auto spheres = import_spheres(a.file, format, unit);
+  const ImportedSpheres read = import_spheres(a.file, format, unit);
   ClumpDocument doc;
-  doc.clump = canonical_clump(spheres);
+  doc.clump = canonical_clump(read.spheres);
+  doc.notes = read.notes;
+  add_layout_notes(doc);
   const StatedMass stated = format == ImportFormat::lammps ? lammps_molecule_mass(a.file, unit) : StatedMass{};
   if (a.density > 0) {
     doc.clump.density = a.density;

@@ -30,7 +30,7 @@ void run_info(const InfoArgs& a) {
     std::string warning;
     require_closed_solid(mesh, fmt::format("'{}'", a.against), &warning);
     if (!warning.empty()) warn(warning);
-    doc.metrics = clump_metrics(doc.clump, mesh);
+    set_metrics(doc, clump_metrics(doc.clump, mesh));
   }
   if (a.json) {
     std::cout << clump_file_text(doc);

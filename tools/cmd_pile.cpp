@@ -95,7 +95,7 @@ void add_pile_command(CLI::App& app, Status&) {
   cmd->add_option("--preset", a->preset, "study (the study's box, scale 0.4: minutes), quick (scale 0.2: seconds) or paper "
                                          "(the laboratory's full box and the starting set: hours)")
       ->default_val("study");
-  cmd->add_option("--scale", a->scale, "shrink (or grow) the box by this factor; the seeds keep their size");
+  cmd->add_option("--scale", a->scale, "shrink (or grow) the box by this factor; the seeds keep their size")->check(bounded(box_scale_bound));
   cmd->add_option("--seed", a->seed, "insertion seed")->check(seed_number);
   cmd->add_option("--time-step-fraction", a->time_step_fraction, "time step as a fraction of the smallest sphere's Rayleigh step "
                                                                  "(simulation.time_step_fraction)");

@@ -93,7 +93,7 @@ void add_repose_command(CLI::App& app, Status&) {
   cmd->add_option("--preset", a->preset, "the preset the pile ran with: paper, study or quick (default: the pile's own when FILE is "
                                          "in a pile's directory, else paper)");
   cmd->add_option("--config", a->config, "the piling config the pile ran with (TOML): the box and the read-out keys");
-  cmd->add_option("--scale", a->scale, "box scale the pile ran at");
+  cmd->add_option("--scale", a->scale, "box scale the pile ran at")->check(bounded(box_scale_bound));
   cmd->add_option("--clump", a->clump, "the clump file: its d_eq sets the bins (else the pile's, or estimated from the seeds in FILE)");
   cmd->add_flag("--json", a->json, "print result.json's keys");
   cmd->callback([a] { repose(*a); });

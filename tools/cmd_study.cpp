@@ -191,7 +191,7 @@ void add_study_command(CLI::App& app, Status&) {
   cmd->add_option("--budget", a->budget_hours, "with --until-decided: stop adding piles after this many hours");
   cmd->add_option("--max-piles", a->max_piles, "with --until-decided: the most piles a count gets")->default_val(30)->check(repeat_range);
   cmd->add_option("--jobs", a->jobs, "piles run at once (threads are shared out)")->default_val(1)->check(job_range);
-  cmd->add_option("--scale", a->scale, "box scale (the seeds keep their size)");
+  cmd->add_option("--scale", a->scale, "box scale (the seeds keep their size)")->check(bounded(box_scale_bound));
   cmd->add_option("--config", a->config, "piling config (TOML) over the study's defaults (docs/piling.md)");
   cmd->add_option("--preset", a->preset, "study (the default box and parameters), quick (a first look, too small to decide N) "
                   "or paper (the full box: hours per pile)")->default_val("study");

@@ -4,6 +4,7 @@
 #include "clumpkit/error.hpp"
 #include "clumpkit/progress.hpp"
 #include "clumpkit/shape/mesh_io.hpp"
+#include "clumpkit/value_text.hpp"
 
 #include <fmt/format.h>
 
@@ -53,6 +54,30 @@ shape::Mesh load_mesh_warned(const std::string& path, const std::string& units) 
   shape::Mesh mesh = shape::load_mesh(path, shape::parse_length_unit(units), &report);
   for (const auto& w : report.warnings) warn(path + ": " + w);
   return mesh;
+}
+
+CLI::Validator bounded(const Bound& bound) {
+  const std::string unit = *bound.unit ? std::string(" ") + bound.unit : "";
+  return CLI::Validator(
+      [bound, unit](std::string& text) -> std::string {
+        const NumberText n = read_number(text);
+        if (n.why.empty() && std::isfinite(n.value) && n.value >= bound.lo && n.value <= bound.hi) return "";
+        return fmt::format("{} is {} from {:g} to {:g}{} (got {})", text, bound.why, bound.lo, bound.hi, unit, text);
+      },
+      fmt::format("{:g} to {:g}{}", bound.lo, bound.hi, unit));
+}
+
+void require_finite_numbers(CLI::App& app) {
+  static const CLI::Validator finite(
+      [](std::string& text) -> std::string {
+        const NumberText n = read_number(text);
+        if (!n.why.empty()) return n.why;
+        return std::isfinite(n.value) ? "" : fmt::format("'{}' is not a finite number", text);
+      },
+      "");
+  for (CLI::Option* o : app.get_options())
+    if (o->get_type_name().rfind("FLOAT", 0) == 0) o->check(finite);
+  for (CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) require_finite_numbers(*sub);
 }
 
 namespace {
@@ -106,6 +131,7 @@ int main(int argc, char** argv) {
   clumpkit::cli::add_repose_command(app, status);
   clumpkit::cli::add_compare_command(app, status);
   clumpkit::cli::add_meter_command(app, status);
+  clumpkit::cli::require_finite_numbers(app);
   try {
     const clumpkit::InputScope inputs;  // the files this command reads, never its outputs
     app.parse(argc, argv);

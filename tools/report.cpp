@@ -33,8 +33,11 @@ void print_clump_summary(const ClumpDocument& doc, LengthUnit unit) {
     fmt::print("centre of mass offset {:.4f} r_eq\n", m.com_offset);
     fmt::print("surface deviation     RMS {:.4f}, max {:.4f} r_eq   (area ratio {:.3f})\n", m.surface_deviation_rms,
                m.surface_deviation_max, m.area_ratio);
-    fmt::print("largest protrusion    {:.4f} r_eq   ({})\n", m.max_protrusion,
-               m.max_protrusion <= 0 ? "every sphere inside the mesh" : "the worst sphere past the mesh surface");
+    if (std::isnan(m.max_protrusion))
+      fmt::print("largest protrusion    not in the file (recompute the metrics with --against MESH)\n");
+    else
+      fmt::print("largest protrusion    {:.4f} r_eq   ({})\n", m.max_protrusion,
+                 m.max_protrusion <= 0 ? "every sphere inside the mesh" : "the worst sphere past the mesh surface");
   }
   const double dt = rayleigh_time_step(c.min_radius(), c.density, doc.material.shear_modulus, doc.material.poisson_ratio);
   fmt::print("Rayleigh time step    {:.4g} s   (G {:.3g} Pa, nu {:.2f}, smallest sphere)\n", dt,

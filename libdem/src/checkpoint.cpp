@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <limits>
 #include <string_view>
 #include <fstream>
 #include <map>
@@ -98,7 +99,7 @@ bool checkpoint_is_current(const std::filesystem::path& path) {
   return f.read(tag, sizeof tag) && std::memcmp(tag, magic, sizeof magic) == 0;
 }
 
-void read_checkpoint(const std::filesystem::path& path, World& w, RunCursor& c, const std::string& owner) {
+void read_checkpoint(const std::filesystem::path& path, World& w, RunCursor& c, const std::string& owner, double end_time) {
   std::ifstream f(path, std::ios::binary);
   if (!f) throw Error(fmt::format("no checkpoint '{}' to resume from; start the run afresh first", path.string()));
   std::stringstream ss;
@@ -169,6 +170,24 @@ void read_checkpoint(const std::filesystem::path& path, World& w, RunCursor& c, 
   for (const auto& b : w.bodies) ok = ok && finite(b.x) && finite(b.v) && finite(b.L) && std::isfinite(b.q.w()) &&
                                        std::isfinite(b.q.x()) && std::isfinite(b.q.y()) && std::isfinite(b.q.z());
   if (!ok) throw Error(fmt::format("checkpoint '{}' holds a non-finite time, position or velocity; rerun from the start", path.string()));
+  // Physics too: a checksum proves the bytes are as written, not that an edit before it was sane.
+  const auto refuse = [&](const std::string& what) {
+    return Error(fmt::format("checkpoint '{}' holds {}: it was edited or written by a broken run; rerun from the start",
+                             path.string(), what));
+  };
+  if (!(w.time >= 0 && w.time <= end_time + w.dt))
+    throw refuse(fmt::format("the time {:g} s, outside the run's 0 to {:g} s", w.time, end_time));
+  for (std::size_t i = 0; i < w.bodies.size(); ++i) {
+    const Body& b = w.bodies[i];
+    if (!(std::isfinite(b.mass) && b.mass > 0 && b.inertia.allFinite() && b.inertia.minCoeff() > 0))
+      throw refuse(fmt::format("body {} with mass {:g} kg and principal moments ({:g}, {:g}, {:g}) kg m^2 (each must be "
+                               "positive)", i, b.mass, b.inertia.x(), b.inertia.y(), b.inertia.z()));
+    if (!(std::abs(b.q.norm() - 1) < 1e-6)) throw refuse(fmt::format("body {} with an orientation that is not a rotation", i));
+    if (!b.force.allFinite() || !b.torque.allFinite()) throw refuse(fmt::format("body {} with a non-finite force", i));
+  }
+  for (std::size_t i = 0; i < w.spheres.size(); ++i)
+    if (!(std::isfinite(w.spheres[i].radius) && w.spheres[i].radius > 0 && w.spheres[i].offset.allFinite()))
+      throw refuse(fmt::format("sphere {} with radius {:g} m", i, w.spheres[i].radius));
   for (auto& m : w.meshes) move_wall(m, w.time);
   restore_contact_histories(w, histories);
 }

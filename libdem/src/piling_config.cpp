@@ -12,7 +12,7 @@ namespace clumpkit::dem {
 namespace {
 
 Interaction interaction(const Reader& r, const toml::table& root, const std::string& name, const Interaction& i) {
-  const auto* t = root[name].as_table();
+  const auto* t = r.table(root, "", name);
   if (!t) return i;
   r.only(*t, name + ".", {"restitution", "friction", "rolling_friction", "rolling_damping"});
   return r.interaction(*t, name + ".", i);
@@ -72,9 +72,7 @@ PilingConfig parse_piling_config(const std::string& text, const std::string& ori
 }
 
 void set_box_scale(PilingConfig& c, double scale, const std::string& what) {
-  if (!std::isfinite(scale) || scale < 1e-3 || scale > 100)
-    throw Error(fmt::format("{} {} is out of range; give a box scale from 0.001 to 100 (1 is the paper's box)", what, scale));
-  c.scale = scale;
+  c.scale = checked(scale, box_scale_bound, what);
 }
 
 PilingConfig with_piling_value(const PilingConfig& base, const std::string& key, double value, const std::string& origin) {
@@ -111,7 +109,7 @@ namespace {
 PilingConfig piling_config_from(const toml::table& root, const Reader& r, const PilingConfig& base) {
   r.only(root, "", {"box", "seed", "glass", "steel", "seed_seed", "seed_glass", "seed_steel", "simulation", "readout"});
   PilingConfig c = base;
-  if (const auto* t = root["box"].as_table()) {
+  if (const auto* t = r.table(root, "", "box")) {
     r.only(*t, "box.", {"length", "height", "width", "plate_width", "panel_gap", "panel_speed", "fill_height", "scale"});
     c.length = r.number(*t, "box.", "length", c.length, 1e-3, 10.0);
     c.height = r.number(*t, "box.", "height", c.height, 1e-3, 10.0);
@@ -120,18 +118,18 @@ PilingConfig piling_config_from(const toml::table& root, const Reader& r, const 
     c.panel_gap = r.number(*t, "box.", "panel_gap", c.panel_gap, 0.0, 0.1);
     c.panel_speed = r.number(*t, "box.", "panel_speed", c.panel_speed, 1e-3, 100.0);
     c.fill_height = r.number(*t, "box.", "fill_height", c.fill_height, 1e-4, 0.5 * c.height);
-    c.scale = r.number(*t, "box.", "scale", c.scale, 1e-3, 100.0);
+    c.scale = r.number(*t, "box.", "scale", c.scale, box_scale_bound);
   }
-  if (const auto* t = root["seed"].as_table()) {
+  if (const auto* t = r.table(root, "", "seed")) {
     r.only(*t, "seed.", {"shear_modulus", "poisson_ratio", "size_sd", "size_classes"});
     c.seed_shear_modulus = r.number(*t, "seed.", "shear_modulus", c.seed_shear_modulus, shear_modulus_bound);
     c.seed_poisson = r.number(*t, "seed.", "poisson_ratio", c.seed_poisson, poisson_ratio_bound);
     c.size_sd = r.number(*t, "seed.", "size_sd", c.size_sd, 0.0, 0.3);
-    c.size_classes = static_cast<int>(r.number(*t, "seed.", "size_classes", c.size_classes, 1, 8));
+    c.size_classes = static_cast<int>(r.whole(*t, "seed.", "size_classes", c.size_classes, 1, 8));
   }
   for (auto [name, G, nu] : {std::tuple{"glass", &c.glass_shear_modulus, &c.glass_poisson},
                              std::tuple{"steel", &c.steel_shear_modulus, &c.steel_poisson}}) {
-    const auto* t = root[name].as_table();
+    const auto* t = r.table(root, "", name);
     if (!t) continue;
     const std::string at = std::string(name) + ".";
     r.only(*t, at, {"shear_modulus", "poisson_ratio"});
@@ -141,7 +139,7 @@ PilingConfig piling_config_from(const toml::table& root, const Reader& r, const 
   c.seed_seed = interaction(r, root, "seed_seed", c.seed_seed);
   c.seed_glass = interaction(r, root, "seed_glass", c.seed_glass);
   c.seed_steel = interaction(r, root, "seed_steel", c.seed_steel);
-  if (const auto* t = root["simulation"].as_table()) {
+  if (const auto* t = r.table(root, "", "simulation")) {
     r.only(*t, "simulation.", {"rolling_model", "time_step_fraction", "rest_speed", "max_time", "fill_margin", "insert_fraction", "seed",
                                "frame_every", "threads", "drain_end", "converge_angle", "converge_window", "moving_fraction",
                                "readout_every"});
@@ -159,11 +157,11 @@ PilingConfig piling_config_from(const toml::table& root, const Reader& r, const 
     c.max_time = r.number(*t, "simulation.", "max_time", c.max_time, 0.01, 1e4);
     c.fill_margin = r.number(*t, "simulation.", "fill_margin", c.fill_margin, 1.0, 3.0);
     c.insert_fraction = r.number(*t, "simulation.", "insert_fraction", c.insert_fraction, 0.02, 0.25);
-    c.seed = static_cast<std::uint64_t>(r.number(*t, "simulation.", "seed", static_cast<double>(c.seed), 0.0, 1e15));
+    c.seed = static_cast<std::uint64_t>(r.whole(*t, "simulation.", "seed", static_cast<double>(c.seed), 0.0, 1e15));
     c.frame_every = r.number(*t, "simulation.", "frame_every", c.frame_every, 1e-4, 100.0);
-    c.threads = static_cast<int>(r.number(*t, "simulation.", "threads", c.threads, 0.0, 256.0));
+    c.threads = static_cast<int>(r.whole(*t, "simulation.", "threads", c.threads, 0.0, 256.0));
   }
-  if (const auto* t = root["readout"].as_table()) {
+  if (const auto* t = r.table(root, "", "readout")) {
     r.only(*t, "readout.", {"bin_diameters", "band_trim", "moving_speed"});
     c.bin_diameters = r.number(*t, "readout.", "bin_diameters", c.bin_diameters, 0.1, 10.0);
     c.band_trim = r.number(*t, "readout.", "band_trim", c.band_trim, 0.0, 0.45);

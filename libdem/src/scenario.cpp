@@ -1,5 +1,7 @@
 #include "clumpkit/dem/scenario.hpp"
 
+#include "scenario_speed.hpp"
+
 #include "clumpkit/atomic_file.hpp"
 #include "clumpkit/dem/checkpoint.hpp"
 #include "clumpkit/dem/insertion.hpp"
@@ -10,6 +12,7 @@
 #include "clumpkit/error.hpp"
 #include "clumpkit/shape/clump_file.hpp"
 #include "clumpkit/shape/mesh_io.hpp"
+#include "scenario_speed.hpp"
 #include "toml_reader.hpp"
 
 #include <fmt/format.h>
@@ -75,15 +78,15 @@ Scenario load_scenario(const std::filesystem::path& path) {
   // Simulation settings.
   double fraction = 0.2, dt = 0, impact_speed = 1.0;
   bool force = false;
-  if (const auto* sim = root["simulation"].as_table()) {
+  if (const auto* sim = r.table(root, "", "simulation")) {
     r.only(*sim, "simulation.", {"duration", "time_step", "time_step_fraction", "force_time_step", "gravity",
                                  "rolling_model", "impact_speed", "max_overlap"});
     s.duration = r.number(*sim, "simulation.", "duration", std::nullopt, 0.0, 1e6);
     fraction = r.number(*sim, "simulation.", "time_step_fraction", 0.2, 1e-4, 1.0);
     dt = r.number(*sim, "simulation.", "time_step", 0.0, 0.0, 1.0);
-    impact_speed = r.number(*sim, "simulation.", "impact_speed", 1.0, 0.0, 1e4);
+    impact_speed = r.number(*sim, "simulation.", "impact_speed", 1.0, speed_bound);
     s.max_overlap = r.number(*sim, "simulation.", "max_overlap", 0.15, 1e-4, 0.5);
-    w.gravity = r.vec3(*sim, "simulation.", "gravity", Eigen::Vector3d(0, 0, -9.81));
+    w.gravity = r.vec3(*sim, "simulation.", "gravity", Eigen::Vector3d(0, 0, -9.81), gravity_bound);
     const auto* f = sim->get("force_time_step");
     if (f && !f->is_boolean()) r.fail("simulation.force_time_step", "must be true or false");
     force = f && *f->value<bool>();
@@ -122,11 +125,11 @@ Scenario load_scenario(const std::filesystem::path& path) {
         const shape::Mesh mesh =
             shape::load_mesh(file, shape::parse_length_unit(r.text(t, at, "units", std::string("mm"))));
         WallMotion motion;
-        if (const auto* m = t["motion"].as_table()) {
+        if (const auto* m = r.table(t, at, "motion")) {
           const std::string mt = at + "motion.";
           r.only(*m, mt, {"velocity", "axis_point", "axis", "angular_velocity", "start", "end", "velocity_profile",
                           "angle_profile"});
-          motion.velocity = r.vec3(*m, mt, "velocity", Eigen::Vector3d::Zero());
+          motion.velocity = r.vec3(*m, mt, "velocity", Eigen::Vector3d::Zero(), speed_bound);
           motion.axis_point = r.vec3(*m, mt, "axis_point", Eigen::Vector3d::Zero());
           motion.axis = r.vec3(*m, mt, "axis", Eigen::Vector3d::UnitZ());
           if (motion.axis.norm() == 0) r.fail(mt + "axis", "must not be zero");
@@ -150,6 +153,8 @@ Scenario load_scenario(const std::filesystem::path& path) {
                 v.push_back(*d);
               }
               if (!out.empty() && !(v[0] > out.back()[0])) r.fail(mt + key, "times must be strictly ascending");
+              if (width == 4 && !(Eigen::Vector3d(v[1], v[2], v[3]).norm() <= speed_bound.hi))
+                r.fail(mt + key, fmt::format("a velocity beyond {} (at most {:g} {})", speed_bound.why, speed_bound.hi, speed_bound.unit));
               out.push_back(v);
             }
             return out;
@@ -167,6 +172,8 @@ Scenario load_scenario(const std::filesystem::path& path) {
 
   // Bodies.
   const auto* groups = r.tables(root, "bodies");
+  constexpr double max_scenario_spheres = 5e6;
+  double planned_spheres = 0;
   if (!groups) r.fail("bodies", "at least one [[bodies]] group is required");
   for (std::size_t i = 0; i < groups->size(); ++i) {
     const auto& t = *(*groups)[i].as_table();
@@ -192,16 +199,24 @@ Scenario load_scenario(const std::filesystem::path& path) {
     Insertion ins;
     ins.lo = r.vec3(t, at, "lo", std::nullopt);
     ins.hi = r.vec3(t, at, "hi", std::nullopt);
-    ins.count = static_cast<int>(r.number(t, at, "count", 1.0, 1.0, 1e7));
+    ins.count = static_cast<int>(r.whole(t, at, "count", 1.0, 1.0, 1e7));
     ins.size_sd = r.number(t, at, "size_sd", 0.0, 0.0, 0.3);
-    ins.seed = static_cast<std::uint64_t>(r.number(t, at, "seed", 1.0, 0.0, 1e15));
-    ins.velocity = r.vec3(t, at, "velocity", Eigen::Vector3d::Zero());
+    ins.seed = static_cast<std::uint64_t>(r.whole(t, at, "seed", 1.0, 0.0, 1e15));
+    ins.velocity = r.vec3(t, at, "velocity", Eigen::Vector3d::Zero(), speed_bound);
     const auto* ro = t.get("random_orientation");
     ins.random_orientation = !ro || ro->value<bool>().value_or(true);
     ins.material = m;
-    InsertionGroup g{tpl, ins, static_cast<int>(r.number(t, at, "batches", 1.0, 1.0, 1e6)), 0.0};
+    InsertionGroup g{tpl, ins, static_cast<int>(r.whole(t, at, "batches", 1.0, 1.0, 1e6)), 0.0};
     g.every = r.number(t, at, "every", 0.0, 0.0, 1e6);
     if (g.batches > 1 && !(g.every > 0)) r.fail(at + "every", "more than one batch needs every > 0 (s between batches)");
+    // Refused before any placing: more spheres than the in-memory engine is built for.
+    planned_spheres += static_cast<double>(ins.count) * g.batches * static_cast<double>(tpl.spheres.size());
+    if (planned_spheres > max_scenario_spheres)
+      r.fail(at + "count", fmt::format("{} bodies x {} batch{} of {} sphere{} bring the scenario to {:.3g} spheres, more than the "
+                                       "{:.0e} clumpkit's engine holds; lower count or batches (a run of millions of "
+                                       "spheres belongs to an MPI code such as LIGGGHTS)",
+                                       ins.count, g.batches, g.batches == 1 ? "" : "es", tpl.spheres.size(),
+                                       tpl.spheres.size() == 1 ? "" : "s", planned_spheres, max_scenario_spheres));
     const InsertionResult res = insert_bodies(w, tpl, ins);
     if (res.inserted < ins.count)
       s.notes.push_back(fmt::format("bodies[{}]: only {} of {} bodies fit in the region", i, res.inserted, ins.count));
@@ -246,7 +261,13 @@ Scenario load_scenario(const std::filesystem::path& path) {
     throw Error(fmt::format("{}: simulation.time_step: {}", path.string(), err.what()));
   }
 
-  if (const auto* out = root["output"].as_table()) {
+  // The speed the scene itself reaches, said when the time step was not chosen for it.
+  const SpeedScale speed = scenario_speed(w, s.groups);
+  s.expected_speed = speed.speed, s.expected_speed_source = speed.source;
+  if (const std::string cause = speed_cause(w, speed, s.max_overlap); !cause.empty())
+    s.notes.push_back(cause + " (a run may blow up)");
+
+  if (const auto* out = r.table(root, "", "output")) {
     r.only(*out, "output.", {"every", "frames"});
     s.output.every = r.number(*out, "output.", "every", 0.01, 1e-9, 1e6);
     const auto* f = out->get("frames");
@@ -336,7 +357,7 @@ RunSummary run_scenario(Scenario& s, const std::filesystem::path& dir,
   cursor.batches_done.assign(s.groups.size(), 1);  // the first batch of every group is placed by load_scenario
   std::string series;
   if (control.resume) {
-    read_checkpoint(checkpoint, w, cursor, s.identity);
+    read_checkpoint(checkpoint, w, cursor, s.identity, s.duration);
     series = resumed_series(dir / "series.csv", series_header(w, s.counters), w.time + 0.5 * w.dt);
   } else {
     series = series_header(w, s.counters);
@@ -405,15 +426,16 @@ RunSummary run_scenario(Scenario& s, const std::filesystem::path& dir,
     const bool grew = e_now > e_ref + 0.5 * e_scale;
     if (!finite || w.max_overlap_ratio > s.max_overlap || grew) {
       write_file_atomically(dir / "series.csv", series);
+      const std::string cause = speed_cause(w, {s.expected_speed, s.expected_speed_source}, s.max_overlap);
       throw Error(fmt::format("blow-up at t = {:.6g} s (step {}): {}; the series so far is in {} and the last good "
-                              "state in {}; reduce the time step (simulation.time_step_fraction) or stiffen the "
-                              "materials",
+                              "state in {}; {}",
                               w.time, sum.steps,
                               !finite ? std::string("a body's state is not finite")
                               : grew  ? fmt::format("the mechanical energy grew from {:.4g} J to {:.4g} J", e_ref, e_now)
                                       : fmt::format("overlap {:.1f} % of a radius exceeds simulation.max_overlap {:.1f} %",
                                                     100 * w.max_overlap_ratio, 100 * s.max_overlap),
-                              (dir / "series.csv").string(), checkpoint.string()));
+                              (dir / "series.csv").string(), checkpoint.string(),
+                              cause.empty() ? "reduce the time step (simulation.time_step_fraction) or stiffen the materials" : cause));
     }
   }
   save();

@@ -16,7 +16,7 @@ namespace {
 MeterConfig meter_config_from(const toml::table& root, const Reader& r, const MeterConfig& base) {
   r.only(root, "", {"device", "design", "seed", "steel", "seed_seed", "seed_steel", "run", "field"});
   MeterConfig c = base;
-  if (const auto* t = root["device"].as_table()) {
+  if (const auto* t = r.table(root, "", "device")) {
     r.only(*t, "device.", {"plate_length", "plate_width", "plate_thickness", "oscillation_angle_deg", "opening_time", "clearance"});
     c.plate_length = r.number(*t, "device.", "plate_length", c.plate_length, 1e-3, 1.0);
     c.plate_width = r.number(*t, "device.", "plate_width", c.plate_width, 1e-3, 1.0);
@@ -25,7 +25,7 @@ MeterConfig meter_config_from(const toml::table& root, const Reader& r, const Me
     c.opening_time = r.number(*t, "device.", "opening_time", c.opening_time, 1e-3, 10.0);
     c.clearance = r.number(*t, "device.", "clearance", c.clearance, -0.1, 0.1);
   }
-  if (const auto* t = root["design"].as_table()) {
+  if (const auto* t = r.table(root, "", "design")) {
     r.only(*t, "design.", {"pivot_to_wall", "hole_width", "hole_spacing", "return_time", "period", "sensor_drop", "hopper_height"});
     c.pivot_to_wall = r.number(*t, "design.", "pivot_to_wall", c.pivot_to_wall, 1e-3, 1.0);
     c.hole_width = r.number(*t, "design.", "hole_width", c.hole_width, 1e-4, 1.0);
@@ -35,38 +35,38 @@ MeterConfig meter_config_from(const toml::table& root, const Reader& r, const Me
     c.sensor_drop = r.number(*t, "design.", "sensor_drop", c.sensor_drop, 1e-4, 1.0);
     c.hopper_height = r.number(*t, "design.", "hopper_height", c.hopper_height, 1e-3, 1.0);
   }
-  if (const auto* t = root["seed"].as_table()) {
+  if (const auto* t = r.table(root, "", "seed")) {
     r.only(*t, "seed.", {"shear_modulus", "poisson_ratio", "size_sd", "size_classes"});
     c.seed_shear_modulus = r.number(*t, "seed.", "shear_modulus", c.seed_shear_modulus, shear_modulus_bound);
     c.seed_poisson = r.number(*t, "seed.", "poisson_ratio", c.seed_poisson, poisson_ratio_bound);
     c.size_sd = r.number(*t, "seed.", "size_sd", c.size_sd, 0.0, 0.3);
-    c.size_classes = static_cast<int>(r.number(*t, "seed.", "size_classes", c.size_classes, 1, 8));
+    c.size_classes = static_cast<int>(r.whole(*t, "seed.", "size_classes", c.size_classes, 1, 8));
   }
-  if (const auto* t = root["steel"].as_table()) {
+  if (const auto* t = r.table(root, "", "steel")) {
     r.only(*t, "steel.", {"shear_modulus", "poisson_ratio"});
     c.steel_shear_modulus = r.number(*t, "steel.", "shear_modulus", c.steel_shear_modulus, shear_modulus_bound);
     c.steel_poisson = r.number(*t, "steel.", "poisson_ratio", c.steel_poisson, poisson_ratio_bound);
   }
   for (auto [name, i] : {std::pair{"seed_seed", &c.seed_seed}, std::pair{"seed_steel", &c.seed_steel}})
-    if (const auto* t = root[name].as_table()) {
+    if (const auto* t = r.table(root, "", name)) {
       r.only(*t, std::string(name) + ".", {"restitution", "friction", "rolling_friction", "rolling_damping"});
       *i = r.interaction(*t, std::string(name) + ".", *i);
     }
-  if (const auto* t = root["run"].as_table()) {
+  if (const auto* t = r.table(root, "", "run")) {
     r.only(*t, "run.", {"seeds", "oscillations", "time_step_fraction", "insert_fraction", "rest_speed", "max_fill_time", "seed",
                         "threads", "frame_every", "rolling_model"});
-    c.seeds = static_cast<int>(r.number(*t, "run.", "seeds", c.seeds, 10, 1e6));
-    c.oscillations = static_cast<int>(r.number(*t, "run.", "oscillations", c.oscillations, 2, 10000));
+    c.seeds = static_cast<int>(r.whole(*t, "run.", "seeds", c.seeds, 10, 1e6));
+    c.oscillations = static_cast<int>(r.whole(*t, "run.", "oscillations", c.oscillations, 2, 10000));
     c.time_step_fraction = r.number(*t, "run.", "time_step_fraction", c.time_step_fraction, 0.01, 0.4);
     c.insert_fraction = r.number(*t, "run.", "insert_fraction", c.insert_fraction, 0.02, 0.25);
     c.rest_speed = r.number(*t, "run.", "rest_speed", c.rest_speed, 1e-6, 1.0);
     c.max_fill_time = r.number(*t, "run.", "max_fill_time", c.max_fill_time, 0.05, 100.0);
-    c.seed = static_cast<std::uint64_t>(r.number(*t, "run.", "seed", static_cast<double>(c.seed), 0.0, 1e15));
-    c.threads = static_cast<int>(r.number(*t, "run.", "threads", c.threads, 0.0, 256.0));
+    c.seed = static_cast<std::uint64_t>(r.whole(*t, "run.", "seed", static_cast<double>(c.seed), 0.0, 1e15));
+    c.threads = static_cast<int>(r.whole(*t, "run.", "threads", c.threads, 0.0, 256.0));
     c.frame_every = r.number(*t, "run.", "frame_every", c.frame_every, 0.0, 100.0);
     c.rolling = r.rolling_model(*t, "run.", c.rolling);
   }
-  if (const auto* t = root["field"].as_table()) {
+  if (const auto* t = r.table(root, "", "field")) {
     r.only(*t, "field.", {"working_speed", "row_spacing"});
     c.working_speed = r.number(*t, "field.", "working_speed", c.working_speed, 1e-3, 100.0);
     c.row_spacing = r.number(*t, "field.", "row_spacing", c.row_spacing, 1e-3, 100.0);

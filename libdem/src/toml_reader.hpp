@@ -51,6 +51,24 @@ struct Reader {
     return *v;
   }
 
+  // A count, a seed or an index: a whole number within [lo, hi] (`count = 2.5` is not 2).
+  double whole(const toml::table& t, const std::string& where, const std::string& key, std::optional<double> fallback,
+               double lo, double hi) const {
+    const double v = number(t, where, key, fallback, lo, hi);
+    if (v != std::floor(v)) fail(where + key, fmt::format("{:g} is not a whole number", v));
+    return v;
+  }
+
+  // The sub-table `key` of t, nullptr when absent; a value of another kind (`box = 5`) is refused,
+  // not read around.
+  const toml::table* table(const toml::table& t, const std::string& where, const std::string& key) const {
+    const auto* node = t.get(key);
+    if (!node) return nullptr;
+    const auto* table = node->as_table();
+    if (!table) fail(where + key, "must be a table ([" + where + key + "] with its keys)");
+    return table;
+  }
+
   // A value of a physical kind, within that kind's bound (clumpkit/bounds.hpp).
   double number(const toml::table& t, const std::string& where, const std::string& key, std::optional<double> fallback,
                 const Bound& bound) const {
@@ -72,6 +90,16 @@ struct Reader {
       if (!x || !std::isfinite(*x)) fail(where + key, "must be a list of 3 finite numbers");
       v[i] = *x;
     }
+    return v;
+  }
+
+  // A vector of a physical kind (a gravity, a velocity) whose length is within that kind's bound.
+  Eigen::Vector3d vec3(const toml::table& t, const std::string& where, const std::string& key,
+                       std::optional<Eigen::Vector3d> fallback, const Bound& length) const {
+    const Eigen::Vector3d v = vec3(t, where, key, fallback);
+    if (!(v.stableNorm() <= length.hi))  // stableNorm: |(1e300, 0, 0)| is 1e300, not inf
+      fail(where + key, fmt::format("its length {:g} {} is beyond {} (at most {:g} {})", v.stableNorm(), length.unit, length.why,
+                                    length.hi, length.unit));
     return v;
   }
 

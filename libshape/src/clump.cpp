@@ -1,5 +1,6 @@
 #include "clumpkit/shape/clump.hpp"
 
+#include "clumpkit/bounds.hpp"
 #include "clumpkit/error.hpp"
 #include "clumpkit/shape/principal_frame.hpp"
 #include "disjoint_sets.hpp"
@@ -46,6 +47,7 @@ void check_clump_spheres(const std::vector<Sphere>& spheres) {
       throw Error("a clump sphere has a non-finite centre or a radius that is not positive");
     r_max = std::max(r_max, s.radius);
   }
+  checked(r_max, sphere_radius_bound, "the largest sphere's radius");
   for (std::size_t i = 0; i < spheres.size(); ++i) {
     if (spheres[i].radius < min_radius_ratio * r_max)
       throw Error(fmt::format("sphere {} has radius {:g} m, {:.1e} of the largest ({:g} m): below the 1/{:.0f} clumpkit "
@@ -56,6 +58,37 @@ void check_clump_spheres(const std::vector<Sphere>& spheres) {
                               "particle (split it, or check the units)",
                               i, (spheres[i].centre - spheres[0].centre).norm(), max_extent_ratio));
   }
+  // A sphere listed twice changes nothing in the union but doubles every contact force there.
+  const double same = 1e-12 * r_max;
+  for (std::size_t i = 0; i < spheres.size(); ++i)
+    for (std::size_t j = i + 1; j < spheres.size(); ++j)
+      if ((spheres[i].centre - spheres[j].centre).norm() <= same && std::abs(spheres[i].radius - spheres[j].radius) <= same)
+        throw Error(fmt::format("spheres {} and {} are the same sphere: it adds nothing to the shape or the mass, but a DEM "
+                                "engine would count each of its contacts twice; remove one",
+                                i, j));
+}
+
+std::vector<std::string> sphere_layout_notes(const std::vector<Sphere>& spheres) {
+  std::vector<std::string> notes;
+  const int groups = sphere_groups(spheres);
+  if (groups > 1)
+    notes.push_back(fmt::format("the spheres form {} separate groups that do not touch: the clump moves as one rigid "
+                                "body across the gaps",
+                                groups));
+  std::vector<std::size_t> hidden;  // spheres inside another: |c_i - c_j| + r_i <= r_j
+  for (std::size_t i = 0; i < spheres.size(); ++i)
+    for (std::size_t j = 0; j < spheres.size(); ++j)
+      if (i != j && spheres[i].radius < spheres[j].radius &&
+          (spheres[i].centre - spheres[j].centre).norm() + spheres[i].radius <= spheres[j].radius) {
+        hidden.push_back(i);
+        break;
+      }
+  if (!hidden.empty())
+    notes.push_back(fmt::format("sphere{} {} lie{} wholly inside a larger sphere: no part of the shape or the mass, but a "
+                                "DEM engine still computes {} contacts (remove {} to save that work)",
+                                hidden.size() > 1 ? "s" : "", fmt::join(hidden, ", "), hidden.size() > 1 ? "" : "s",
+                                hidden.size() > 1 ? "their" : "its", hidden.size() > 1 ? "them" : "it"));
+  return notes;
 }
 
 Clump canonical_clump(const std::vector<Sphere>& mesh_spheres) {

@@ -47,10 +47,7 @@ ClumpDocument make_clump_document(const Mesh& mesh, const std::vector<Sphere>& s
   doc.material = material;
   doc.metrics = clump_metrics(doc.clump, mesh);
   apply_mass(doc, mesh_properties(mesh).volume, spec);
-  if (doc.metrics->sphere_groups > 1)
-    doc.notes.push_back(fmt::format("the spheres form {} separate groups that do not touch: the clump moves as one rigid "
-                                    "body across the gaps",
-                                    doc.metrics->sphere_groups));
+  add_layout_notes(doc);
   return doc;
 }
 

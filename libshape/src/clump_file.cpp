@@ -13,11 +13,22 @@
 #include <cmath>
 #include <cstdint>
 #include <fstream>
+#include <limits>
+#include <type_traits>
 #include <set>
 #include <sstream>
 
 namespace clumpkit::shape {
 namespace {
+
+// What the reader says of a file's metrics that it cannot vouch for (set_metrics takes them back).
+const std::string unstamped_metrics_note =
+    "the file's metrics carry no spheres_hash (a file of an older clumpkit, or made by hand), so nothing shows they "
+    "belong to these spheres; recompute them with `clumpkit info FILE --against MESH`";
+const std::string stale_metrics_note =
+    "the file's metrics belonged to other spheres (edited after the fit) and were dropped; recompute them with "
+    "`clumpkit info FILE --against MESH`";
+
 
 nlohmann::json metrics_json(const ClumpMetrics& m) {
   return {{"precision", m.precision},
@@ -141,6 +152,16 @@ nlohmann::json document_json(const ClumpDocument& doc) {
 
 }  // namespace
 
+void set_metrics(ClumpDocument& doc, const ClumpMetrics& metrics) {
+  doc.metrics = metrics;
+  std::erase_if(doc.notes, [](const std::string& n) { return n == unstamped_metrics_note || n == stale_metrics_note; });
+}
+
+void add_layout_notes(ClumpDocument& doc) {
+  for (std::string& note : sphere_layout_notes(doc.clump.spheres))
+    if (std::find(doc.notes.begin(), doc.notes.end(), note) == doc.notes.end()) doc.notes.push_back(std::move(note));
+}
+
 std::string clump_file_text(const ClumpDocument& doc) { return document_json(doc).dump(2) + "\n"; }
 
 void write_clump_file(const std::filesystem::path& path, const ClumpDocument& doc) {
@@ -150,16 +171,31 @@ void write_clump_file(const std::filesystem::path& path, const ClumpDocument& do
 namespace {
 
 // A string, a number or a flag of a record block, `fallback` when absent; a value of another
-// type is an error naming the key (a hand edit), not a crash.
+// type, a whole number out of its type's range or a fraction where a whole number belongs is an
+// error naming the key (a hand edit), not a crash or a wrapped number (1e300 read as -2147483648).
 template <class T>
 T record_value(const nlohmann::json& j, const char* key, const T& fallback, const std::string& block) {
   if (!j.is_object() || !j.contains(key) || j[key].is_null()) return fallback;
-  try {
-    return j[key].get<T>();
-  } catch (const nlohmann::json::exception&) {
-    throw Error(fmt::format("{}.{} has the wrong type ({}); re-run `clumpkit fit` to rewrite the file", block, key,
-                            j[key].type_name()));
+  const nlohmann::json& v = j[key];
+  const auto refuse = [&](const std::string& want) {
+    return Error(fmt::format("{}.{} must be {} (got {}); re-run `clumpkit fit` to rewrite the file", block, key, want,
+                             v.dump().substr(0, 40)));
+  };
+  if constexpr (std::is_same_v<T, bool>) {
+    if (!v.is_boolean()) throw refuse("true or false");
+  } else if constexpr (std::is_integral_v<T>) {
+    const std::string range = fmt::format("a whole number from {} to {}", std::numeric_limits<T>::min(), std::numeric_limits<T>::max());
+    if (!v.is_number_integer()) throw refuse(range);
+    if (v.is_number_unsigned() ? v.get<std::uint64_t>() > static_cast<std::uint64_t>(std::numeric_limits<T>::max())
+                               : (v.get<std::int64_t>() < static_cast<std::int64_t>(std::numeric_limits<T>::min()) ||
+                                  (std::is_signed_v<T> && v.get<std::int64_t>() > static_cast<std::int64_t>(std::numeric_limits<T>::max()))))
+      throw refuse(range);
+  } else if constexpr (std::is_floating_point_v<T>) {
+    if (!v.is_number() || !std::isfinite(v.get<double>())) throw refuse("a finite number");
+  } else {
+    if (!v.is_string()) throw refuse("a string");
   }
+  return v.get<T>();
 }
 
 SourceMesh source_mesh_from_json(const nlohmann::json& j) {
@@ -228,27 +264,42 @@ std::optional<FitRecord> fit_from_json(const nlohmann::json& j) {
   return f;
 }
 
+// A metric of the file within the range its definition allows (clump_metrics.hpp); a value
+// outside it is a damaged or hand-made section, refused rather than shown ("dice -3").
+double metric(const nlohmann::json& j, const char* key, double lo, double hi, const std::string& block = "metrics") {
+  const double v = record_value(j, key, 0.0, block);
+  if (!(v >= lo && v <= hi))
+    throw Error(fmt::format("{}.{} is {:g}, outside the {:g} to {:g} its definition allows", block, key, v, lo, hi));
+  return v;
+}
+
 ClumpMetrics metrics_from_json(const nlohmann::json& j) {
+  constexpr double any = std::numeric_limits<double>::max();
   ClumpMetrics m;
-  m.precision = j.value("precision", 0.0);
-  m.dice = j.value("dice", 0.0);
-  m.iou = j.value("iou", 0.0);
-  m.volume_ratio = j.value("volume_ratio", 0.0);
-  m.inside_fraction = j.value("inside_fraction", 0.0);
-  m.coverage = j.value("coverage", 0.0);
+  m.precision = metric(j, "precision", -any, 1);  // 1 - |C sym T| / |T|
+  m.dice = metric(j, "dice", 0, 1);
+  m.iou = metric(j, "iou", 0, 1);
+  m.volume_ratio = metric(j, "volume_ratio", 0, any);
+  m.inside_fraction = metric(j, "inside_fraction", 0, 1);
+  m.coverage = metric(j, "coverage", 0, 1);
   m.inertia_ratio = vector3_from_json(j.at("inertia_ratio"), "metrics.inertia_ratio");
   m.inertia_ratio_mass_matched = vector3_from_json(j.at("inertia_ratio_mass_matched"), "metrics.inertia_ratio_mass_matched");
-  m.com_offset = j.value("com_offset", 0.0);
-  m.surface_deviation_rms = j.value("surface_deviation_rms", 0.0);
-  m.surface_deviation_max = j.value("surface_deviation_max", 0.0);
-  m.max_protrusion = j.value("max_protrusion", 0.0);
-  m.sphere_groups = j.value("sphere_groups", 0);
-  m.area_ratio = j.value("area_ratio", 0.0);
-  m.min_radius = j.value("min_radius", 0.0);
-  m.line_spacing = j.value("line_spacing", 0.0);
+  if (!(m.inertia_ratio.minCoeff() >= 0 && m.inertia_ratio_mass_matched.minCoeff() >= 0))
+    throw Error("metrics.inertia_ratio holds a negative ratio of moments of inertia");
+  m.com_offset = metric(j, "com_offset", 0, any);
+  m.surface_deviation_rms = metric(j, "surface_deviation_rms", 0, any);
+  m.surface_deviation_max = metric(j, "surface_deviation_max", 0, any);
+  m.max_protrusion = j.contains("max_protrusion") && !j["max_protrusion"].is_null() ? metric(j, "max_protrusion", -any, any)
+                                                                                    : std::nan("");  // older files: not recorded
+  m.sphere_groups = record_value(j, "sphere_groups", 0, "metrics");  // 0: a file of a clumpkit before the key
+  if (j.contains("sphere_groups") && m.sphere_groups < 1)
+    throw Error(fmt::format("metrics.sphere_groups is {}, and a clump has at least 1", m.sphere_groups));
+  m.area_ratio = metric(j, "area_ratio", 0, any);
+  m.min_radius = metric(j, "min_radius", 0, any);
+  m.line_spacing = metric(j, "line_spacing", 0, any);
   if (j.contains("sphericity")) {
-    m.sphericity_clump = j["sphericity"].value("clump", 0.0);
-    m.sphericity_mesh = j["sphericity"].value("mesh", 0.0);
+    m.sphericity_clump = metric(j["sphericity"], "clump", 0, 1, "metrics.sphericity");
+    m.sphericity_mesh = metric(j["sphericity"], "mesh", 0, 1, "metrics.sphericity");
   }
   return m;
 }
@@ -319,13 +370,17 @@ ClumpDocument document_from_json(const nlohmann::json& j, const std::string& whe
       doc.metrics = metrics_from_json(j["metrics"]);
     } catch (const nlohmann::json::exception&) {
       throw Error(where + ": the \"metrics\" section is malformed; recompute it with `clumpkit info FILE --against MESH`");
+    } catch (const Error& e) {
+      throw Error(fmt::format("{}: {}; recompute the metrics with `clumpkit info FILE --against MESH`", where, e.what()));
     }
-    // Metrics of other spheres (the spheres were edited after the fit) are dropped, and that said.
+    // Metrics of other spheres (edited after the fit) are dropped; metrics with no stamp (a file
+    // of a clumpkit before the stamp, or made by hand) are kept within their ranges, and both said.
     const auto& stamp = j["metrics"];
-    if (stamp.contains("spheres_hash") && stamp["spheres_hash"] != spheres_hash(j["spheres"])) {
+    if (!stamp.contains("spheres_hash")) {
+      doc.notes.push_back(unstamped_metrics_note);
+    } else if (stamp["spheres_hash"] != spheres_hash(j["spheres"])) {
       doc.metrics.reset();
-      doc.notes.push_back("the file's metrics belonged to other spheres (edited after the fit) and were dropped; "
-                          "recompute them with `clumpkit info FILE --against MESH`");
+      doc.notes.push_back(stale_metrics_note);
     }
   }
   if (j.contains("time_step") && j["time_step"].contains("material")) {
@@ -338,6 +393,7 @@ ClumpDocument document_from_json(const nlohmann::json& j, const std::string& whe
   if (j.contains("notes") && j["notes"].is_array())
     for (const auto& n : j["notes"])
       if (n.is_string()) doc.notes.push_back(n.get<std::string>());
+  add_layout_notes(doc);  // said once, whether the file says it or not
   if (j.contains("source_mesh")) doc.source_mesh = source_mesh_from_json(j["source_mesh"]);
   if (j.contains("fit")) doc.fit = fit_from_json(j["fit"]);
   return doc;

@@ -3,10 +3,12 @@
 #include "clumpkit/atomic_file.hpp"
 #include "clumpkit/error.hpp"
 #include "clumpkit/input_file.hpp"
+#include "clumpkit/value_text.hpp"
 
 #include <fmt/format.h>
 
 #include <cmath>
+#include <optional>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -30,20 +32,29 @@ std::string strip_comment(const std::string& l) { return l.substr(0, l.find('#')
 
 bool blank(const std::string& l) { return l.find_first_not_of(" \t") == std::string::npos; }
 
+// Why a field is not a number, or "" when it is one (stored in x).
+std::string number_of(const std::string& field, double& x) {
+  const NumberText n = read_number(field);
+  x = n.value;
+  return n.why;
+}
+
 // Parses `count` numbers from the fields of a line; false if there are fewer or one is not a number.
 bool numbers(const std::vector<std::string>& f, std::size_t from, std::size_t count, std::vector<double>& out) {
-  out.clear();
+  out.assign(count, 0);
   if (f.size() < from + count) return false;
-  for (std::size_t i = from; i < from + count; ++i) {
-    std::size_t used = 0;
-    try {
-      out.push_back(std::stod(f[i], &used));
-    } catch (const std::exception&) {
-      return false;
-    }
-    if (used != f[i].size()) return false;
-  }
+  for (std::size_t i = 0; i < count; ++i)
+    if (!number_of(f[from + i], out[i]).empty()) return false;
   return true;
+}
+
+// Why `numbers` failed on a line that should hold `count` numbers, for the error.
+std::string why_not_numbers(const std::vector<std::string>& f, std::size_t from, std::size_t count) {
+  if (f.size() < from + count) return fmt::format("{} field{} where {} are needed", f.size(), f.size() == 1 ? "" : "s", from + count);
+  double x = 0;
+  for (std::size_t i = from; i < from + count; ++i)
+    if (const std::string why = number_of(f[i], x); !why.empty()) return why;
+  return "";
 }
 
 std::vector<std::string> fields(const std::string& l, char sep) {
@@ -68,20 +79,37 @@ Sphere checked(const std::vector<double>& v, double scale, const std::string& wh
   return {{v[0] * scale, v[1] * scale, v[2] * scale}, v[3] * scale};
 }
 
-std::vector<Sphere> columns(const std::vector<std::string>& lines, const std::string& name, char sep, double scale,
-                            bool header_allowed, bool yade) {
-  std::vector<Sphere> out;
+// The hint for a header or line that looks separated by something other than `sep`.
+std::string separator_hint(const std::string& l, char sep) {
+  for (const char other : {';', '\t', ','})
+    if (other != sep && l.find(other) != std::string::npos)
+      return fmt::format(" (it looks {}-separated; clumpkit reads {})", other == '\t' ? "tab" : fmt::format("'{}'", other),
+                         sep == ',' ? "commas" : "whitespace");
+  return "";
+}
+
+// Whole-number column values (LIGGGHTS atom types, Yade clump ids): a positive integer.
+bool whole_positive(const std::string& field) {
+  double x = 0;
+  return number_of(field, x).empty() && x >= 1 && x <= 1e9 && x == std::floor(x);
+}
+
+ImportedSpheres columns(const std::vector<std::string>& lines, const std::string& name, char sep, double scale,
+                        bool header_allowed, bool yade) {
+  ImportedSpheres out;
   std::vector<double> v;
   std::string clump_id;
   std::vector<std::size_t> order{0, 1, 2, 3};  // the columns of x, y, z, r
-  bool header_seen = false;
+  bool header_seen = false, typed = false;
+  const std::string expected = "x y z r" + std::string(yade ? " clumpId" : "") + (sep == ',' ? " separated by commas" : "");
+  const std::size_t width = yade ? 5 : 4;  // columns a line of the format holds
   for (std::size_t i = 0; i < lines.size(); ++i) {
     const std::string l = strip_comment(lines[i]);
     if (blank(l)) continue;
     auto f = fields(l, sep);
     const std::string where = fmt::format("{} line {}", name, i + 1);
-    if (!numbers(f, 0, 4, v)) {
-      if (header_allowed && out.empty() && !header_seen) {  // a header names the columns, in any order
+    if (!header_seen && !numbers(f, 0, 4, v)) {
+      if (header_allowed && out.spheres.empty()) {  // a header names the columns, in any order
         header_seen = true;
         for (std::size_t k = 0; k < 4; ++k) {
           const char* want[] = {"x", "y", "z", "r"};
@@ -89,16 +117,19 @@ std::vector<Sphere> columns(const std::vector<std::string>& lines, const std::st
           for (std::size_t c = 0; c < f.size(); ++c) {
             std::string n = f[c];
             for (auto& ch : n) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
-            if (n == want[k] || (k == 3 && n == "radius")) at = c;
+            if (n == want[k] || (k == 3 && n == "radius")) {
+              if (at != f.size()) throw Error(fmt::format("{}: the header '{}' names column '{}' twice", where, l, want[k]));
+              at = c;
+            }
           }
           if (at == f.size())
-            throw Error(fmt::format("{}: the header '{}' has no column '{}'; name the columns x, y, z, r (any order)",
-                                    where, l, want[k]));
+            throw Error(fmt::format("{}: the header '{}' has no column '{}'{}; name the columns x, y, z, r (any order)",
+                                    where, l, want[k], separator_hint(l, sep)));
           order[k] = at;
         }
         continue;
       }
-      throw Error(where + ": expected 4 numbers x y z r" + (sep == ',' ? " separated by commas" : ""));
+      throw Error(fmt::format("{}: expected {}: {}{}", where, expected, why_not_numbers(f, 0, 4), separator_hint(l, sep)));
     }
     if (header_seen) {
       std::vector<std::string> picked;
@@ -106,7 +137,10 @@ std::vector<Sphere> columns(const std::vector<std::string>& lines, const std::st
         if (k >= f.size()) throw Error(where + ": fewer columns than the header names");
         picked.push_back(f[k]);
       }
-      if (!numbers(picked, 0, 4, v)) throw Error(where + ": expected numbers under x, y, z, r");
+      if (!numbers(picked, 0, 4, v)) throw Error(fmt::format("{}: expected numbers under x, y, z, r: {}", where, why_not_numbers(picked, 0, 4)));
+    } else if (f.size() > width && !(sep == ' ' && !yade && f.size() == 5)) {
+      throw Error(fmt::format("{}: {} columns where the format has {} ({}){}", where, f.size(), width, expected,
+                              sep == ',' ? "; a header line naming x, y, z, r picks those columns out of more" : ""));
     }
     if (yade) {
       if (f.size() < 5) throw Error(where + ": a Yade textClumps line has 5 columns, x y z r clumpId");
@@ -114,9 +148,18 @@ std::vector<Sphere> columns(const std::vector<std::string>& lines, const std::st
       if (f[4] != clump_id)
         throw Error(fmt::format("{}: the file holds more than one clump (ids {} and {}); split it, one clump per file",
                                 where, clump_id, f[4]));
+    } else if (sep == ' ' && f.size() == 5) {  // LIGGGHTS: a 5th column is the sphere's atom type
+      if (!whole_positive(f[4]))
+        throw Error(fmt::format("{}: the fifth column '{}' is not an atom type (a whole number from 1); a LIGGGHTS spheres "
+                                "line is x y z r [type]",
+                                where, f[4]));
+      typed = true;
     }
-    out.push_back(checked(v, scale, where));
+    out.spheres.push_back(checked(v, scale, where));
   }
+  if (typed)
+    out.notes.push_back("the file's fifth column (per-sphere atom types, for LIGGGHTS' spheres_different_types) is not "
+                        "kept: a clumpkit clump is one material, and its exports give every sphere one type");
   return out;
 }
 
@@ -127,11 +170,13 @@ int atom_id(double v, const std::string& where) {
   return static_cast<int>(v);
 }
 
-// LAMMPS molecule file: header lines, then sections "Coords" and "Diameters" (keyword line,
-// a skipped line, N rows "id values").
-std::vector<Sphere> lammps_molecule(const std::vector<std::string>& lines, const std::string& name, double scale) {
+// LAMMPS molecule file: header lines ("N atoms" among them), then sections "Coords" and
+// "Diameters" (keyword line, a skipped line, N rows "id values", ids 1 to N, each once), as
+// LAMMPS' own reader requires them.
+ImportedSpheres lammps_molecule(const std::vector<std::string>& lines, const std::string& name, double scale) {
   std::map<int, Eigen::Vector3d> coords;
   std::map<int, double> diameters;
+  std::optional<double> atoms;  // the header's count
   std::string section;
   std::vector<double> v;
   for (std::size_t i = 1; i < lines.size(); ++i) {  // the first line is a title
@@ -143,19 +188,33 @@ std::vector<Sphere> lammps_molecule(const std::vector<std::string>& lines, const
       continue;
     }
     const std::string where = fmt::format("{} line {}", name, i + 1);
-    if (section == "Coords") {
-      if (!numbers(f, 0, 4, v)) throw Error(where + ": a Coords row is: id x y z");
-      coords[atom_id(v[0], where)] = Eigen::Vector3d(v[1], v[2], v[3]);
-    } else if (section == "Diameters") {
-      if (!numbers(f, 0, 2, v)) throw Error(where + ": a Diameters row is: id diameter");
-      diameters[atom_id(v[0], where)] = v[1];
+    if (section.empty() && f.size() == 2 && f[1] == "atoms") {
+      if (!numbers(f, 0, 1, v) || !(v[0] >= 1 && v[0] <= 1e9 && v[0] == std::floor(v[0])))
+        throw Error(fmt::format("{}: the header '{}' must give a whole number of atoms from 1", where, l));
+      atoms = v[0];
+      continue;
     }
+    const auto row = [&](std::size_t values, const char* form, auto& into, const auto& value) {
+      if (!numbers(f, 0, values + 1, v))
+        throw Error(fmt::format("{}: a {} row is: {} ({})", where, section, form, why_not_numbers(f, 0, values + 1)));
+      if (f.size() > values + 1) throw Error(fmt::format("{}: a {} row is: {} ({} fields)", where, section, form, f.size()));
+      const int id = atom_id(v[0], where);
+      if (atoms && id > *atoms)
+        throw Error(fmt::format("{}: atom id {} in {}, and the header says {:g} atoms (ids 1 to {:g})", where, id, section, *atoms, *atoms));
+      if (!into.emplace(id, value()).second)
+        throw Error(fmt::format("{}: atom id {} appears twice in {}; each atom has one row", where, id, section));
+    };
+    if (section == "Coords") row(3, "id x y z", coords, [&] { return Eigen::Vector3d(v[1], v[2], v[3]); });
+    else if (section == "Diameters") row(1, "id diameter", diameters, [&] { return v[1]; });
   }
   if (coords.empty()) throw Error(name + ": no Coords section; is it a LAMMPS molecule file?");
-  std::vector<Sphere> out;
+  if (!atoms) throw Error(name + ": no 'N atoms' header line (LAMMPS needs it before the sections)");
+  if (coords.size() != *atoms)
+    throw Error(fmt::format("{}: the header says {:g} atoms and the Coords section holds {}", name, *atoms, coords.size()));
+  ImportedSpheres out;
   for (const auto& [id, c] : coords) {
     if (!diameters.count(id)) throw Error(fmt::format("{}: atom {} has no diameter (Diameters section)", name, id));
-    out.push_back(checked({c.x(), c.y(), c.z(), 0.5 * diameters[id]}, scale, fmt::format("{} atom {}", name, id)));
+    out.spheres.push_back(checked({c.x(), c.y(), c.z(), 0.5 * diameters[id]}, scale, fmt::format("{} atom {}", name, id)));
   }
   return out;
 }
@@ -172,18 +231,18 @@ ImportFormat parse_import_format(const std::string& name) {
   throw Error(fmt::format("unknown import format '{}'; use liggghts, lammps, yade or csv", name));
 }
 
-std::vector<Sphere> import_spheres(const std::filesystem::path& path, ImportFormat format, LengthUnit unit) {
+ImportedSpheres import_spheres(const std::filesystem::path& path, ImportFormat format, LengthUnit unit) {
   const auto lines = lines_of(path);
   const std::string name = fmt::format("'{}'", path.string());
   const double s = metres_per(unit);
-  std::vector<Sphere> out;
+  ImportedSpheres out;
   switch (format) {
     case ImportFormat::liggghts: out = columns(lines, name, ' ', s, false, false); break;
     case ImportFormat::yade: out = columns(lines, name, ' ', s, false, true); break;
     case ImportFormat::csv: out = columns(lines, name, ',', s, true, false); break;
     case ImportFormat::lammps: out = lammps_molecule(lines, name, s); break;
   }
-  if (out.empty()) throw Error(name + " holds no spheres");
+  if (out.spheres.empty()) throw Error(name + " holds no spheres");
   return out;
 }
 

@@ -13,6 +13,8 @@
 
 #include <cctype>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -117,6 +119,26 @@ void check_off_counts(const std::filesystem::path& path, std::uintmax_t size) {
   check_off_faces(path, static_cast<std::size_t>(vertices), static_cast<std::size_t>(faces));
 }
 
+// A binary STL states its triangle count in bytes 80-83 and needs 84 + 50 n bytes; assimp answers
+// a count the file cannot hold with "Failed to determine STL storage representation". An ASCII
+// STL ("solid" with "facet" in its first kilobyte) is left to assimp.
+void check_stl_size(const std::filesystem::path& path, std::uintmax_t size) {
+  std::ifstream in(path, std::ios::binary);
+  std::string head(1024, '\0');
+  in.read(head.data(), static_cast<std::streamsize>(head.size()));
+  head.resize(static_cast<std::size_t>(in.gcount()));
+  if (head.rfind("solid", 0) == 0 && head.find("facet") != std::string::npos) return;
+  if (size < 84)
+    throw Error(fmt::format("'{}' is {} bytes: too short for a binary STL (an 80-byte header and a triangle count) and "
+                            "not an ASCII one; the file is cut or not an STL", path.string(), size));
+  std::uint32_t triangles = 0;
+  std::memcpy(&triangles, head.data() + 80, sizeof triangles);
+  const std::uintmax_t needed = 84 + 50 * static_cast<std::uintmax_t>(triangles);
+  if (needed > size)
+    throw Error(fmt::format("'{}': its binary STL header states {} triangles, which need {} bytes, and the file has {}; "
+                            "it is cut short or not an STL (export it again)", path.string(), triangles, needed, size));
+}
+
 }  // namespace
 
 Mesh load_mesh(const std::filesystem::path& path, LengthUnit unit, LoadReport* report) {
@@ -125,6 +147,7 @@ Mesh load_mesh(const std::filesystem::path& path, LengthUnit unit, LoadReport* r
   const std::string ext = lower(path.extension().string());
   if (ext == ".ply") check_ply(path, std::filesystem::file_size(path));
   if (ext == ".off") check_off_counts(path, std::filesystem::file_size(path));
+  if (ext == ".stl") check_stl_size(path, std::filesystem::file_size(path));
   protect_input(path);
   importer.SetPropertyBool(AI_CONFIG_PP_PTV_NORMALIZE, false);
   // ValidateDataStructure runs first: it turns bad indices and short arrays of a broken file into

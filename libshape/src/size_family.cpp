@@ -1,6 +1,7 @@
 #include "clumpkit/shape/size_family.hpp"
 
 #include "clumpkit/error.hpp"
+#include "clumpkit/value_text.hpp"
 
 #include <boost/math/distributions/normal.hpp>
 #include <fmt/format.h>
@@ -30,13 +31,9 @@ std::vector<SizeClass> parse_size_family(const std::string& spec, const std::str
     while (start <= s.size()) {
       const auto end = s.find(',', start);
       const std::string item = s.substr(start, end == std::string::npos ? std::string::npos : end - start);
-      try {
-        std::size_t used = 0;
-        v.push_back(std::stod(item, &used));
-        if (used != item.size() || !std::isfinite(v.back())) throw std::invalid_argument(item);
-      } catch (const std::exception&) {
-        throw Error(fmt::format("{}: '{}' is not a finite number", what, item));
-      }
+      const NumberText n = read_number(item);
+      if (!n.why.empty() || !std::isfinite(n.value)) throw Error(fmt::format("{}: '{}' is not a finite number", what, item));
+      v.push_back(n.value);
       if (end == std::string::npos) break;
       start = end + 1;
     }
@@ -55,9 +52,11 @@ std::vector<SizeClass> parse_size_family(const std::string& spec, const std::str
   const auto v = parse_list(spec);
   if (v.size() > static_cast<std::size_t>(max_size_classes)) throw Error(fmt::format("{}: more than {} sizes", what, max_size_classes));
   std::vector<SizeClass> out;
-  for (double s : v) {
-    if (!(s > 0)) throw Error(fmt::format("{}: scale {} must be positive", what, s));
-    out.push_back({s, 1.0 / v.size()});
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    if (!(v[i] > 0)) throw Error(fmt::format("{}: scale {} must be positive", what, v[i]));
+    for (std::size_t j = 0; j < i; ++j)  // two classes of one size would be written as one template twice
+      if (v[j] == v[i]) throw Error(fmt::format("{}: scale {:g} is given twice; name each size class once", what, v[i]));
+    out.push_back({v[i], 1.0 / v.size()});
   }
   return out;
 }

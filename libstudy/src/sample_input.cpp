@@ -5,6 +5,8 @@
 #include "clumpkit/study/statistics.hpp"
 
 #include <fmt/format.h>
+
+#include <cmath>
 #include <fmt/ranges.h>
 
 #include <algorithm>
@@ -88,8 +90,12 @@ Sample read_sample(const std::string& argument, const std::string& column) {
   if (parts.size() == 3) {
     const auto mean = finite_number(parts[0]), var = finite_number(parts[1]), n = finite_number(parts[2]);
     if (mean && var && n) {
-      if (*n < 2 || *n != static_cast<long long>(*n) || *n > 1e9)
+      if (*n < 2 || *n != std::floor(*n))
         throw Error(fmt::format("'{}': the sample size {} must be a whole number of at least 2", argument, parts[2]));
+      if (*n > 1e9)
+        throw Error(fmt::format("'{}': the sample size {} is more than the 1e9 a summary takes; no pile campaign or "
+                                "laboratory series is that long (check the N of MEAN:VAR:N)",
+                                argument, parts[2]));
       return sample_summary(argument, *mean, *var, static_cast<int>(*n));
     }
   }

@@ -1,6 +1,7 @@
 #include "clumpkit/study/statistics.hpp"
 
 #include "clumpkit/error.hpp"
+#include "clumpkit/value_text.hpp"
 
 #include <boost/math/distributions/students_t.hpp>
 #include <fmt/format.h>
@@ -32,15 +33,9 @@ double student_t_quantile(double p, double dof) {
 }
 
 std::optional<double> finite_number(const std::string& text) {
-  std::size_t used = 0;
-  double x = NAN;
-  try {
-    x = std::stod(text, &used);
-  } catch (const std::exception&) {
-    return std::nullopt;
-  }
-  if (used == 0 || used != text.size() || !std::isfinite(x)) return std::nullopt;
-  return x;
+  const NumberText n = read_number(text);  // strtod: a subnormal is a finite number, not "not a number"
+  if (!n.why.empty() || !std::isfinite(n.value)) return std::nullopt;
+  return n.value;
 }
 
 Measured parse_measured(const std::string& text, const std::string& what, double lo, double hi, const std::string& unit) {

@@ -212,6 +212,7 @@ void bind_clump(py::module_& m) {
         ClumpDocument d;
         d.clump = shape::canonical_clump(spheres_of(spheres, "spheres"));
         d.clump.density = density;
+        shape::add_layout_notes(d);
         return d;
       },
       py::arg("spheres"), py::arg("density"));

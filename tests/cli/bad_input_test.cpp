@@ -1,6 +1,7 @@
 // Hostile but fair input (issue 18): each case is the command that crashed, hung or accepted
 // nonsense, and what it must do now: `error: ...` naming the problem, exit 1, in well under a
 // second, and no output file.
+#include "clumpkit/hash.hpp"
 #include "support/run_command.hpp"
 #include "support/test_meshes.hpp"
 
@@ -49,13 +50,27 @@ std::string cube_stl() {
   return s + "endsolid c\n";
 }
 
-// Exit 1 with `error:` and the expected words on stderr.
-void expect_refused(const std::string& args, const std::string& words) {
+// Exit `status` (1: bad input; 2: a usage error, an option's value refused by CLI11) with
+// `error:` and the expected words on stderr.
+void expect_refused(const std::string& args, const std::string& words, int status = 1) {
   SCOPED_TRACE(args);
   const auto r = run_clumpkit(args);
-  EXPECT_EQ(r.status, 1) << r.out << r.err;
+  EXPECT_EQ(r.status, status) << r.out << r.err;
   EXPECT_NE(r.err.find("error:"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find(words), std::string::npos) << r.err;
+}
+
+// A number option given NaN: refused by the option itself before any work (a usage error).
+void expect_nan_refused(const std::string& command, const std::string& option) {
+  expect_refused(command + " " + option + " nan", option + ": 'nan' is not a finite number", 2);
+}
+
+// Writes `text` with its first `from` replaced by `to` to `path` (a hand edit of a good file).
+void write_edited(std::string text, const std::string& from, const std::string& to, const std::filesystem::path& path) {
+  const auto at = text.find(from);
+  ASSERT_NE(at, std::string::npos) << from;
+  text.replace(at, from.size(), to);
+  test::write_text(path, text);
 }
 
 }  // namespace
@@ -89,7 +104,7 @@ TEST(BadInput, RepairOptionsThatWouldCollapseOrExhaustTheMachineAreRefused) {
   expect_refused("mesh repair " + q(dir / "cube.stl") + " --weld 2" + out, "would collapse the mesh");
   expect_refused("mesh repair " + q(dir / "cube.stl") + " --weld -1" + out, "finite distance >= 0");
   expect_refused("mesh repair " + q(dir / "tri.stl") + " --alpha 1e-9" + out, "triangles");
-  expect_refused("mesh repair " + q(dir / "tri.stl") + " --alpha nan" + out, "finite distance >= 0");
+  expect_nan_refused("mesh repair " + q(dir / "tri.stl") + out, "--alpha");
   expect_refused("mesh repair " + q(dir / "tri.stl") + out, "open sheet");
   EXPECT_FALSE(std::filesystem::exists(dir / "out.stl"));
   // A weld below the shortest edge still works.
@@ -102,19 +117,16 @@ TEST(BadInput, FitNumbersOutOfTheirKindsBoundsAreRefusedBeforeAnyWork) {
   for (const auto& [option, words] : std::vector<std::pair<std::string, std::string>>{
            {"--density -5", "--density must be a density"},
            {"--density 0", "--density must be a density"},
-           {"--density nan", "--density must be a density"},
            {"--poisson 2", "--poisson must be a Poisson ratio"},
            {"--poisson 0.5", "--poisson must be a Poisson ratio"},
            {"--shear-modulus 0", "--shear-modulus must be a shear modulus"},
-           {"--shear-modulus nan", "--shear-modulus must be a shear modulus"},
            {"--tolerance -1", "--tolerance must be a length >= 0"},
-           {"--tolerance nan", "--tolerance must be a length >= 0"},
            {"--inertia-weight -1", "--inertia-weight must be a weight"},
-           {"--waviness-weight nan", "--waviness-weight must be a weight"},
            {"--min-radius 0", "--min-radius must be a positive length"},
            {"--mass 2.7", "has no unit"},
            {"--mass -2.7mg", "the mass of one particle"}})
     expect_refused(fit + option, words);
+  for (const std::string option : {"--density", "--shear-modulus", "--tolerance", "--waviness-weight"}) expect_nan_refused(fit, option);
   EXPECT_FALSE(std::filesystem::exists(dir / "f.json"));
 }
 
@@ -186,7 +198,7 @@ TEST(BadInput, SeedDimensionsAndCsvHeadersMeanWhatTheySay) {
   const std::string seed = "mesh seed ellipsoid -o " + q(dir / "e.stl") + " ";
   expect_refused(seed + "--length 1e300", "--length (mm) must be a seed dimension");
   expect_refused(seed + "--length -1", "--length (mm) must be a seed dimension");
-  expect_refused(seed + "--length nan", "--length (mm) must be a seed dimension");
+  expect_nan_refused(seed, "--length");
   expect_refused(seed + "--thickness 0", "--thickness (mm) must be a seed dimension");
   expect_refused(seed + "--rings 100000000", "--rings 100000000 is out of range");
   EXPECT_FALSE(std::filesystem::exists(dir / "e.stl"));
@@ -316,8 +328,9 @@ TEST(BadInput, WhatCrashedHungOrEscapedAsInternalIsAnErrorNamingIt) {
     EXPECT_NE(r.err.find("error:"), std::string::npos) << r.err;
   }
   // Densities and scales that were taken silently (a negative density ignored, mass inf written).
-  for (const std::string bad : {"--density -5", "--density nan", "--density 1e300"})
+  for (const std::string bad : {"--density -5", "--density 1e300"})
     expect_refused("export " + clump + " --to csv " + bad + " -o " + q(dir / "e"), "--density must be a density of a solid");
+  expect_nan_refused("export " + clump + " --to csv -o " + q(dir / "e"), "--density");
   expect_refused("export " + clump + " --to csv --scale 1e300 -o " + q(dir / "e"), "--scale must be a length scale factor");
   expect_refused("import " + q(test::source_path("examples/paper9.csv")) + " --from csv --density -5 -o " + q(dir / "i.json"),
                  "--density must be a density of a solid");
@@ -372,4 +385,114 @@ TEST(BadInput, ClumpFilesAreReadStrictly) {
   // The same file without them reads.
   const auto r = run_clumpkit(info("good.json", R"({"format": "clumpkit-clump", "version": 1, )" + spheres + "}"));
   EXPECT_EQ(r.status, 0) << r.err;
+}
+
+TEST(BadInput, SphereListsOfOtherCodesAreReadColumnByColumn) {
+  const auto dir = test::scratch_dir();
+  const auto import = [&](const std::string& name, const std::string& text, const std::string& from) {
+    test::write_text(dir / name, text);
+    return "import " + q(dir / name) + " --from " + from + " -o " + q(dir / (name + ".json"));
+  };
+  // A LIGGGHTS fifth column (spheres_different_types) was dropped silently: now said; a sixth is refused.
+  auto r = run_clumpkit(import("typed.txt", "0 0 0 0.001 2\n0.001 0 0 0.001 2\n", "liggghts"));
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("fifth column (per-sphere atom types"), std::string::npos) << r.out;
+  expect_refused(import("six.txt", "0 0 0 0.001 2 7\n", "liggghts"), "line 1: 6 columns where the format has 4");
+  expect_refused(import("type.txt", "0 0 0 0.001 0.5\n", "liggghts"), "the fifth column '0.5' is not an atom type");
+  // A LAMMPS molecule whose header says 3 atoms holding 2, and an atom id twice (the later won).
+  const std::string coords = "Coords\n\n1 0 0 0\n2 0.001 0 0\n\nDiameters\n\n1 0.002\n2 0.002\n";
+  expect_refused(import("three.mol", "# mol\n3 atoms\n\n" + coords, "lammps"), "the header says 3 atoms and the Coords section holds 2");
+  expect_refused(import("twice.mol", "# mol\n2 atoms\n\nCoords\n\n1 0 0 0\n1 0.001 0 0\n\nDiameters\n\n1 0.002\n2 0.002\n", "lammps"),
+                 "atom id 1 appears twice in Coords");
+  EXPECT_EQ(run_clumpkit(import("good.mol", "# mol\n2 atoms\n\n" + coords, "lammps")).status, 0);
+  // CSV: a column named twice, a `;`-separated file, a fifth column without a header, and numbers
+  // beyond a double or below the radius bound, each named (all were "expected 4 numbers" or taken).
+  expect_refused(import("xx.csv", "x,x,y,z,r\n0,0,0,0,1\n", "csv"), "the header 'x,x,y,z,r' names column 'x' twice");
+  expect_refused(import("semi.csv", "x;y;z;r\n0;0;0;1\n", "csv"), "it looks ';'-separated; clumpkit reads commas");
+  expect_refused(import("five.csv", "0,0,0,0.001,5\n", "csv"), "5 columns where the format has 4");
+  expect_refused(import("huge.csv", "x,y,z,r\n0,0,0,1e400\n", "csv"), "'1e400' is beyond what a double holds");
+  expect_refused(import("tiny.csv", "x,y,z,r\n0,0,0,1e-310\n", "csv"), "must be a sphere radius from 1e-07 to 10 m (got 1e-310)");
+  // Extra columns under a header are picked out by name, text ones included.
+  r = run_clumpkit(import("named.csv", "id,x,y,z,r\nseed-a,0,0,0,0.001\nseed-b,0.001,0,0,0.001\n", "csv"));
+  EXPECT_EQ(r.status, 0) << r.err;
+}
+
+TEST(BadInput, ClumpLayoutsAndMetricsAreCheckedNotTakenAsTheyAre) {
+  const auto dir = test::scratch_dir();
+  const auto info = [&](const std::string& name, const std::string& spheres) {
+    test::write_text(dir / name, R"({"format": "clumpkit-clump", "version": 1, "spheres": )" + spheres + "}");
+    return "info " + q(dir / name);
+  };
+  // Two identical spheres double every contact force in an engine: refused.
+  expect_refused(info("twin.json", "[[0, 0, 0, 0.001], [0, 0, 0, 0.001]]"), "spheres 0 and 1 are the same sphere");
+  // Two separate parts and a sphere hidden inside another are valid, and said.
+  auto r = run_clumpkit(info("apart.json", "[[0, 0, 0, 0.001], [0.01, 0, 0, 0.001]]"));
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("the spheres form 2 separate groups"), std::string::npos) << r.out;
+  r = run_clumpkit(info("inner.json", "[[0, 0, 0, 0.001], [0.0002, 0, 0, 0.0005]]"));
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("sphere 1 lies wholly inside a larger sphere"), std::string::npos) << r.out;
+  // Metrics outside their definitions' ranges, and record numbers that wrapped (1e300 shown as
+  // -2147483648), are refused naming the key.
+  std::string text = test::read_text(test::source_path("examples/sesame9.json"));
+  const auto edit = [&](const std::string& from, const std::string& to, const std::string& name) {
+    write_edited(text, from, to, dir / name);
+    return "info " + q(dir / name);
+  };
+  expect_refused(edit("\"dice\": 0.77", "\"dice\": -3, \"x\": 0.77", "dice.json"), "metrics.dice is -3, outside the 0 to 1");
+  expect_refused(edit("\"precision\": 0.63", "\"precision\": 5, \"x\": 0.63", "precision.json"), "metrics.precision is 5");
+  expect_refused(edit("\"spheres\": 9\n", "\"spheres\": 1e300\n", "count.json"), "fit.spheres must be a whole number");
+  // Metrics with no stamp (an older file, or one made by hand) are shown with a note saying so.
+  r = run_clumpkit(edit("\"spheres_hash\"", "\"no_hash\"", "unstamped.json"));
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("carry no spheres_hash"), std::string::npos) << r.out;
+}
+
+TEST(BadInput, ScenarioCountsSpeedsAndTablesAreCheckedBeforeAnyStep) {
+  const auto dir = test::scratch_dir();
+  const std::string pour = test::read_text(test::source_path("examples/pour.toml"));
+  const auto scenario = [&](const std::string& from, const std::string& to, const std::string& name) {
+    write_edited(pour, from, to, dir / name);
+    return "run " + q(dir / name) + " -q -o " + q(dir / (name + ".out"));
+  };
+  // count = 1e7 hung (an all-pairs insertion), 2.5 ran as 2.
+  expect_refused(scenario("count = 300", "count = 1e7", "c7.toml"), "bring the scenario to 1e+07 spheres, more than the 5e+06");
+  expect_refused(scenario("count = 300", "count = 2.5", "c25.toml"), "bodies[0].count: 2.5 is not a whole number");
+  // A region far too small for a million spheres fills and says how many fitted, in well under a minute.
+  const auto r = run_clumpkit(scenario("count = 300", "count = 1000000", "c6.toml") + " --until 0");
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.err.find("bodies fit in the region"), std::string::npos) << r.err;
+  // Gravity 1e300 and a velocity of 1e10 m/s were blamed on the time step after step 1.
+  expect_refused(scenario("gravity = [0, 0, -9.81]", "gravity = [0, 0, -1e300]", "g.toml"),
+                 "simulation.gravity: its length 1e+300 m/s^2 is beyond a gravity");
+  expect_refused(scenario("seed = 7", "seed = 7\nvelocity = [0, 0, -1e10]", "v.toml"), "bodies[0].velocity: its length 1e+10 m/s");
+  // A speed within bounds but too fast for the soft seeds is blamed on the speed, not the time step.
+  expect_refused(scenario("seed = 7", "seed = 7\nvelocity = [0, 0, -100]", "v100.toml"),
+                 "bodies meet at up to about 100 m/s (the velocity of bodies[0]), and at that speed Hertz theory itself");
+  // A table key given a value (`box = 5`) was ignored.
+  test::write_text(dir / "box5.toml", "box = 5\n");
+  expect_refused("pile " + q(test::source_path("examples/sesame9.json")) + " --config " + q(dir / "box5.toml") + " -o " + q(dir / "p"),
+                 "box: must be a table");
+}
+
+TEST(BadInput, ACheckpointWithInsanePhysicsIsRefusedNotResumed) {
+  const auto dir = test::scratch_dir();
+  const std::string run = "run " + q(test::source_path("examples/impact.toml")) + " -q -o " + q(dir / "out");
+  ASSERT_EQ(run_clumpkit(run + " --until 0.01").status, 0);
+  const std::string good = test::read_text(dir / "out" / "checkpoint.bin");
+  // An edit with the checksum recomputed: the bytes are "valid", the physics is not.
+  const auto edited = [&](std::size_t at, double value) {
+    std::string b = good;
+    std::memcpy(b.data() + at, &value, sizeof value);
+    const std::uint64_t sum = fnv1a(std::string_view(b.data(), b.size() - sizeof sum));
+    std::memcpy(b.data() + b.size() - sizeof sum, &sum, sizeof sum);
+    test::write_text(dir / "out" / "checkpoint.bin", b);
+  };
+  constexpr std::size_t time_at = 8 + 8, mass_at = 8 + 8 + 8 + 8 + 4 + 4 + 24 + 8 + 24 + 24 + 32 + 24;  // magic, owner, ...
+  edited(mass_at, -1);
+  expect_refused(run + " --resume", "body 0 with mass -1 kg");
+  edited(time_at, 1e300);
+  expect_refused(run + " --resume", "the time 1e+300 s, outside the run's 0 to 0.06 s");
+  test::write_text(dir / "out" / "checkpoint.bin", good);
+  EXPECT_EQ(run_clumpkit(run + " --resume").status, 0);
 }

@@ -140,7 +140,7 @@ TEST(CliMesh, BadInputsGiveClearErrors) {
   test::write_text(dir / "nofaces.obj", "v 0 0 0\nv 1 0 0\n");
   test::write_text(dir / "nan.off", "OFF\n3 1 0\n0 0 0\nnan 0 0\n0 1 0\n3 0 1 2\n");
   const std::pair<const char*, const char*> cases[] = {
-      {"missing.stl", "no such file"}, {"empty.stl", "is empty"},  {"noise.stl", "cannot read"},
+      {"missing.stl", "no such file"}, {"empty.stl", "is empty"},  {"noise.stl", "cut short or not an STL"},
       {"seed.xyz", "unknown mesh format"}, {"nofaces.obj", "no triangle faces"}, {"nan.off", "non-finite"}};
   for (const auto& [file, message] : cases) {
     for (const char* cmd : {"mesh info ", "mesh check ", "mesh repair "}) {

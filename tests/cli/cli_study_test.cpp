@@ -73,7 +73,7 @@ TEST(CliStudy, TinyStudyReportsIntervalsAndReposeReadsItsFrameAlike) {
   EXPECT_NE(r.err.find("not a finite number"), std::string::npos) << r.err;
   for (const char* scale : {"0", "-1", "nan", "inf"}) {
     r = run_clumpkit("pile " + test::source_path("examples/sesame9.json") + " --scale " + scale + " -o " + q(dir / "z"));
-    EXPECT_EQ(r.status, 1) << scale;
+    EXPECT_EQ(r.status, 2) << scale;  // a usage error: the option's own bound
     EXPECT_NE(r.err.find("--scale"), std::string::npos) << r.err;
     EXPECT_FALSE(std::filesystem::exists(dir / "z" / "result.json"));
   }

@@ -41,16 +41,40 @@ std::filesystem::path write(const std::string& text) {
   return dir / "s.toml";
 }
 
-}  // namespace
-
-TEST(Insertion, NoOverlapAndRandomOrientationAndSizes) {
+// A world of one seed-like material (G 10 MPa, nu 0.3, 1000 kg/m^3).
+World seed_world() {
   World w;
   w.materials = {{{1e7, 0.3}, 1000}};
   set_interaction(w, 0, 0, {});
+  return w;
+}
+
+// Two spheres of radius r at x = -/+ half, with the body's mass and principal moments.
+BodyTemplate dimer(double half, double r, double mass, const Eigen::Vector3d& moments) {
   BodyTemplate t;
-  t.spheres = {{{-0.5e-3, 0, 0}, 0.6e-3}, {{0.5e-3, 0, 0}, 0.6e-3}};
-  t.mass = 1e-6;
-  t.inertia = {1e-13, 2e-13, 2e-13};
+  t.spheres = {{{-half, 0, 0}, r}, {{half, 0, 0}, r}};
+  t.mass = mass;
+  t.inertia = moments;
+  return t;
+}
+
+// No two spheres of different bodies overlap (all pairs, the definition).
+void expect_no_overlap(const World& w) {
+  for (std::size_t i = 0; i < w.spheres.size(); ++i)
+    for (std::size_t j = i + 1; j < w.spheres.size(); ++j) {
+      if (w.spheres[i].body == w.spheres[j].body) continue;
+      const auto& a = w.bodies[w.spheres[i].body];
+      const auto& b = w.bodies[w.spheres[j].body];
+      const double d = (a.x + a.q * w.spheres[i].offset - b.x - b.q * w.spheres[j].offset).norm();
+      ASSERT_GE(d, w.spheres[i].radius + w.spheres[j].radius) << "spheres " << i << " and " << j;
+    }
+}
+
+}  // namespace
+
+TEST(Insertion, NoOverlapAndRandomOrientationAndSizes) {
+  World w = seed_world();
+  const BodyTemplate t = dimer(0.5e-3, 0.6e-3, 1e-6, {1e-13, 2e-13, 2e-13});
   Insertion how;
   how.lo = {0, 0, 0};
   how.hi = {0.02, 0.02, 0.02};
@@ -58,19 +82,32 @@ TEST(Insertion, NoOverlapAndRandomOrientationAndSizes) {
   how.size_sd = 0.1;
   const InsertionResult r = insert_bodies(w, t, how);
   EXPECT_EQ(r.inserted, 150);
-  for (std::size_t i = 0; i < w.spheres.size(); ++i)
-    for (std::size_t j = i + 1; j < w.spheres.size(); ++j) {
-      if (w.spheres[i].body == w.spheres[j].body) continue;
-      const auto& a = w.bodies[w.spheres[i].body];
-      const auto& b = w.bodies[w.spheres[j].body];
-      const double d = (a.x + a.q * w.spheres[i].offset - b.x - b.q * w.spheres[j].offset).norm();
-      ASSERT_GE(d, w.spheres[i].radius + w.spheres[j].radius);
-    }
+  expect_no_overlap(w);
   // Mass scales as s^3 with the sampled size factor.
   for (std::size_t k = 0; k < r.scales.size(); ++k)
     EXPECT_NEAR(w.bodies[k].mass / (t.mass * std::pow(r.scales[k], 3)), 1, 1e-12);
   EXPECT_GT(std::abs(w.bodies[0].q.w()), 0.0);
   EXPECT_NE(w.bodies[0].q.coeffs(), w.bodies[1].q.coeffs());
+}
+
+// Placing is tested on a grid of cells now: a dense fill of small bodies around a large body
+// already in the world (its sphere ten times theirs, beyond one cell) must still find every
+// overlap, and stop when the region is full.
+TEST(Insertion, ADenseFillAroundALargerBodyOverlapsNothingAndStopsWhenFull) {
+  World w = seed_world();
+  add_body(w, {{Eigen::Vector3d::Zero(), 3e-3}}, 1e-4, Eigen::Vector3d::Constant(1e-10), 0, {5e-3, 5e-3, 5e-3},
+           Eigen::Quaterniond::Identity());
+  const BodyTemplate t = dimer(0.2e-3, 0.3e-3, 1e-7, {1e-15, 2e-15, 2e-15});
+  Insertion how;
+  how.lo = {0, 0, 0};
+  how.hi = {0.01, 0.01, 0.01};
+  how.count = 100000;
+  how.size_classes = {0.8, 1.0, 1.3};
+  how.max_attempts_per_body = 200;
+  const InsertionResult r = insert_bodies(w, t, how);
+  EXPECT_GT(r.inserted, 500);
+  EXPECT_LT(r.inserted, how.count);  // full
+  expect_no_overlap(w);
 }
 
 TEST(Scenario, LoadsAndChoosesTheTimeStep) {

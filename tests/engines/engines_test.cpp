@@ -381,63 +381,123 @@ print('VTP OK')
   EXPECT_NE(slurp(dir / "run.log").find("VTP OK"), std::string::npos);
 }
 
-// PyChrono is not a Debian package: the exported script is run by Python against a stand-in
-// `pychrono` module that records what the script hands to Chrono (ChBodyEasyClusterOfSpheres'
-// positions, radii and density, then SetMass, SetInertiaXX, SetInertiaXY), under Chrono 9's name
-// for the vector (ChVector3d) and then Chrono 8's (ChVectorD).
-TEST(Engines, ChronoScriptHandsOverOurSpheresMassAndInertiaUnderBothVectorNames) {
+// PyChrono is not a Debian package: the exported script is run by Python against stand-in
+// `pychrono` modules of Chrono 9 and of Chrono 8 that hold only the names that version has and
+// refuse, as SWIG does, an argument of another type (a list where a ChVector3d belongs, a number
+// where a shape belongs: TypeError). They record what the script builds: a ChBody with the exact
+// mass and principal moments, and per sphere one collision and one visual sphere at its
+// body-frame position, so that the body origin is the union's centre of mass.
+TEST(Engines, ChronoScriptBuildsAChBodyOfOurSpheresMassAndInertiaInChrono9And8) {
   if (std::system("/usr/bin/python3 -c 'pass' >/dev/null 2>&1") != 0) GTEST_SKIP() << "no /usr/bin/python3";
   const ClumpDocument doc = asymmetric();
   const auto dir = exported(doc, ExportTarget::chrono, "chrono");
-  for (const std::string vector_name : {"ChVector3d", "ChVectorD"}) {
-    SCOPED_TRACE(vector_name);
-    std::filesystem::create_directories(dir / "stub" / "pychrono");
-    test::write_text(dir / "stub" / "pychrono" / "__init__.py", fmt::format(R"(
-class {0}:
-    def __init__(self, x, y, z): self.v = (x, y, z)
+  const std::string common = R"(
+def number(x, what):
+    if isinstance(x, bool) or not isinstance(x, (int, float)):
+        raise TypeError(what + ': a number expected, got ' + type(x).__name__)
+    return float(x)
+def instance(x, kind, what):
+    if not isinstance(x, kind):
+        raise TypeError(what + ': ' + kind.__name__ + ' expected, got ' + type(x).__name__)
+    return x
 calls = []
-class ChBodyEasyClusterOfSpheres:
-    def __init__(self, positions, radii, density, visualize, collide, material):
-        calls.append(('cluster', [p.v for p in positions], list(radii), density))
-    def SetMass(self, m): calls.append(('mass', m))
-    def SetInertiaXX(self, v): calls.append(('inertia_xx', v.v))
-    def SetInertiaXY(self, v): calls.append(('inertia_xy', v.v))
-)",
-                                                                         vector_name));
+)";
+  const std::string chrono9 = common + R"(
+class ChVector3d:
+    def __init__(self, x, y, z): self.v = (number(x, 'ChVector3d'), number(y, 'ChVector3d'), number(z, 'ChVector3d'))
+class ChFramed:
+    def __init__(self, pos): self.pos = instance(pos, ChVector3d, 'ChFramed').v
+class ChContactMaterialNSC: pass
+class ChCollisionShapeSphere:
+    def __init__(self, material, radius):
+        instance(material, ChContactMaterialNSC, 'ChCollisionShapeSphere')
+        self.r = number(radius, 'ChCollisionShapeSphere')
+class ChVisualShapeSphere:
+    def __init__(self, radius): self.r = number(radius, 'ChVisualShapeSphere')
+class ChBody:
+    def SetMass(self, m): calls.append(('mass', number(m, 'SetMass')))
+    def SetInertiaXX(self, v): calls.append(('inertia_xx',) + instance(v, ChVector3d, 'SetInertiaXX').v)
+    def SetInertiaXY(self, v): calls.append(('inertia_xy',) + instance(v, ChVector3d, 'SetInertiaXY').v)
+    def AddCollisionShape(self, shape, frame):
+        calls.append(('collision',) + instance(frame, ChFramed, 'AddCollisionShape').pos + (instance(shape, ChCollisionShapeSphere, 'AddCollisionShape').r,))
+    def AddVisualShape(self, shape, frame):
+        calls.append(('visual',) + instance(frame, ChFramed, 'AddVisualShape').pos + (instance(shape, ChVisualShapeSphere, 'AddVisualShape').r,))
+    def EnableCollision(self, on): calls.append(('collide', instance(on, bool, 'EnableCollision')))
+material = ChContactMaterialNSC()
+)";
+  const std::string chrono8 = common + R"(
+class ChVectorD:
+    def __init__(self, x, y, z): self.v = (number(x, 'ChVectorD'), number(y, 'ChVectorD'), number(z, 'ChVectorD'))
+class ChFrameD:
+    def __init__(self, pos): self.pos = instance(pos, ChVectorD, 'ChFrameD').v
+class ChMaterialSurfaceNSC: pass
+class ChSphereShape:
+    def __init__(self, radius): self.r = number(radius, 'ChSphereShape')
+class ChCollisionModel:
+    def ClearModel(self): calls.append(('clear',))
+    def AddSphere(self, material, radius, pos):
+        instance(material, ChMaterialSurfaceNSC, 'AddSphere')
+        calls.append(('collision',) + instance(pos, ChVectorD, 'AddSphere').v + (number(radius, 'AddSphere'),))
+    def BuildModel(self): calls.append(('build',))
+class ChBody:
+    def __init__(self): self.model = ChCollisionModel()
+    def GetCollisionModel(self): return self.model
+    def SetMass(self, m): calls.append(('mass', number(m, 'SetMass')))
+    def SetInertiaXX(self, v): calls.append(('inertia_xx',) + instance(v, ChVectorD, 'SetInertiaXX').v)
+    def SetInertiaXY(self, v): calls.append(('inertia_xy',) + instance(v, ChVectorD, 'SetInertiaXY').v)
+    def AddVisualShape(self, shape, frame):
+        calls.append(('visual',) + instance(frame, ChFrameD, 'AddVisualShape').pos + (instance(shape, ChSphereShape, 'AddVisualShape').r,))
+    def SetCollide(self, on): calls.append(('collide', instance(on, bool, 'SetCollide')))
+material = ChMaterialSurfaceNSC()
+)";
+  for (const auto& [version, stub] : {std::pair{"Chrono 9", chrono9}, std::pair{"Chrono 8", chrono8}}) {
+    SCOPED_TRACE(version);
+    std::filesystem::create_directories(dir / "stub" / "pychrono");
+    test::write_text(dir / "stub" / "pychrono" / "__init__.py", stub);
     test::write_text(dir / "check.py", R"(import json, sys
 sys.path.insert(0, 'stub')
 import pychrono
 exec(open('clump_chrono.py').read())
-make_clump(None)
+make_clump(pychrono.material)
 for call in pychrono.calls:
-    print('CALL', call[0], json.dumps(call[1:]))
+    print('CALL', json.dumps(call))
 )");
     ASSERT_EQ(run_in(dir, "/usr/bin/python3 check.py"), 0) << slurp(dir / "run.log");
-    const std::string log = slurp(dir / "run.log");
-    const auto values = [&](const std::string& call) {
-      std::vector<double> v;
-      const auto at = log.find("CALL " + call + " ");
-      EXPECT_NE(at, std::string::npos) << call << "\n" << log;
-      if (at == std::string::npos) return v;
-      std::string numbers = log.substr(at + 6 + call.size(), log.find('\n', at) - at - 6 - call.size());
-      for (char& ch : numbers)
+    std::vector<std::string> kinds;
+    std::vector<std::vector<double>> values;
+    std::stringstream log(slurp(dir / "run.log"));
+    for (std::string line; std::getline(log, line);) {
+      if (line.rfind("CALL [\"", 0) != 0) continue;
+      const auto end = line.find('"', 7);
+      kinds.push_back(line.substr(7, end - 7));
+      std::string rest = line.substr(end + 1);
+      for (char& ch : rest)
         if (ch == '[' || ch == ']' || ch == ',') ch = ' ';
-      std::stringstream ss(numbers);
-      for (double x; ss >> x;) v.push_back(x);
-      return v;
-    };
-    const auto cluster = values("cluster");
-    const std::size_t n = doc.clump.spheres.size();
-    ASSERT_EQ(cluster.size(), 4 * n + 1);
-    for (std::size_t i = 0; i < n; ++i) {
-      for (int k = 0; k < 3; ++k) EXPECT_EQ(cluster[3 * i + static_cast<std::size_t>(k)], doc.clump.spheres[i].centre[k]);
-      EXPECT_EQ(cluster[3 * n + i], doc.clump.spheres[i].radius);
+      std::stringstream ss(rest);
+      std::vector<double> v;
+      for (std::string w; ss >> w;) v.push_back(w == "true" ? 1.0 : w == "false" ? 0.0 : std::stod(w));
+      values.push_back(v);
     }
-    EXPECT_NEAR(cluster[4 * n] / doc.clump.density, 1, 1e-15);
-    EXPECT_NEAR(values("mass").at(0) / doc.clump.mass(), 1, 1e-15);
-    const auto xx = values("inertia_xx");
-    ASSERT_EQ(xx.size(), 3u);
-    for (int k = 0; k < 3; ++k) EXPECT_NEAR(xx[static_cast<std::size_t>(k)] / (doc.clump.density * doc.clump.principal_moments[k]), 1, 1e-15);
-    EXPECT_EQ(values("inertia_xy"), (std::vector<double>{0, 0, 0}));
+    const std::size_t n = doc.clump.spheres.size();
+    const bool eight = std::string(version) == "Chrono 8";
+    // The calls in order: mass, moments, products, [clear], per sphere collision then visual, [build], collide.
+    std::vector<std::string> expected{"mass", "inertia_xx", "inertia_xy"};
+    if (eight) expected.push_back("clear");
+    for (std::size_t i = 0; i < n; ++i) expected.insert(expected.end(), {"collision", "visual"});
+    if (eight) expected.push_back("build");
+    expected.push_back("collide");
+    ASSERT_EQ(kinds, expected);
+    EXPECT_NEAR(values[0].at(0) / doc.clump.mass(), 1, 1e-15);
+    for (int k = 0; k < 3; ++k)
+      EXPECT_NEAR(values[1].at(static_cast<std::size_t>(k)) / (doc.clump.density * doc.clump.principal_moments[k]), 1, 1e-15);
+    EXPECT_EQ(values[2], (std::vector<double>{0, 0, 0}));
+    std::size_t at = eight ? 4 : 3;
+    for (std::size_t i = 0; i < n; ++i, at += 2) {
+      const Sphere& s = doc.clump.spheres[i];
+      const std::vector<double> sphere{s.centre.x(), s.centre.y(), s.centre.z(), s.radius};
+      EXPECT_EQ(values[at], sphere) << "collision sphere " << i;
+      EXPECT_EQ(values[at + 1], sphere) << "visual sphere " << i;
+    }
+    EXPECT_EQ(values.back(), (std::vector<double>{1}));
   }
 }

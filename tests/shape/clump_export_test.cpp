@@ -133,7 +133,7 @@ TEST(ClumpExport, RoundTripThroughImport) {
   for (const auto& [target, f] : cases) {
     SCOPED_TRACE(to_string(target));
     write_export(export_clump(d, target, {}), dir);
-    const auto back = import_spheres(dir / f.first, f.second, LengthUnit::m);
+    const auto back = import_spheres(dir / f.first, f.second, LengthUnit::m).spheres;
     ASSERT_EQ(back.size(), d.clump.spheres.size());
     for (std::size_t i = 0; i < back.size(); ++i) {
       EXPECT_LT((back[i].centre - d.clump.spheres[i].centre).norm(), 1e-18);
@@ -150,6 +150,30 @@ TEST(ClumpExport, UnionSurfaceIsAClosedSolidOfTheUnionVolume) {
   Mesh m = shape::load_mesh(dir / f->name, LengthUnit::m);
   EXPECT_TRUE(mesh_health(m).closed_solid());
   EXPECT_NEAR(mesh_properties(m).volume / 1.352979e-9, 1, 0.02);  // alpha wrap: slightly outside
+}
+
+// The union surface in mm and in the source mesh's frame lays over the seed mesh: its centroid is
+// the union's centroid of the spheres as they were given (mesh frame), not the body frame's origin.
+TEST(ClumpExport, UnionSurfaceInMillimetresAndTheMeshFrameLaysOverTheSource) {
+  const std::vector<Sphere> given = {{{0, 0, 0}, 1.0e-3}, {{1.2e-3, 0.2e-3, 0}, 0.7e-3},
+                                     {{-0.9e-3, 0.5e-3, 0.1e-3}, 0.5e-3}, {{0.3e-3, -0.8e-3, 0.3e-3}, 0.45e-3}};
+  ClumpDocument d;
+  d.clump = canonical_clump(given);
+  ASSERT_GT(d.clump.translation.norm(), 1e-5);  // the body frame is not the mesh frame
+  const Eigen::Vector3d centroid = union_properties(given).centroid;
+  const auto dir = test::scratch_dir();
+  ExportOptions o;
+  o.surface_unit = LengthUnit::mm;
+  o.surface_in_mesh_frame = true;
+  write_export(export_clump(d, ExportTarget::stl, o), dir);
+  const Mesh mm = shape::load_mesh(dir / "clump_union.stl", LengthUnit::mm);
+  EXPECT_LT((mesh_properties(mm).centroid - centroid).norm(), 0.01 * 1e-3) << mesh_properties(mm).centroid.transpose();
+  EXPECT_NEAR(mesh_properties(mm).volume / d.clump.union_unit.volume, 1, 0.02);
+  write_export(export_clump(d, ExportTarget::stl, {}), dir / "body");  // the default: m, body frame
+  const Mesh body = shape::load_mesh(dir / "body" / "clump_union.stl", LengthUnit::m);
+  EXPECT_LT(mesh_properties(body).centroid.norm(), 0.01 * 1e-3);
+  o.scale = 2;
+  EXPECT_THROW(export_clump(d, ExportTarget::stl, o), Error);  // the mesh frame is the clump at its own size
 }
 
 TEST(ClumpExport, BadOptions) {

@@ -122,5 +122,5 @@ TEST(ClumpFile, AFitsRecordAndItsMeshComeBackFromTheFile) {
   ASSERT_NE(at, std::string::npos);
   text.replace(at, 22, "\"volume_samples\": \"many\"");
   write_text(edited, text);
-  expect_error([&] { read_clump_file(edited); }, "fit.settings.volume_samples has the wrong type (string)");
+  expect_error([&] { read_clump_file(edited); }, "fit.settings.volume_samples must be a whole number from -2147483648 to 2147483647 (got \"many\")");
 }

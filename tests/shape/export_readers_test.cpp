@@ -108,7 +108,8 @@ TEST(ExportReaders, KratosClusterFileReadsAsItsReaderReadsIt) {
 // MercuryDPM, Drivers/Clump/ClumpHeaders/ClumpInput.h (LoadPebbles, LoadMass, LoadTOI, LoadPD):
 // each line of Clump/Clump.txt split at commas into x, y, z, r; the first token of
 // Inertia/Mass.txt; TOI.txt and PD.txt three comma-separated values a line, nine in all; every
-// number through std::stof (float). The values are at density 1, as MClump writes them.
+// number through std::stof (float). The stock drivers (Drivers/Clump/Single/Single.cpp) pass the
+// mass and TOI to setClumpMass and setInitInertia unscaled: they must be the physical values.
 TEST(ExportReaders, MercuryDpmClumpFolderReadsAsClumpInputReadsIt) {
   const ClumpDocument d = asymmetric();
   const ExportResult r = export_clump(d, ExportTarget::mercurydpm, {});
@@ -127,19 +128,21 @@ TEST(ExportReaders, MercuryDpmClumpFolderReadsAsClumpInputReadsIt) {
   for (const auto& l : lines_of(file(r, "clump_mercurydpm/Inertia/PD.txt")))
     for (const auto& x : split(l, ',')) pd.push_back(std::stof(x));
   expect_body_frame(d, pebbles, 1e-6, "mercurydpm pebbles (float)");
-  EXPECT_NEAR(mass / d.clump.union_unit.volume, 1, 1e-6);
+  EXPECT_NEAR(mass / d.clump.mass(), 1, 1e-6);
   ASSERT_EQ(toi.size(), 9u);
   ASSERT_EQ(pd.size(), 9u);
   for (int a = 0; a < 3; ++a)
     for (int b = 0; b < 3; ++b) {
       if (a == b) {
-        EXPECT_NEAR(toi[3 * a + b] / d.clump.principal_moments[a], 1, 1e-6);
+        EXPECT_NEAR(toi[3 * a + b] / (d.clump.density * d.clump.principal_moments[a]), 1, 1e-6);
       } else {
         EXPECT_EQ(toi[3 * a + b], 0);
       }
       EXPECT_EQ(pd[3 * a + b], a == b ? 1 : 0);
     }
-  EXPECT_NE(file(r, "clump_mercurydpm/README.txt").find("Tools/MClump/Clumps/clump/"), std::string::npos);
+  const std::string readme = file(r, "clump_mercurydpm/README.txt");
+  EXPECT_NE(readme.find("Tools/MClump/Clumps/clump/"), std::string::npos);
+  EXPECT_NE(readme.find("Tools/MClump/clumps/clump/ and rename those four"), std::string::npos);  // ClumpIO.h's layout
 }
 
 // Chrono DEM-Engine, DEMSolver::LoadClumpType(mass, moi, filename, material): the CSV's columns

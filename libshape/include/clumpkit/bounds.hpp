@@ -29,8 +29,16 @@ inline constexpr Bound poisson_ratio_bound{0.0, 0.49, "", "a Poisson ratio of a 
 inline constexpr Bound particle_mass_bound{1e-15, 1e4, "kg", "the mass of one particle"};
 // Dimensions of a seed or grain: 1 um to 10 m.
 inline constexpr Bound seed_dimension_bound{1e-6, 10.0, "m", "a seed dimension"};
+// Radii of a clump's largest sphere: 0.1 um (a powder) to 10 m (a boulder).
+inline constexpr Bound sphere_radius_bound{1e-7, 10.0, "m", "a sphere radius"};
+// Gravity: up to 10,000 g (a geotechnical centrifuge reaches a few hundred).
+inline constexpr Bound gravity_bound{0.0, 1e5, "m/s^2", "a gravity (up to 10,000 g)"};
+// Speeds of granular bodies and walls: up to 10 km/s (a light-gas gun's projectile).
+inline constexpr Bound speed_bound{0.0, 1e4, "m/s", "a speed"};
 // Length scale factors of an export (mass x s^3, inertia x s^5 must stay finite): 1e-6 to 1e6.
 inline constexpr Bound length_scale_bound{1e-6, 1e6, "", "a length scale factor"};
+// Box scales of the piling test: 1 is the laboratory's box; seeds keep their size.
+inline constexpr Bound box_scale_bound{1e-3, 100.0, "", "a box scale (1: the laboratory's box)"};
 // Threads of a fit or a DEM run: 0 (every core) to 256 (libgomp crashed on 100000).
 inline constexpr Bound thread_count_bound{0, 256, "", "a thread count (0: every core)"};
 // Weights of the fit objective's terms (0 switches a term off).

@@ -89,6 +89,10 @@ Scaled scaled_clump(const ClumpDocument& doc, const ExportOptions& o) {
   if (o.template_index < 1 || o.template_index > 100)
     throw Error(fmt::format("template index {} is out of range 1 to 100", o.template_index));
   c.template_index = o.template_index;
+  if (o.surface_in_mesh_frame && o.scale != 1)
+    throw Error("the union surface in the mesh's frame is the clump at its own size: give --frame mesh without --scale or --sizes");
+  c.body_from_mesh_rotation = k.rotation, c.body_from_mesh_translation = k.translation;
+  c.surface_unit = o.surface_unit, c.surface_in_mesh_frame = o.surface_in_mesh_frame;
   const double s = o.scale;
   for (const auto& sp : k.spheres) c.spheres.push_back({sp.centre * s, sp.radius * s});
   c.volume = k.union_unit.volume * s * s * s;                 // V ~ s^3

@@ -18,6 +18,10 @@ struct Scaled {
   double equivalent_diameter = 0;  // (6V/pi)^(1/3), m
   std::string name;
   int template_index = 1;
+  Eigen::Matrix3d body_from_mesh_rotation = Eigen::Matrix3d::Identity();  // x_body = R x_mesh + t
+  Eigen::Vector3d body_from_mesh_translation = Eigen::Vector3d::Zero();
+  LengthUnit surface_unit = LengthUnit::m;  // of the union surface (stl)
+  bool surface_in_mesh_frame = false;
   std::size_t count() const { return spheres.size(); }
 };
 

@@ -125,10 +125,13 @@ ExportResult stl(const Scaled& c) {
   }
   cgal::SurfaceMesh wrap;
   CGAL::alpha_wrap_3(points, 0.15 * r_ref, 0.005 * r_ref, wrap);
-  const Mesh mesh = outer_shell(cgal::from_surface_mesh(wrap));
-  std::string bytes = encode_mesh(mesh, ".stl", LengthUnit::m);
+  Mesh mesh = outer_shell(cgal::from_surface_mesh(wrap));
+  if (c.surface_in_mesh_frame)  // x_mesh = R^T (x_body - t)
+    for (auto& v : mesh.vertices) v = c.body_from_mesh_rotation.transpose() * (v - c.body_from_mesh_translation);
+  std::string bytes = encode_mesh(mesh, ".stl", c.surface_unit);
   // The binary header names the units; say what the surface is, in its 80 characters.
-  const std::string label = fmt::format("clumpkit union of {} spheres, units: m, body frame", c.count());
+  const std::string label = fmt::format("clumpkit union of {} spheres, units: {}, {} frame", c.count(), to_string(c.surface_unit),
+                                        c.surface_in_mesh_frame ? "mesh" : "body");
   std::copy(label.begin(), label.begin() + std::min<std::size_t>(label.size(), 80), bytes.begin());
   r.files = {{c.name + "_union.stl", bytes}};
   return r;

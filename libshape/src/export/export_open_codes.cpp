@@ -6,28 +6,34 @@ namespace clumpkit::shape::exporter {
 
 ExportResult mercurydpm(const Scaled& c) {
   ExportResult r;
+  // Drivers/Clump/ClumpHeaders/ClumpInput.h reads <source>/Tools/MClump/Clumps/NAME/{Clump/Clump.txt,
+  // Inertia/Mass.txt, Inertia/TOI.txt, Inertia/PD.txt} with std::stof, and the stock drivers hand
+  // Mass.txt and TOI.txt to ClumpParticle::setClumpMass and setInitInertia as they stand: so the
+  // values are the physical ones (kg, kg m^2), not MClump's density-1 ones.
   const std::string d = c.name + "_mercurydpm/";
   const std::string pebbles = sphere_rows(c, ",");
-  const Eigen::Matrix3d Iu = c.inertia / c.density;  // MClump convention: density 1
   std::string toi, pd;
   for (int i = 0; i < 3; ++i) {
-    toi += fmt::format("{},{},{}\n", num(Iu(i, 0)), num(Iu(i, 1)), num(Iu(i, 2)));
+    toi += fmt::format("{},{},{}\n", num(c.inertia(i, 0)), num(c.inertia(i, 1)), num(c.inertia(i, 2)));
     pd += i == 0 ? "1,0,0\n" : i == 1 ? "0,1,0\n" : "0,0,1\n";
   }
-  std::string readme = header(c, "#", "full 3x3 tensor, row-wise, at density 1 (MClump convention)");
+  std::string readme = header(c, "#", "full 3x3 tensor in kg m^2, row-wise (Inertia/TOI.txt)");
   readme += fmt::format(
-      "# MClump layout: Clump/Clump.txt (x,y,z,r), Inertia/Mass.txt, Inertia/TOI.txt, Inertia/PD.txt, all at\n"
-      "# density 1 (mass = union volume). Copy this folder to <MercuryDPM source>/Tools/MClump/Clumps/{1}/ (the\n"
-      "# 2023 layout, read by Drivers/Clump/ClumpHeaders/ClumpInput.h; the clump takes the folder's name). The older\n"
-      "# Drivers/MultiParticle/clump/ClumpIO.h reads lower-case paths (clump/clump.txt, inertia/mass.txt, inertia/toi.txt, inertia/pd.txt):\n"
-      "# rename for it. Both readers parse the numbers as float (7 digits).\n"
-      "# Scale mass and TOI by the density {0} kg/m^3, or in C++:\n"
+      "# MClump layout with physical values: Clump/Clump.txt (x,y,z,r in m), Inertia/Mass.txt (kg), Inertia/TOI.txt\n"
+      "# (kg m^2), Inertia/PD.txt (the principal directions: identity, the body frame is principal).\n"
+      "# Copy this folder as <MercuryDPM source>/Tools/MClump/Clumps/{0}/ : Drivers/Clump/ClumpHeaders/ClumpInput.h\n"
+      "# (LoadClumps) lists every folder there as a clump, by name, and the drivers pass Mass.txt and TOI.txt to\n"
+      "# setClumpMass and setInitInertia unchanged. The older Drivers/Clump/ClumpHeaders/ClumpIO.h (load_clumps) reads\n"
+      "# Tools/MClump/clumps/ (lower case) and lower-case files inside: clump/clump.txt, inertia/mass.txt,\n"
+      "# inertia/toi.txt, inertia/pd.txt; for it copy the folder as Tools/MClump/clumps/{0}/ and rename those four.\n"
+      "# Either reader crashes (readdir on a directory it could not open) when its clumps folder is missing.\n"
+      "# Both parse the numbers with std::stof (7 significant digits). The same body in C++:\n"
       "#   ClumpParticle p; p.setClump(); for each pebble p.addPebble(Vec3D(x, y, z), r);\n"
       "#   p.setPrincipalDirections(Matrix3D(1, 0, 0, 0, 1, 0, 0, 0, 1));\n"
-      "#   p.setInitInertia(MatrixSymmetric3D({2}, 0, 0, {3}, 0, {4})); p.setClumpMass({5});\n",
-      num(c.density), c.name, num(c.inertia(0, 0)), num(c.inertia(1, 1)), num(c.inertia(2, 2)), num(c.mass));
+      "#   p.setInitInertia(MatrixSymmetric3D({1}, 0, 0, {2}, 0, {3})); p.setClumpMass({4});\n",
+      c.name, num(c.inertia(0, 0)), num(c.inertia(1, 1)), num(c.inertia(2, 2)), num(c.mass));
   r.files = {{d + "Clump/Clump.txt", pebbles},
-             {d + "Inertia/Mass.txt", num(c.volume) + "\n"},
+             {d + "Inertia/Mass.txt", num(c.mass) + "\n"},
              {d + "Inertia/TOI.txt", toi},
              {d + "Inertia/PD.txt", pd},
              {d + "README.txt", readme}};
@@ -36,27 +42,47 @@ ExportResult mercurydpm(const Scaled& c) {
 
 ExportResult chrono(const Scaled& c) {
   ExportResult r;
-  std::string py = header(c, "#", "SetInertiaXX(Ixx, Iyy, Izz) and SetInertiaXY(Ixy, Ixz, Iyz), about the COM");
-  py += "# PyChrono. ChBodyEasyClusterOfSpheres sums the spheres (overlaps twice) and moves the body origin to the\n"
-        "# sphere-mass barycentre; the exact values are set afterwards. C++: the same calls on the ChBody.\n"
-        "# Chrono 8 calls a vector ChVectorD, Chrono 9 ChVector3d: the alias below takes whichever is there.\n"
+  std::string py = header(c, "#", "SetInertiaXX(I1, I2, I3) and SetInertiaXY(0, 0, 0), about the COM (the body origin)");
+  py += "# PyChrono: a ChBody with one collision sphere and one visual sphere per sphere at its body-frame position, so\n"
+        "# that the body origin is the union's centre of mass, and the exact union mass and principal moments; the way\n"
+        "# Chrono's own demos build a body (ChBodyEasyClusterOfSpheres would sum the spheres, overlaps twice, and put\n"
+        "# the origin at their barycentre). Chrono 9 and later: ChVector3d, ChFramed, ChCollisionShapeSphere with\n"
+        "# AddCollisionShape and EnableCollision, ChVisualShapeSphere. Chrono 8: ChVectorD, ChFrameD, the body's\n"
+        "# collision model (ClearModel, AddSphere, BuildModel) and SetCollide, ChSphereShape. The script uses whichever\n"
+        "# the installed PyChrono has. `material`: a ChContactMaterialNSC/SMC (Chrono 9) or ChMaterialSurfaceNSC/SMC (8).\n"
         "import pychrono as chrono\n\n"
-        "ChVector = getattr(chrono, 'ChVector3d', None) or chrono.ChVectorD\n\n";
-  py += fmt::format("def make_{}(material, visualize=True, collide=True):\n    positions = [\n", c.name);
+        "CHRONO_9 = hasattr(chrono, 'ChCollisionShapeSphere')\n"
+        "ChVector = chrono.ChVector3d if CHRONO_9 else chrono.ChVectorD\n"
+        "ChFrame = chrono.ChFramed if CHRONO_9 else chrono.ChFrameD\n"
+        "VisualSphere = chrono.ChVisualShapeSphere if CHRONO_9 else chrono.ChSphereShape\n\n";
+  py += fmt::format("{}_SPHERES = [  # x, y, z, r in m, body frame\n", c.name);
   for (const auto& s : c.spheres)
-    py += fmt::format("        ChVector({}, {}, {}),\n", num(s.centre.x()), num(s.centre.y()), num(s.centre.z()));
-  py += "    ]\n    radii = [";
-  for (std::size_t i = 0; i < c.count(); ++i) py += (i ? ", " : "") + num(c.spheres[i].radius);
+    py += fmt::format("    ({}, {}, {}, {}),\n", num(s.centre.x()), num(s.centre.y()), num(s.centre.z()), num(s.radius));
+  py += "]\n\n";
   py += fmt::format(
-      "]\n    body = chrono.ChBodyEasyClusterOfSpheres(positions, radii, {0}, visualize, collide, material)\n"
+      "def make_{0}(material, visualize=True, collide=True):\n"
+      "    body = chrono.ChBody()\n"
       "    body.SetMass({1})\n"
       "    body.SetInertiaXX(ChVector({2}, {3}, {4}))\n"
-      "    body.SetInertiaXY(ChVector(0, 0, 0))\n"
+      "    body.SetInertiaXY(ChVector(0.0, 0.0, 0.0))\n"
+      "    if collide and not CHRONO_9:\n"
+      "        body.GetCollisionModel().ClearModel()\n"
+      "    for x, y, z, r in {0}_SPHERES:\n"
+      "        at = ChVector(x, y, z)\n"
+      "        if collide and CHRONO_9:\n"
+      "            body.AddCollisionShape(chrono.ChCollisionShapeSphere(material, r), ChFrame(at))\n"
+      "        elif collide:\n"
+      "            body.GetCollisionModel().AddSphere(material, r, at)\n"
+      "        if visualize:\n"
+      "            body.AddVisualShape(VisualSphere(r), ChFrame(at))\n"
+      "    if collide and CHRONO_9:\n"
+      "        body.EnableCollision(True)\n"
+      "    elif collide:\n"
+      "        body.GetCollisionModel().BuildModel()\n"
+      "        body.SetCollide(True)\n"
       "    return body\n",
-      num(c.density), num(c.mass), num(c.moments[0]), num(c.moments[1]), num(c.moments[2]));
+      c.name, num(c.mass), num(c.moments[0]), num(c.moments[1]), num(c.moments[2]));
   r.files = {{c.name + "_chrono.py", py}};
-  r.warnings.push_back("chrono: the body origin is the sphere-mass barycentre, not the union COM; the offset is small "
-                       "but not zero for overlapping spheres");
   return r;
 }
 

@@ -8,7 +8,11 @@ ExportResult edem(const Scaled& c) {
   ExportResult r;
   std::string t = header(c, "#", "computed by EDEM from the spheres (it takes no user values)",
                          "EDEM requires the spheres centred on the COM and along the principal axes: they are");
-  t += "# Creator > Bulk Material > Add Particle > Multi-Sphere: paste the rows below (tab separated, mm):\n"
+  t += "# Creator > Bulk Material > Add Particle > Multi-Sphere: paste the rows below into the sphere table (tab\n"
+       "# separated, mm). Source: Altair EDEM help, 'Add Multi-Sphere Particles' (2022.1, 2022.2 and the current\n"
+       "# help.altair.com/edem): the table may be pasted from an external source if it matches EDEM's own table,\n"
+       "# whose columns that page does not list. The rows follow the fields the page names (position X, Y, Z, the\n"
+       "# physical radius, the contact radius); no EDEM document confirms the order: check the first sphere after pasting.\n"
        "# X (mm)\tY (mm)\tZ (mm)\tPhysical radius (mm)\tContact radius (mm)\n";
   for (const auto& s : c.spheres)
     t += fmt::format("{:.9g}\t{:.9g}\t{:.9g}\t{:.9g}\t{:.9g}\n", s.centre.x() * 1e3, s.centre.y() * 1e3,
@@ -18,7 +22,8 @@ ExportResult edem(const Scaled& c) {
                    c.mass * 1e3, c.volume * 1e9, c.moments[0], c.moments[1], c.moments[2], c.density);
   r.files = {{c.name + "_edem.txt", t}};
   r.warnings.push_back("edem: EDEM computes the multi-sphere mass and inertia itself; how it treats overlaps is not "
-                       "documented, so compare its reported values with the ones in the file header");
+                       "documented, so compare its reported values with the ones in the file header; the sphere "
+                       "table's column order is not documented either: check the first sphere after pasting");
   return r;
 }
 

@@ -5,6 +5,7 @@
 #include "clumpkit/dem/world.hpp"
 
 #include <filesystem>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -23,8 +24,10 @@ void write_checkpoint(const std::filesystem::path& path, const World& w, const R
                       const std::string& owner);
 // Replaces the world's bodies, spheres and contact history. Throws clumpkit::Error, naming the
 // file, for a missing, truncated, damaged (checksum) or foreign (another owner) checkpoint, or one
-// holding non-finite values.
-void read_checkpoint(const std::filesystem::path& path, World& w, RunCursor& cursor, const std::string& owner);
+// holding non-finite values or physics that is not sane (a time outside 0 to end_time, a mass or
+// moment that is not positive, an orientation that is not a rotation, a radius that is not positive).
+void read_checkpoint(const std::filesystem::path& path, World& w, RunCursor& cursor, const std::string& owner,
+                     double end_time = std::numeric_limits<double>::infinity());
 // Whether `path` is a checkpoint this version of clumpkit writes (its format's tag), before a resume.
 bool checkpoint_is_current(const std::filesystem::path& path);
 

@@ -38,8 +38,9 @@ struct InsertionResult {
   std::vector<double> scales;
 };
 
-// Bodies are placed by random trials rejecting any overlap of bounding spheres with
-// existing spheres; stops early (inserted < count) when the region is full.
+// Bodies are placed by random trials rejecting any overlap of one of their spheres with a sphere
+// already in the world (found on a grid, so placing N bodies costs O(N) trials, not O(N^2));
+// stops early (inserted < count) when the region is full.
 InsertionResult insert_bodies(World& w, const BodyTemplate& t, const Insertion& how);
 
 }  // namespace clumpkit::dem

@@ -35,6 +35,8 @@ struct Scenario {
   OutputSettings output;
   std::vector<std::string> notes;  // e.g. bodies that did not fit in their region
   std::string identity;            // hashes of the scenario file and its clump files (checkpoint owner)
+  double expected_speed = 0;       // m/s: the fastest bodies are expected to meet (scenario_speed)
+  std::string expected_speed_source;  // what sets it
 };
 
 // Throws clumpkit::Error naming the file, the key and what is expected.

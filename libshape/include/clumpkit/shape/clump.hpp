@@ -8,6 +8,7 @@
 
 #include <Eigen/Dense>
 
+#include <string>
 #include <vector>
 
 namespace clumpkit::shape {
@@ -28,7 +29,8 @@ struct Clump {
 
 // What a clump may be: 1 to max_clump_spheres spheres, finite, each radius at least
 // min_radius_ratio of the largest, no sphere further than max_extent_ratio largest radii from
-// the first. Throws clumpkit::Error naming the sphere and the bound.
+// the first, the largest radius within sphere_radius_bound, no sphere listed twice. Throws
+// clumpkit::Error naming the sphere and the bound.
 inline constexpr std::size_t max_clump_spheres = 1000;
 inline constexpr double min_radius_ratio = 1e-3;
 inline constexpr double max_extent_ratio = 1000;
@@ -37,6 +39,10 @@ void check_clump_spheres(const std::vector<Sphere>& spheres);
 // Connected groups of the spheres, two spheres joined when they overlap or touch
 // (|c_i - c_j| <= r_i + r_j): 1 for a clump that is one rigid piece.
 int sphere_groups(const std::vector<Sphere>& spheres);
+
+// What a user should know about a valid layout: spheres in separate groups (one rigid body across
+// gaps) and spheres wholly inside a larger one (no shape, but contacts computed). Empty if neither.
+std::vector<std::string> sphere_layout_notes(const std::vector<Sphere>& spheres);
 
 // Builds the canonical clump from spheres given in the mesh frame (density left at default);
 // checks them first (check_clump_spheres).

@@ -3,6 +3,7 @@
 // demands, with the exact union mass and inertia handed over wherever the code accepts them.
 // Conventions per code: shared export-formats.md; what to type in each code: docs/export.md.
 #include "clumpkit/shape/clump_file.hpp"
+#include "clumpkit/shape/units.hpp"
 
 #include <filesystem>
 #include <optional>
@@ -22,6 +23,10 @@ struct ExportOptions {
   std::optional<double> density;   // kg/m^3 on the union volume; default the clump's effective density
   std::string name = "clump";      // stem of the files written
   int template_index = 1;          // k-th template of a size family (LIGGGHTS multisphere type k)
+  // The union surface (stl): its length unit, and its frame: the body frame, or the source mesh's
+  // frame (x_mesh = R^T (x_body - t), so that it lays over the seed mesh; scale 1 only).
+  LengthUnit surface_unit = LengthUnit::m;
+  bool surface_in_mesh_frame = false;
 };
 
 // A file's name and full contents, before anything is written.

@@ -24,6 +24,12 @@ struct ClumpDocument {
   std::optional<FitRecord> fit;          // how clumpkit fitted it, if it did
 };
 
+// Gives the document freshly computed metrics, and drops the reader's notes on the file's own.
+void set_metrics(ClumpDocument& doc, const ClumpMetrics& metrics);
+
+// Adds what sphere_layout_notes says of the document's spheres, each note once.
+void add_layout_notes(ClumpDocument& doc);
+
 // The file's text (indented JSON, one trailing newline), as write_clump_file writes it.
 std::string clump_file_text(const ClumpDocument& doc);
 void write_clump_file(const std::filesystem::path& path, const ClumpDocument& doc);
