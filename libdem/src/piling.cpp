@@ -254,7 +254,8 @@ ReposeResult run_piling(const PilingConfig& c, const shape::Clump& clump, const 
   if (control.resume) {
     if (!files) throw Error("resuming needs an output directory");
     state = load_state(control.dir);
-    read_checkpoint(checkpoint, w, cursor, owner, c.max_time);
+    // The run stops at the first check (every simulated millisecond) past max_time.
+    read_checkpoint(checkpoint, w, cursor, owner, c.max_time + 2 * P::rest_check_every);
     if (state.phase == 1) open_panels(w, c, state.open_time);
   } else {
     Insertion how;
