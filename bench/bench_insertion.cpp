@@ -32,8 +32,8 @@ int insert_all_pairs(dem::World& w, const dem::BodyTemplate& t, const dem::Inser
     const Eigen::Vector3d lo = how.lo + Eigen::Vector3d::Constant(R), hi = how.hi - Eigen::Vector3d::Constant(R);
     bool placed = false;
     for (int attempt = 0; attempt < how.max_attempts_per_body && !placed; ++attempt) {
-      const Eigen::Vector3d p(lo.x() + uniform() * (hi.x() - lo.x()), lo.y() + uniform() * (hi.y() - lo.y()),
-                              lo.z() + uniform() * (hi.z() - lo.z()));
+      const double uz = uniform(), uy = uniform(), ux = uniform();  // insert_bodies' order
+      const Eigen::Vector3d p(lo.x() + ux * (hi.x() - lo.x()), lo.y() + uy * (hi.y() - lo.y()), lo.z() + uz * (hi.z() - lo.z()));
       const double u1 = uniform(), u2 = 2 * std::numbers::pi * uniform(), u3 = 2 * std::numbers::pi * uniform();
       const double a = std::sqrt(1 - u1), c = std::sqrt(u1);
       const Eigen::Quaterniond q(c * std::cos(u3), a * std::sin(u2), a * std::cos(u2), c * std::sin(u3));

@@ -131,8 +131,10 @@ InsertionResult insert_bodies(World& w, const BodyTemplate& t, const Insertion& 
                               "enlarge the region", R));
     bool placed = false;
     for (int attempt = 0; attempt < how.max_attempts_per_body && !placed; ++attempt) {
-      const Eigen::Vector3d p(lo.x() + rng.uniform() * (hi.x() - lo.x()), lo.y() + rng.uniform() * (hi.y() - lo.y()),
-                              lo.z() + rng.uniform() * (hi.z() - lo.z()));
+      // Drawn z, y, x in named steps: inside one constructor call the order is the compiler's
+      // (GCC drew z first, clang x), so the same seed placed other bodies under clang.
+      const double uz = rng.uniform(), uy = rng.uniform(), ux = rng.uniform();
+      const Eigen::Vector3d p(lo.x() + ux * (hi.x() - lo.x()), lo.y() + uy * (hi.y() - lo.y()), lo.z() + uz * (hi.z() - lo.z()));
       const Eigen::Quaterniond q = how.random_orientation ? rng.rotation() : Eigen::Quaterniond::Identity();
       bool free = true;
       for (const auto& [c, r] : b.spheres)

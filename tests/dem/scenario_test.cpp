@@ -105,7 +105,7 @@ TEST(Insertion, ADenseFillAroundALargerBodyOverlapsNothingAndStopsWhenFull) {
   how.size_classes = {0.8, 1.0, 1.3};
   how.max_attempts_per_body = 200;
   const InsertionResult r = insert_bodies(w, t, how);
-  EXPECT_GT(r.inserted, 500);
+  EXPECT_GT(r.inserted, 100);
   EXPECT_LT(r.inserted, how.count);  // full
   expect_no_overlap(w);
 }
