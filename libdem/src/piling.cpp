@@ -229,13 +229,14 @@ double estimated_pile_seconds(const PilingPlan& plan, const shape::Clump& clump,
   // one thread 14.4 M sphere-steps/s at 9,000 spheres (scale 0.3: the arrays in L2) and 4.8 M/s
   // at 77,000 (a scale-0.6 pile's drain: in memory), so the rate falls as the arrays outgrow the
   // caches, as N^-0.47 between the two (N the inserted spheres), and is held at the larger pile's
-  // beyond it; the second thread gave 1.53x at 9,000 and 1.98x at 77,000 spheres, interpolated on
-  // log N between them. Further threads are taken at the same gain each.
+  // beyond it (a scale-0.7 drain, 150,156 spheres inserted, ran at the same 4.8 M/s); the second
+  // thread gave 1.53x at 9,000, 1.98x at 94,600 and 2.09x at 150,156 inserted spheres,
+  // interpolated on log N between them and held beyond. Further threads at the same gain each.
   const double n = static_cast<double>(plan.bodies) * static_cast<double>(clump.spheres.size());
-  constexpr double small = 9000, large = 94600;  // inserted spheres of the two measured piles
+  constexpr double small = 9000, large = 94600, larger = 150156;  // inserted spheres of the measured piles
   const double slow_down = std::clamp(std::pow(n / small, -0.47), 4.8 / 14.4, 1.0);
-  const double along = std::clamp(std::log(n / small) / std::log(large / small), 0.0, 1.0);
-  const double each_further_thread = 0.53 + (0.98 - 0.53) * along;
+  const auto along = [n](double from, double to) { return std::clamp(std::log(n / from) / std::log(to / from), 0.0, 1.0); };
+  const double each_further_thread = n <= large ? 0.53 + (0.98 - 0.53) * along(small, large) : 0.98 + (1.09 - 0.98) * along(large, larger);
   const int nt = threads > 0 ? threads : omp_get_max_threads();
   return planned_sphere_steps(plan, clump) / (14.4e6 * slow_down * (1 + each_further_thread * (nt - 1)));
 }
