@@ -59,10 +59,15 @@ shape::Mesh load_mesh_warned(const std::string& path, const std::string& units) 
 CLI::Validator bounded(const Bound& bound) {
   const std::string unit = *bound.unit ? std::string(" ") + bound.unit : "";
   return CLI::Validator(
-      [bound, unit](std::string& text) -> std::string {
+      [bound](std::string& text) -> std::string {
         const NumberText n = read_number(text);
-        if (n.why.empty() && std::isfinite(n.value) && n.value >= bound.lo && n.value <= bound.hi) return "";
-        return fmt::format("{} is {} from {:g} to {:g}{} (got {})", text, bound.why, bound.lo, bound.hi, unit, text);
+        if (!n.why.empty()) return n.why;
+        try {
+          checked(n.value, bound, "the value");  // the bound's own refusal, as every other door words it
+        } catch (const Error& e) {
+          return e.what();
+        }
+        return "";
       },
       fmt::format("{:g} to {:g}{}", bound.lo, bound.hi, unit));
 }

@@ -1,7 +1,5 @@
 #include "clumpkit/dem/scenario.hpp"
 
-#include "scenario_speed.hpp"
-
 #include "clumpkit/atomic_file.hpp"
 #include "clumpkit/dem/checkpoint.hpp"
 #include "clumpkit/dem/insertion.hpp"
@@ -153,8 +151,7 @@ Scenario load_scenario(const std::filesystem::path& path) {
                 v.push_back(*d);
               }
               if (!out.empty() && !(v[0] > out.back()[0])) r.fail(mt + key, "times must be strictly ascending");
-              if (width == 4 && !(Eigen::Vector3d(v[1], v[2], v[3]).norm() <= speed_bound.hi))
-                r.fail(mt + key, fmt::format("a velocity beyond {} (at most {:g} {})", speed_bound.why, speed_bound.hi, speed_bound.unit));
+              if (width == 4) r.check_length(Eigen::Vector3d(v[1], v[2], v[3]), mt + key, speed_bound);
               out.push_back(v);
             }
             return out;

@@ -97,10 +97,15 @@ struct Reader {
   Eigen::Vector3d vec3(const toml::table& t, const std::string& where, const std::string& key,
                        std::optional<Eigen::Vector3d> fallback, const Bound& length) const {
     const Eigen::Vector3d v = vec3(t, where, key, fallback);
-    if (!(v.stableNorm() <= length.hi))  // stableNorm: |(1e300, 0, 0)| is 1e300, not inf
-      fail(where + key, fmt::format("its length {:g} {} is beyond {} (at most {:g} {})", v.stableNorm(), length.unit, length.why,
-                                    length.hi, length.unit));
+    check_length(v, where + key, length);
     return v;
+  }
+
+  // Refuses `v` (given at `key`) when its length is beyond the bound of its kind.
+  void check_length(const Eigen::Vector3d& v, const std::string& key, const Bound& length) const {
+    if (!(v.stableNorm() <= length.hi))  // stableNorm: |(1e300, 0, 0)| is 1e300, not inf
+      fail(key, fmt::format("its length {:g} {} is beyond {} (at most {:g} {})", v.stableNorm(), length.unit, length.why,
+                            length.hi, length.unit));
   }
 
   std::string text(const toml::table& t, const std::string& where, const std::string& key,

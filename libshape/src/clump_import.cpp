@@ -88,10 +88,13 @@ std::string separator_hint(const std::string& l, char sep) {
   return "";
 }
 
-// Whole-number column values (LIGGGHTS atom types, Yade clump ids): a positive integer.
-bool whole_positive(const std::string& field) {
+// A count or an id of a sphere list (LAMMPS atom ids and counts, LIGGGHTS atom types): a whole
+// number from 1 to 1e9 (found by fuzzing: 399999999999 overflowed the int).
+bool whole_from_one(double x) { return x >= 1 && x <= 1e9 && x == std::floor(x); }
+
+bool whole_from_one(const std::string& field) {
   double x = 0;
-  return number_of(field, x).empty() && x >= 1 && x <= 1e9 && x == std::floor(x);
+  return number_of(field, x).empty() && whole_from_one(x);
 }
 
 ImportedSpheres columns(const std::vector<std::string>& lines, const std::string& name, char sep, double scale,
@@ -149,7 +152,7 @@ ImportedSpheres columns(const std::vector<std::string>& lines, const std::string
         throw Error(fmt::format("{}: the file holds more than one clump (ids {} and {}); split it, one clump per file",
                                 where, clump_id, f[4]));
     } else if (sep == ' ' && f.size() == 5) {  // LIGGGHTS: a 5th column is the sphere's atom type
-      if (!whole_positive(f[4]))
+      if (!whole_from_one(f[4]))
         throw Error(fmt::format("{}: the fifth column '{}' is not an atom type (a whole number from 1); a LIGGGHTS spheres "
                                 "line is x y z r [type]",
                                 where, f[4]));
@@ -163,9 +166,9 @@ ImportedSpheres columns(const std::vector<std::string>& lines, const std::string
   return out;
 }
 
-// A LAMMPS atom id: a whole number from 1 (found by fuzzing: 399999999999 overflowed the int).
+// A LAMMPS atom id: a whole number from 1.
 int atom_id(double v, const std::string& where) {
-  if (!(v >= 1 && v <= 1e9 && v == std::floor(v)))
+  if (!whole_from_one(v))
     throw Error(fmt::format("{}: atom id {:g} is not a whole number from 1 to 1e9", where, v));
   return static_cast<int>(v);
 }
@@ -189,7 +192,7 @@ ImportedSpheres lammps_molecule(const std::vector<std::string>& lines, const std
     }
     const std::string where = fmt::format("{} line {}", name, i + 1);
     if (section.empty() && f.size() == 2 && f[1] == "atoms") {
-      if (!numbers(f, 0, 1, v) || !(v[0] >= 1 && v[0] <= 1e9 && v[0] == std::floor(v[0])))
+      if (!numbers(f, 0, 1, v) || !whole_from_one(v[0]))
         throw Error(fmt::format("{}: the header '{}' must give a whole number of atoms from 1", where, l));
       atoms = v[0];
       continue;
