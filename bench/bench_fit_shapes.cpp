@@ -98,6 +98,17 @@ Mesh rock() {
   }));
 }
 
+// A kidney bean: an ellipsoid 3.0 x 1.7 x 1.3 mm bent along its length (the middle 0.35 mm off
+// the ends' line), with a shallow dent on the inner side (the hilum).
+Mesh bean() {
+  return outward(pole_to_pole(90, 120, [&](double s, double t) {
+    const double th = pi * s, ph = 2 * pi * t;
+    const double x = 1.5 * std::cos(th), y = 0.85 * std::sin(th) * std::cos(ph), z = 0.65 * std::sin(th) * std::sin(ph);
+    const double u = x / 1.5, dent = 0.12 * std::exp(-u * u / 0.08) * std::max(0.0, std::cos(ph));
+    return Eigen::Vector3d(x, y - 0.35 * u * u - dent, z);
+  }));
+}
+
 Mesh ellipsoid() {
   SeedShape e;
   e.length = 2 * mm, e.width = 1.2 * mm, e.thickness = 1 * mm;
@@ -207,7 +218,7 @@ Score score(const Mesh& mesh, const std::vector<Sphere>& spheres, int cells = 20
 
 // Options (for the experiments behind bench/RESULTS.md): --counts 10,20,30 --shapes bone,sesame
 // (substrings of the names) --containment inside|free|both --min-radius-factor F (the minimum
-// radius given as F x the default's T/4, for every N) --volume-samples K --max-evaluations K
+// radius given as F x the default's T/4, for every N) --volume-samples K --surface-samples K --max-evaluations K
 // --waviness W --inertia W --relocation-rounds K --threads K (the fit's starts; 0: every core) --seed K (the fit's).
 struct Args {
   std::string sesame;
@@ -249,6 +260,7 @@ Args parse(int argc, char** argv) {
                                      : std::vector{Containment::inside, Containment::free};
     else if (key == "--min-radius-factor") a.min_radius_factor = std::stod(v);
     else if (key == "--volume-samples") a.options.volume_samples = std::stoi(v);
+    else if (key == "--surface-samples") a.options.surface_samples = std::stoi(v);
     else if (key == "--max-evaluations") a.options.max_evaluations = std::stoi(v);
     else if (key == "--waviness") a.options.waviness_weight = std::stod(v);
     else if (key == "--inertia") a.options.inertia_weight = std::stod(v);
@@ -274,7 +286,8 @@ int main(int argc, char** argv) try {
       {"long bone (6 mm, knobs r 0.8, shaft r 0.35)", bone()},
       {"torus (R 1.5, r 0.6 mm)", torus()},
       {"rough rock (star-shaped, 2.9 x 2.3 x 1.7 mm)", rock()},
-      {"ellipsoid 2 : 1.2 : 1 mm", ellipsoid()}};
+      {"ellipsoid 2 : 1.2 : 1 mm", ellipsoid()},
+      {"kidney bean (3.0 x 1.7 x 1.3 mm, bent, dented)", bean()}};
   if (!args.sesame.empty()) all.emplace_back("sesame (" + args.sesame + ")", load_mesh(args.sesame));
   std::vector<std::pair<std::string, Mesh>> shapes;
   for (auto& s : all)
@@ -283,13 +296,14 @@ int main(int argc, char** argv) try {
       shapes.push_back(std::move(s));
   const auto& n = args.counts;
   const std::string ns = fmt::format("{}", fmt::join(n, " / "));
-  fmt::print("| shape | containment | P at N = {} | decay of 1 - P: alpha per step | worst mass-matched moment % | r_min mm | "
-             "fit s | grid V_T / exact V_T |\n|---|---|---|---|---|---|---|---|\n", ns);
+  fmt::print("| shape | containment | P at N = {} | greedy start alone: P | P - greedy | decay of 1 - P: alpha per step | "
+             "worst mass-matched moment % | r_min mm | fit s | grid V_T / exact V_T |\n"
+             "|---|---|---|---|---|---|---|---|---|---|\n", ns);
   for (const auto& [name, mesh] : shapes)
     for (const Containment containment : args.containments) {
       FitOptions o = args.options;
       o.containment = containment;
-      std::vector<double> p, m, r, sec, alpha;
+      std::vector<double> p, m, r, sec, alpha, g, lead;
       double vt = 0;
       try {
         if (args.min_radius_factor > 0) o.min_radius = args.min_radius_factor * 0.25 * mesh_properties(mesh).dimensions.thickness;
@@ -306,6 +320,7 @@ int main(int argc, char** argv) try {
           sec.push_back(std::chrono::duration<double>(Clock::now() - t0).count());
           const Score s = score(mesh, f.spheres);
           p.push_back(s.precision), m.push_back(100 * s.worst_moment), r.push_back(f.min_radius / mm);
+          g.push_back(score(mesh, fitter.greedy(count).spheres).precision), lead.push_back(p.back() - g.back());
           vt = s.mesh_volume / signed_volume(mesh);
         }
       } catch (const std::exception& e) {
@@ -315,8 +330,9 @@ int main(int argc, char** argv) try {
       // 1 - P ~ N^-alpha between consecutive counts: alpha = ln((1 - P_a)/(1 - P_b)) / ln(N_b / N_a).
       for (std::size_t k = 1; k < p.size(); ++k)
         alpha.push_back(std::log((1 - p[k - 1]) / (1 - p[k])) / std::log(double(n[k]) / n[k - 1]));
-      fmt::print("| {} | {} | {} | {} | {} | {} | {} | {:.5f} |\n", name,
-                 containment == Containment::inside ? "inside" : "free", joined(p, "{:.3f}"), joined(alpha, "{:.2f}"),
+      fmt::print("| {} | {} | {} | {} | {} | {} | {} | {} | {} | {:.5f} |\n", name,
+                 containment == Containment::inside ? "inside" : "free", joined(p, "{:.3f}"), joined(g, "{:.3f}"),
+                 joined(lead, "{:+.3f}"), joined(alpha, "{:.2f}"),
                  joined(m, "{:.1f}"), joined(r, "{:.3f}"), joined(sec, "{:.1f}"), vt);
       std::fflush(stdout);
     }

@@ -24,6 +24,8 @@ add_library(clumpkit_shape
   src/surface_samples.cpp
   src/fit/fit_objective.cpp
   src/fit/fit_clump.cpp
+  src/fit/fit_starts.cpp
+  src/fit/fit_constraints.cpp
   src/fit/fit_auto.cpp
   src/fit/fit_record.cpp
   src/clump_file.cpp

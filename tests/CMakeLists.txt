@@ -28,6 +28,7 @@ target_link_libraries(shape_mesh_tests PRIVATE OpenMP::OpenMP_CXX)
 clumpkit_test(shape_fit_tests unit
   shape/fit_clump_test.cpp
   shape/fit_robustness_test.cpp
+  shape/fit_layouts_test.cpp
   shape/clump_file_test.cpp
   shape/clump_export_test.cpp
   shape/sphere_masses_test.cpp

@@ -34,7 +34,7 @@ const TimeStepMaterial material_defaults{};
 
 struct FitArgs {
   std::string mesh, count = "", output, units = "mm", containment = "inside", mass;
-  std::optional<double> min_radius, tolerance, density;  // not given: the documented defaults
+  std::optional<double> min_radius, radius, tolerance, density;  // not given: the documented defaults
   double waviness = fit_defaults.waviness_weight, inertia = fit_defaults.inertia_weight;
   std::optional<double> target;  // -n auto: default_target_precision
   std::optional<int> max_spheres;
@@ -42,7 +42,7 @@ struct FitArgs {
   std::uint64_t seed = fit_defaults.seed;
   int volume_samples = fit_defaults.volume_samples, surface_samples = fit_defaults.surface_samples;
   int threads = fit_defaults.threads;
-  bool no_preview = false, quiet = false, allow_components = false;
+  bool no_preview = false, quiet = false, allow_components = false, no_overlap = false;
 };
 
 // Every number of the command checked before any work, with the bound of its kind.
@@ -55,6 +55,11 @@ void check_fit_numbers(const FitArgs& a) {
   if (a.min_radius && !(std::isfinite(*a.min_radius) && *a.min_radius > 0))
     throw Error(fmt::format("--min-radius must be a positive length in mesh units (got {}); leave it out for the "
                             "default (T/4, lowered for N when N spheres of T/4 do not fit)", *a.min_radius));
+  if (a.radius && !(std::isfinite(*a.radius) && *a.radius > 0))
+    throw Error(fmt::format("--radius must be a positive length in mesh units (got {}); leave it out for spheres of "
+                            "many sizes", *a.radius));
+  if (a.radius && a.min_radius)
+    throw Error("--radius gives every sphere one radius and --min-radius a smallest one: give one of them");
   if (a.tolerance && !(std::isfinite(*a.tolerance) && *a.tolerance >= 0))
     throw Error(fmt::format("--tolerance must be a length >= 0 in mesh units (got {}); leave it out for the default "
                             "1% of r_eq", *a.tolerance));
@@ -97,10 +102,14 @@ std::string write_fitted(const FitContext& f, const ClumpDocument& doc, const st
 void print_minimum_radius(const FitContext& f, const FitResult& result) {
   const int n = static_cast<int>(result.spheres.size());
   fmt::print("minimum radius        {:.4g} {}{}\n", result.min_radius / f.metres, f.a.units,
-             f.a.min_radius ? " (--min-radius)"
+             f.a.radius       ? " (--radius: every sphere)"
+             : f.a.min_radius ? " (--min-radius)"
              : result.min_radius < result.default_min_radius
-                 ? fmt::format(" (T/4 = {:.4g} {} lowered so that {} spheres fit and reach {:.0f} % of the volume)",
-                               result.default_min_radius / f.metres, f.a.units, n, 100 * fit_defaults.min_reach)
+                 ? fmt::format(" (T/4 = {:.4g} {} lowered so that {} spheres fit{}: balls of T/4 reach {:.1f} % of the "
+                               "volume, balls of this radius {:.1f} %)",
+                               result.default_min_radius / f.metres, f.a.units, n,
+                               f.options.containment == Containment::inside ? " and reach the thin parts" : "",
+                               100 * result.default_reach, 100 * result.reach)
                  : std::string(" (T/4)"));
 }
 
@@ -160,6 +169,8 @@ void run_fit(const FitArgs& a) {
 
   FitOptions opt;
   opt.min_radius = a.min_radius.value_or(0) * s;  // 0: the fitter's default
+  opt.radius = a.radius.value_or(0) * s;          // 0: spheres of many sizes
+  opt.no_overlap = a.no_overlap;
   opt.containment_tolerance = a.tolerance.value_or(0) * s;
   opt.waviness_weight = a.waviness;
   opt.inertia_weight = a.inertia;
@@ -204,13 +215,18 @@ void run_fit(const FitArgs& a) {
     };
     if (!a.target) line.say(fmt::format("target precision {} (the default; --target-precision to choose)", default_target_precision));
     search = fit_to_precision(fitter, target, ao);
+    if (search->target_beyond_reach)
+      warn(fmt::format("precision {} is beyond what inside containment can reach here: spheres of the minimum radius "
+                       "inside the mesh reach only {:.4f} of its volume, and the precision is at most that; the climb "
+                       "ended by its other rules (use --containment free or a smaller --min-radius to reach further)",
+                       target, search->reach_bound));
     result = search->fit;
     if (!search->reached)
       warn(fmt::format("precision {} not reached: {}; writing the best fit found, N = {} (precision {:.4f}); for more, "
                        "use --containment free{}{}",
                        target, search->stopped, search->spheres, search->precision,
                        a.min_radius ? " or a smaller --min-radius" : "",
-                       search->stopped.find("largest count allowed") != std::string::npos ? ", or a larger --max-spheres" : ""));
+                       search->rule == "largest count" ? ", or a larger --max-spheres" : ""));
   } else {
     result = fitter.fit(counts.front());
   }
@@ -267,6 +283,10 @@ void add_fit_command(CLI::App& app, Status&) {
   cmd->add_option("--min-radius", a->min_radius,
                   "smallest sphere radius, mesh units (default T/4, lowered for N when N such spheres do not fit; sets "
                   "the DEM time step)");
+  cmd->add_option("--radius", a->radius, "one radius for every sphere, mesh units (default: each its own, from --min-radius up)");
+  cmd->add_flag("--no-overlap", a->no_overlap,
+                "spheres touch but do not overlap (a breakable clump for bonded-particle models: the union is the sum "
+                "of the spheres)");
   cmd->add_option("--containment", a->containment, "inside: no sphere sticks out past the tolerance; free: no limit")
       ->check(CLI::IsMember({"inside", "free"}))
       ->default_val("inside");

@@ -16,7 +16,8 @@ int sphere_groups(const std::vector<Sphere>& spheres) {
   DisjointSets sets(spheres.size());
   for (std::size_t i = 0; i < spheres.size(); ++i)
     for (std::size_t j = i + 1; j < spheres.size(); ++j)
-      if ((spheres[i].centre - spheres[j].centre).norm() <= spheres[i].radius + spheres[j].radius)
+      // touching within rounding (1e-9 of the radii) joins: a breakable clump's spheres touch exactly
+      if ((spheres[i].centre - spheres[j].centre).norm() <= (spheres[i].radius + spheres[j].radius) * (1 + 1e-9))
         sets.join(static_cast<int>(i), static_cast<int>(j));
   int groups = 0;
   for (std::size_t i = 0; i < spheres.size(); ++i) groups += sets.find(static_cast<int>(i)) == static_cast<int>(i);

@@ -56,11 +56,13 @@ ClumpDocument fitted_clump_document(const Mesh& mesh, const FitResult& result, c
   ClumpDocument doc = make_clump_document(mesh, result.spheres, spec, material);
   const double per_unit = metres_per(unit);
   if (result.min_radius < result.default_min_radius)
-    doc.notes.push_back(fmt::format("minimum radius {:.4g} {}: spheres of the default T/4 ({:.4g} {}) do not fit {} "
-                                    "times or cannot reach {:.0f} % of the volume, so it was lowered (it sets the DEM "
-                                    "time step)",
-                                    result.min_radius / per_unit, to_string(unit), result.default_min_radius / per_unit, to_string(unit),
-                                    result.spheres.size(), 100 * options.min_reach));
+    doc.notes.push_back(fmt::format("minimum radius {:.4g} {}: lowered from the default T/4 ({:.4g} {}) so that {} "
+                                    "spheres fit and reach the thin parts (balls of T/4 reach {:.1f} % of the volume, "
+                                    "balls of this radius {:.1f} %; below {:.0f} %, or while a x0.8 step reaches {:.0f} % "
+                                    "more, not below T/8, it is lowered); it sets the DEM time step",
+                                    result.min_radius / per_unit, to_string(unit), result.default_min_radius / per_unit,
+                                    to_string(unit), result.spheres.size(), 100 * result.default_reach,
+                                    100 * result.reach, 100 * options.min_reach, 100 * options.reach_step_gain));
   for (const std::string& note : fit_notes(result)) doc.notes.push_back(note);
   doc.source_mesh.file_units = to_string(unit);
   doc.source_mesh.properties = mesh_properties(mesh);

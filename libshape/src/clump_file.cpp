@@ -81,6 +81,8 @@ nlohmann::json fit_json(const FitRecord& f) {
                        {"target_reached", f.target_reached ? nlohmann::json(*f.target_reached) : nlohmann::json(nullptr)},
                        {"allow_components", f.allow_components},
                        {"min_radius", f.min_radius},
+                       {"radius", f.radius},
+                       {"no_overlap", f.no_overlap},
                        {"containment", containment_name(f.containment)},
                        {"containment_tolerance", f.containment_tolerance},
                        {"waviness_weight", f.waviness_weight},
@@ -93,7 +95,7 @@ nlohmann::json fit_json(const FitRecord& f) {
                       {{"evaluations", f.evaluations},
                        {"final_objective", f.final_objective},
                        {"seconds", f.seconds},
-                       {"start_kept", f.start_kept == 1 ? "greedy" : f.start_kept == 2 ? "k-means" : ""},
+                       {"start_kept", start_name(f.start_kept)},
                        {"stages", stages}}}};
   if (f.max_protrusion) j["max_protrusion"] = *f.max_protrusion;
   if (f.centres_moved) j["centres_moved"] = *f.centres_moved;
@@ -239,6 +241,8 @@ std::optional<FitRecord> fit_from_json(const nlohmann::json& j) {
     f.target_reached = record_value(s, "target_reached", false, "fit.settings");
   f.allow_components = record_value(s, "allow_components", false, "fit.settings");
   f.min_radius = record_value(s, "min_radius", 0.0, "fit.settings");
+  f.radius = record_value(s, "radius", 0.0, "fit.settings");
+  f.no_overlap = record_value(s, "no_overlap", false, "fit.settings");
   f.containment = record_value<std::string>(s, "containment", "inside", "fit.settings") == "free" ? Containment::free
                                                                                                   : Containment::inside;
   f.containment_tolerance = record_value(s, "containment_tolerance", 0.0, "fit.settings");
@@ -256,7 +260,9 @@ std::optional<FitRecord> fit_from_json(const nlohmann::json& j) {
   f.final_objective = record_value(h, "final_objective", 0.0, "fit.history");
   f.seconds = record_value(h, "seconds", 0.0, "fit.history");
   const std::string start = record_value<std::string>(h, "start_kept", "", "fit.history");
-  f.start_kept = start == "greedy" ? 1 : start == "k-means" ? 2 : 0;
+  f.start_kept = 0;
+  for (int k = 1; k <= 3; ++k)
+    if (start == start_name(k)) f.start_kept = k;
   if (h.contains("stages") && h["stages"].is_array())
     for (const auto& st : h["stages"])
       f.stages.push_back({record_value(st, "eps", 0.0, "fit.history.stages"), record_value(st, "evaluations", 0, "fit.history.stages"),

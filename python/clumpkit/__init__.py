@@ -229,14 +229,16 @@ def export_targets():
 
 def fit(mesh, n=20, *, containment="inside", mass=None, density=None, min_radius=None, tolerance=None, target=None,
         max_spheres=None, seed=1, threads=0, waviness_weight=0.2, inertia_weight=0.5, volume_samples=40000,
-        surface_samples=3000, shear_modulus=1e7, poisson=0.3, allow_components=False, progress=None):
+        surface_samples=3000, shear_modulus=1e7, poisson=0.3, allow_components=False, radius=None, no_overlap=False,
+        progress=None):
     """Fits an N-sphere clump to a closed mesh, as ``clumpkit fit`` does (same options, same clump).
 
     ``n``: a count; a list of counts (a list of clumps is returned); or ``"auto"``, the smallest
     count whose precision reaches ``target`` (default 0.85, at most ``max_spheres``, default 100).
     ``mass`` (kg) or ``density`` (kg/m^3) of the real particle set the effective density.
     ``min_radius`` and ``tolerance`` are in the mesh's units (None: T/4 lowered for N, and 1 % of
-    r_eq). ``progress(spheres, start, stage, stages, evaluations, objective, precision)`` is called
+    r_eq). ``radius`` (mesh units) gives every sphere one radius; ``no_overlap`` makes a breakable
+    clump, spheres that touch but do not overlap. ``progress(spheres, start, stage, stages, evaluations, objective, precision)`` is called
     as the fit goes; raising in it, or Ctrl-C, stops the fit.
     """
     if not isinstance(mesh, Mesh):
@@ -261,7 +263,8 @@ def fit(mesh, n=20, *, containment="inside", mass=None, density=None, min_radius
                           None if mass is None else float(mass), None if density is None else float(density), mesh.units,
                           0.0 if min_radius is None else float(min_radius) * k, 0.0 if tolerance is None else float(tolerance) * k,
                           containment, float(waviness_weight), float(inertia_weight), int(seed), int(volume_samples),
-                          int(surface_samples), int(threads), bool(allow_components), float(shear_modulus), float(poisson), progress)
+                          int(surface_samples), int(threads), bool(allow_components), float(shear_modulus), float(poisson),
+                          0.0 if radius is None else float(radius) * k, bool(no_overlap), progress)
     clumps = [Clump(d) for d in docs]
     return clumps if len(counts) > 1 else clumps[0]
 

@@ -175,7 +175,7 @@ void bind_clump(py::module_& m) {
       [](const shape::Mesh& mesh, const std::vector<int>& counts, double target, int max_spheres, std::optional<double> mass,
          std::optional<double> density, const std::string& units, double min_radius, double tolerance, const std::string& containment,
          double waviness, double inertia, std::uint64_t seed, int volume_samples, int surface_samples, int threads, bool allow_components,
-         double shear_modulus, double poisson, py::object progress) {
+         double shear_modulus, double poisson, double radius, bool no_overlap, py::object progress) {
         if (containment != "inside" && containment != "free")
           throw Error(fmt::format("containment '{}' is unknown; use 'inside' or 'free'", containment));
         checked(threads, thread_count_bound, "threads");
@@ -186,12 +186,13 @@ void bind_clump(py::module_& m) {
         o.waviness_weight = waviness, o.inertia_weight = inertia, o.seed = seed;
         o.volume_samples = volume_samples, o.surface_samples = surface_samples, o.threads = threads;
         o.allow_components = allow_components;
+        o.radius = radius, o.no_overlap = no_overlap;
         return fit(mesh, a, o, {shear_modulus, poisson}, std::move(progress));
       },
       py::arg("mesh"), py::arg("counts"), py::arg("target"), py::arg("max_spheres"), py::arg("mass"), py::arg("density"),
       py::arg("units"), py::arg("min_radius"), py::arg("tolerance"), py::arg("containment"), py::arg("waviness"), py::arg("inertia"),
       py::arg("seed"), py::arg("volume_samples"), py::arg("surface_samples"), py::arg("threads"), py::arg("allow_components"),
-      py::arg("shear_modulus"), py::arg("poisson"), py::arg("progress"));
+      py::arg("shear_modulus"), py::arg("poisson"), py::arg("radius"), py::arg("no_overlap"), py::arg("progress"));
 
   m.def(
       "_union_properties",

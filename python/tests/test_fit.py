@@ -37,6 +37,19 @@ def test_a_fit_equals_the_command_lines_bit_for_bit(sesame, tmp_path):
     # (a file keeps the spheres and the density; the union is integrated again on reading, within its bound)
 
 
+def test_a_breakable_clump_equals_the_command_lines_and_its_spheres_never_overlap(sesame, tmp_path):
+    run_cli("fit", sesame, "-n", 5, "--no-overlap", "--radius", 0.2, "--volume-samples", 8000, "--surface-samples", 1000,
+            "--no-preview", "-q", "-o", tmp_path / "cli.json")
+    ours = clumpkit.fit(clumpkit.Mesh.load(sesame), n=5, no_overlap=True, radius=0.2, **QUICK)
+    assert np.array_equal(ours.spheres, np.array(read_json(tmp_path / "cli.json")["spheres"]))
+    s = ours.spheres
+    assert np.allclose(s[:, 3], 0.2e-3, rtol=1e-12, atol=0)
+    gaps = [np.linalg.norm(s[i, :3] - s[j, :3]) - s[i, 3] - s[j, 3] for i in range(len(s)) for j in range(i + 1, len(s))]
+    assert min(gaps) >= 0
+    # No overlap: the union's volume is the sum of the spheres'.
+    assert ours.volume == pytest.approx(5 * 4 / 3 * np.pi * 0.2e-3 ** 3, rel=1e-6)
+
+
 def test_export_files_equal_the_command_lines(tmp_path):
     clump_file = os.path.join(os.environ.get("CLUMPKIT_SOURCE_DIR", "."), "examples", "sesame9.json")
     run_cli("export", clump_file, "--to", "all", "-o", tmp_path / "cli")

@@ -39,11 +39,13 @@ TEST_P(FittedSesameOnQuick, PilesWithoutBlowingUpAndMeasuresBothSlopes) {
   r = run_clumpkit("repose " + q(dir / "pile") + " --json");
   ASSERT_EQ(r.status, 0) << r.err;
   const auto k = nlohmann::json::parse(r.out);
-  // final.vtp holds 9 significant digits a coordinate: the angles agree to far below a read-out's error.
+  // final.vtp holds 9 significant digits a coordinate, and the slope fits amplify that rounding
+  // (1.1e-6 degrees seen on one fitted clump): the angles agree to 1e-4 degrees, four orders of
+  // magnitude below a read-out's standard error (about 1 degree).
   for (const char* key : {"external_angle_deg", "internal_angle_deg"}) {
     ASSERT_EQ(k[key].is_number(), j[key].is_number()) << key;  // an angle the pile had none of, repose has none of
     if (j[key].is_number()) {
-      EXPECT_NEAR(k[key].get<double>(), j[key].get<double>(), 1e-6) << key;
+      EXPECT_NEAR(k[key].get<double>(), j[key].get<double>(), 1e-4) << key;
     }
   }
   EXPECT_EQ(k["box_mm"], j["box_mm"]);

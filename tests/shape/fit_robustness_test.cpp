@@ -84,10 +84,18 @@ TEST(FitRobustness, AThinShaftLowersTheDefaultRadiusUntilItCanBeReached) {
   const double r = fitter.min_radius_for(1);
   EXPECT_LT(r, 0.36 * mm);  // the shaft's radius 0.35 mm plus the tolerance
   EXPECT_GE(fitter.reach(r), 0.9);
-  // A sesame's T/4 spheres reach its volume: its default stays T/4.
+  // A sesame's T/4 spheres reach most of its volume (94 % of the shipped mesh), its thin rim the
+  // rest: the default is lowered in x0.8 steps while each reaches 1 % more, not below T/8.
   const Mesh sesame = make_seed(seed_defaults(SeedKind::sesame), {60, 40});
   const ClumpFitter s(sesame, quick());
-  EXPECT_EQ(s.min_radius_for(28), 0.25 * mesh_properties(sesame).dimensions.thickness);
+  const double T4 = 0.25 * mesh_properties(sesame).dimensions.thickness, chosen = s.min_radius_for(28);
+  EXPECT_GE(chosen, 0.5 * T4 * (1 - 1e-12));
+  EXPECT_LE(chosen, T4);
+  for (double r = T4; r > chosen * (1 + 1e-9); r *= 0.8)
+    EXPECT_GE(s.reach(0.8 * r) - s.reach(r), s.options().reach_step_gain) << "a step below " << r << " gained too little";
+  if (0.8 * chosen >= 0.5 * T4) {
+    EXPECT_LT(s.reach(0.8 * chosen) - s.reach(chosen), s.options().reach_step_gain) << "lowered too little";
+  }
 }
 
 // Bug 1: a radius the user gives is kept, and the refusal says which radius would fit.
@@ -145,8 +153,8 @@ TEST(FitRobustness, SeveralSolidsAreRefusedUnlessAllowed) {
 
 // Bug 4: -n auto fits each count once, and keeps the best fit when the target is out of reach.
 TEST(FitRobustness, AutoCountIsCachedAndKeepsTheBestWhenTheTargetIsOutOfReach) {
-  // A faceted ball is fitted by one sphere: more add nothing, so the precision stops rising
-  // short of 0.9999. A tetrahedron (inradius 0.577 mm) holds only one or two balls of 0.54 mm:
+  // A faceted ball is fitted by one sphere: more add almost nothing, so the gain per added sphere
+  // falls below the least worth its spheres short of 0.9999. A tetrahedron (inradius 0.577 mm) holds only one or two balls of 0.54 mm:
   // the climb reaches a count that does not fit. Either way the best fit found comes back,
   // nothing is thrown.
   struct Case {
@@ -154,7 +162,7 @@ TEST(FitRobustness, AutoCountIsCachedAndKeepsTheBestWhenTheTargetIsOutOfReach) {
     double r_min, target;
     const char* stop;
   };
-  for (const Case& c : {Case{test::ball(1 * mm), 0, 0.9999, "stopped rising"}, Case{tetrahedron(), 0.54 * mm, 0.99, "do not fit"}}) {
+  for (const Case& c : {Case{test::ball(1 * mm), 0, 0.9999, "gained per added sphere"}, Case{tetrahedron(), 0.54 * mm, 0.99, "do not fit"}}) {
     FitOptions o = quick();
     o.min_radius = c.r_min;
     const ClumpFitter fitter(c.mesh, o);

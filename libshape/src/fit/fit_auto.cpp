@@ -47,10 +47,17 @@ AutoFit fit_to_precision(const ClumpFitter& fitter, double target, const AutoFit
     return best;
   };
 
-  int fail = 0, pass = 0;
-  double best = 0;
-  int flat_steps = 0;
   if (options.max_spheres < 1) throw Error(fmt::format("the largest sphere count must be at least 1 (got {})", options.max_spheres));
+  if (!(options.min_gain_per_sphere >= 0 && options.min_gain_per_sphere < 1))
+    throw Error(fmt::format("the least gain per added sphere must lie in [0, 1) (got {})", options.min_gain_per_sphere));
+  // Inside containment bounds the precision: C lies within T, so |C xor T| >= |T| - |C| and P is
+  // at most the reach of the smallest spheres allowed (min_radius_for is smallest at the cap).
+  if (fitter.options().containment == Containment::inside) {
+    out.reach_bound = fitter.reach(fitter.min_radius_for(options.max_spheres));
+    out.target_beyond_reach = target > out.reach_bound;
+  }
+  int fail = 0, pass = 0, previous = 0;
+  double previous_precision = 0;
   std::vector<int> rungs;
   for (int n : ladder)
     if (n < options.max_spheres) rungs.push_back(n);
@@ -58,6 +65,7 @@ AutoFit fit_to_precision(const ClumpFitter& fitter, double target, const AutoFit
   for (int n : rungs) {
     const AutoFitStep* f = fit(n);
     if (!f) {
+      out.rule = "no room";
       out.stopped = fmt::format("{} spheres do not fit ({})", n, out.tried.back().error);
       break;
     }
@@ -65,15 +73,21 @@ AutoFit fit_to_precision(const ClumpFitter& fitter, double target, const AutoFit
       pass = n;
       break;
     }
-    flat_steps = f->precision < best + options.min_gain ? flat_steps + 1 : 0;
-    best = std::max(best, f->precision);
     fail = n;
-    if (flat_steps >= 2) {
-      out.stopped = fmt::format("the precision stopped rising (best {:.4f}; {:.4f} at N = {})", best, f->precision, n);
+    // The gain per added sphere over the last rung: below the least worth its spheres, the climb ends.
+    const double rate = previous > 0 ? (f->precision - previous_precision) / (n - previous) : 1.0;
+    if (rate < options.min_gain_per_sphere) {
+      out.rule = "gain per sphere";
+      out.stopped = fmt::format("the precision gained per added sphere fell below {:g}: {:.4f} at N = {} to {:.4f} at "
+                                "N = {} ({:+.5f} a sphere)",
+                                options.min_gain_per_sphere, previous_precision, previous, f->precision, n, rate);
       break;
     }
-    if (n == options.max_spheres)
+    previous = n, previous_precision = f->precision;
+    if (n == options.max_spheres) {
+      out.rule = "largest count";
       out.stopped = fmt::format("the largest count allowed ({}) reaches only {:.4f}", n, f->precision);
+    }
   }
   if (pass > 0) {
     // Bisect for the smallest count that reaches the target; a count that does not fit counts
@@ -85,6 +99,7 @@ AutoFit fit_to_precision(const ClumpFitter& fitter, double target, const AutoFit
     }
     out.spheres = pass;
     out.reached = true;
+    out.rule = "target";
     out.stopped = fail > 0 ? fmt::format("N = {} reaches {} and N = {} does not", pass, target, fail)
                            : fmt::format("N = {} reaches {}", pass, target);
   } else {

@@ -7,7 +7,9 @@
 #include "clumpkit/shape/mesh_health.hpp"
 #include "clumpkit/shape/mesh_properties.hpp"
 #include "clumpkit/shape/mesh_split.hpp"
+#include "fit_constraints.hpp"
 #include "fit_objective.hpp"
+#include "fit_starts.hpp"
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -16,24 +18,19 @@
 #include <algorithm>
 #include <bit>
 #include <chrono>
+#include <cmath>
 #include <future>
 #include <mutex>
 #include <thread>
-#include <cmath>
-#include <numbers>
 
 namespace clumpkit::shape {
 
 namespace {
 
 using Clock = std::chrono::steady_clock;
+using fit::Candidate;
 constexpr int max_spheres = 1000;
 constexpr double mm = 1e-3;
-
-struct Candidate {
-  Eigen::Vector3d centre;
-  double radius;  // the largest ball at centre within the containment tolerance
-};
 
 // Stratified volume samples: columns on a jittered (y, z) grid, each with jittered x cells;
 // one exact line query per column labels all its samples.
@@ -62,59 +59,41 @@ void make_volume_samples(const MeshOracle& oracle, int count, Random& rng, fit::
   for (double l : d.label) d.target_volume += l * d.cell_volume;
 }
 
-// Containment as an exterior penalty: no surface sample q may lie deeper than tol inside a
-// sphere, P = sum_i sum_q max(0, r_i - |c_i - q| - tol)^2 / (M r_eq^2). It is smooth (C^1),
-// unbiased, and zero exactly when every sphere is inside the sampled surface.
-double containment_penalty(const std::vector<Eigen::Vector3d>& surface, double tol, double r_eq, const double* x,
-                           std::size_t dim, double* grad) {
-  const double k = 1.0 / (surface.size() * r_eq * r_eq);
-  double p = 0;
-  for (std::size_t i = 0; i < dim / 4; ++i) {
-    const Eigen::Vector3d c(x[4 * i], x[4 * i + 1], x[4 * i + 2]);
-    const double reach = x[4 * i + 3] - tol;
-    if (reach <= 0) continue;
-    for (const auto& q : surface) {
-      const Eigen::Vector3d d = c - q;
-      const double d2 = d.squaredNorm();
-      if (d2 >= reach * reach) continue;
-      const double dist = std::sqrt(d2), g = reach - dist;
-      p += k * g * g;
-      if (!grad) continue;
-      grad[4 * i + 3] += 2 * k * g;
-      if (dist > 0)
-        for (int a = 0; a < 3; ++a) grad[4 * i + a] -= 2 * k * g * d[a] / dist;
-    }
-  }
-  return p;
+// The soft ball's edge half-width per stage, from the sample spacing h: 4h, 2h, h, then h/2.
+// The occupancy 1 - prod(1 - s_i) counts overlapping soft edges more than once, so at a finite
+// eps the optimiser sees gaps between neighbouring spheres as covered; the bias grows with the
+// spheres meeting at the surface (a 2 : 1.2 : 1 ellipsoid lost precision from N = 30 to 60,
+// 0.976 to 0.961, with h last; with h/2 last it gains, 0.983 to 0.985: bench/RESULTS.md).
+std::vector<double> edge_stages(double h) { return {4 * h, 2 * h, h, h / 2}; }
+
+// Threads for the starts: options.threads (0: the hardware's), at most one per start.
+std::size_t fit_threads(int requested, std::size_t starts) {
+  const std::size_t hw = std::max(1u, std::thread::hardware_concurrency());
+  return std::clamp<std::size_t>(requested > 0 ? static_cast<std::size_t>(requested) : hw, 1, starts);
 }
 
-// Lloyd's k-means on the inside samples (k-means++ seeding): n evenly spread centres.
-std::vector<Eigen::Vector3d> kmeans_centres(const std::vector<Eigen::Vector3d>& pts, int n, Random& rng) {
-  std::vector<Eigen::Vector3d> c{pts[static_cast<std::size_t>(rng.uniform() * pts.size()) % pts.size()]};
-  std::vector<double> d2(pts.size(), 1e300);
-  while (static_cast<int>(c.size()) < n) {
-    double total = 0;
-    for (std::size_t k = 0; k < pts.size(); ++k) total += d2[k] = std::min(d2[k], (pts[k] - c.back()).squaredNorm());
-    double pick = rng.uniform() * total;
-    std::size_t k = 0;
-    while (k + 1 < pts.size() && (pick -= d2[k]) > 0) ++k;
-    c.push_back(pts[k]);
-  }
-  std::vector<int> owner(pts.size());
-  for (int it = 0; it < 20; ++it) {
-    for (std::size_t k = 0; k < pts.size(); ++k) {
-      double best = 1e300;
-      for (int j = 0; j < n; ++j)
-        if (const double e = (pts[k] - c[j]).squaredNorm(); e < best) best = e, owner[k] = j;
-    }
-    std::vector<Eigen::Vector3d> sum(n, Eigen::Vector3d::Zero());
-    std::vector<int> count(n, 0);
-    for (std::size_t k = 0; k < pts.size(); ++k) sum[owner[k]] += pts[k], ++count[owner[k]];
-    for (int j = 0; j < n; ++j)
-      if (count[j] > 0) c[j] = sum[j] / count[j];
-  }
-  return c;
+std::vector<Sphere> as_spheres(const std::vector<double>& x) {
+  std::vector<Sphere> s;
+  for (std::size_t i = 0; i + 3 < x.size(); i += 4) s.push_back({{x[i], x[i + 1], x[i + 2]}, x[i + 3]});
+  return s;
 }
+
+// A layout's bounds: centres in the mesh box, radii from the minimum to 1.05x the largest
+// inscribed (one radius: fixed).
+struct LayoutBounds {
+  std::vector<double> lower, upper;
+  std::vector<double> clamped(std::vector<double> x) const {
+    for (std::size_t k = 0; k < x.size(); ++k) x[k] = std::clamp(x[k], lower[k], upper[k]);
+    return x;
+  }
+};
+
+// A start after the optimiser: its layout, stage records and final objective.
+struct Refined {
+  std::vector<double> x;
+  std::vector<FitStage> stages;
+  double objective = 0;
+};
 
 }  // namespace
 
@@ -125,22 +104,88 @@ struct ClumpFitter::Impl {
   std::unique_ptr<MeshOracle> oracle;
   fit::ObjectiveData data;
   std::vector<Candidate> candidates;
-  std::vector<std::vector<std::uint64_t>> covers;  // candidate -> bitset over coverage samples
+  std::vector<fit::Bitset> covers;               // candidate -> its ball's coverage samples
   std::vector<Eigen::Vector3d> coverage_points;  // inside samples behind the bitsets
-  std::vector<Eigen::Vector3d> inside_points;  // volume samples inside the mesh
+  std::vector<Eigen::Vector3d> inside_points;    // volume samples inside the mesh
   double sample_spacing = 0;
   double max_inscribed = 0;
-  bool radius_given = false;       // options.min_radius set by the caller
+  bool radius_given = false;       // options.min_radius or options.radius set by the caller
   double default_min_radius = 0;   // T/4
   double floor_radius = 0;         // no candidate ball is smaller
   mutable std::mutex progress_lock;  // the starts run on threads of their own: one report at a time
 
+  bool inside() const { return options.containment == Containment::inside; }
+  double tolerance() const { return options.containment_tolerance; }
   // Candidate balls of at least radius r.
   std::size_t candidates_from(double r) const {
     return static_cast<std::size_t>(std::count_if(candidates.begin(), candidates.end(),
                                                   [r](const Candidate& c) { return c.radius >= r; }));
   }
+  void check_options(double T, double r_eq);
+  void make_candidates();
+  double checked_min_radius(const ClumpFitter& fitter, int n) const;
+  LayoutBounds bounds(int n, double r_min) const;
+  std::vector<std::vector<double>> starts(int n, double r_min, const LayoutBounds& b) const;
+  double final_objective(const std::vector<double>& x) const;
+  std::vector<FitStage> optimise(std::vector<double>& x, const LayoutBounds& b, int start, int first_stage) const;
+  FitStage optimise_maximal(std::vector<double>& x, const LayoutBounds& b, int start) const;
+  void polish_maximal(FitResult& result, const LayoutBounds& b, double r_min) const;
+  void relocate(std::vector<double>& best_x, double& best, const LayoutBounds& b, double r_min, FitResult& result) const;
+  void make_exact(std::vector<Sphere>& spheres, double r_min, FitResult& result) const;
+  void keep_best_layout(int n, double r_min, FitResult& result) const;
+  double sample_precision(const std::vector<Sphere>& spheres) const;
+  std::string algorithm() const;
 };
+
+void ClumpFitter::Impl::check_options(double T, double r_eq) {
+  radius_given = options.min_radius > 0 || options.radius > 0;
+  default_min_radius = 0.25 * T;
+  if (options.containment_tolerance <= 0) options.containment_tolerance = 0.01 * r_eq;
+  if (options.min_radius > 0 && options.radius > 0)
+    throw Error("give one sphere radius (--radius) or a minimum radius (--min-radius), not both");
+  const double given = std::max(options.min_radius, options.radius);
+  if (radius_given && given > 0.5 * T)
+    throw Error(fmt::format("{} {:.4g} mm is more than half the mesh thickness (T = {:.4g} mm): no such sphere fits; "
+                            "use a radius below {:.4g} mm",
+                            options.radius > 0 ? "the sphere radius" : "minimum radius", given / mm, T / mm,
+                            0.5 * T / mm));
+  if (!(options.min_reach >= 0 && options.min_reach <= 1))
+    throw Error(fmt::format("the minimum reach must lie in [0, 1] (got {})", options.min_reach));
+  if (!(options.reach_step_gain >= 0 && options.reach_step_gain <= 1))
+    throw Error(fmt::format("the reach gain per radius step must lie in [0, 1] (got {})", options.reach_step_gain));
+  if (options.volume_samples < 1000 || options.surface_samples < 100)
+    throw Error("use at least 1000 volume samples and 100 surface samples");
+}
+
+// Candidate balls: inside samples with their inscribed radius, thinned to about 3000, and which
+// of (about 8000) inside samples each ball covers.
+void ClumpFitter::Impl::make_candidates() {
+  const fit::ObjectiveData& d = data;
+  std::vector<std::size_t> inside;
+  for (std::size_t k = 0; k < d.points.size(); ++k)
+    if (d.label[k] > 0) inside.push_back(k);
+  for (std::size_t k : inside) inside_points.push_back(d.points[k]);
+  if (inside.empty()) throw Error("no sample fell inside the mesh: it is too thin to fit; check its units");
+  const std::size_t stride = std::max<std::size_t>(1, inside.size() / 3000);
+  for (std::size_t k = 0; k < inside.size(); k += stride) {
+    const Eigen::Vector3d c = d.points[inside[k]];
+    const double r = oracle->signed_distance(c) + options.containment_tolerance;
+    max_inscribed = std::max(max_inscribed, r);
+    if (r >= floor_radius) candidates.push_back({c, r});
+  }
+  if (candidates.empty())
+    throw Error(radius_given
+                    ? fmt::format("no sphere of radius {:.4g} mm fits inside the mesh (largest inscribed radius found: "
+                                  "{:.4g} mm); lower {}",
+                                  floor_radius / mm, max_inscribed / mm, options.radius > 0 ? "--radius" : "--min-radius")
+                    : fmt::format("no sphere of radius {:.4g} mm (two volume-sample spacings) fits inside the mesh "
+                                  "(largest inscribed radius found: {:.4g} mm): the mesh is thin for its samples; "
+                                  "raise --volume-samples",
+                                  floor_radius / mm, max_inscribed / mm));
+  const std::size_t cstride = std::max<std::size_t>(1, inside.size() / 8000);
+  for (std::size_t k = 0; k < inside.size(); k += cstride) coverage_points.push_back(d.points[inside[k]]);
+  covers = fit::ball_covers(candidates, coverage_points, options.radius);
+}
 
 ClumpFitter::ClumpFitter(const Mesh& mesh, const FitOptions& options) : impl_(std::make_unique<Impl>()) {
   Impl& I = *impl_;
@@ -158,18 +203,8 @@ ClumpFitter::ClumpFitter(const Mesh& mesh, const FitOptions& options) : impl_(st
                               "mesh split` and fit each piece, or fit them as one rigid body with --allow-components",
                               solids));
   I.props = mesh_properties(I.mesh);
-  const double T = I.props.dimensions.thickness, r_eq = I.props.equivalent_diameter / 2;
-  I.radius_given = I.options.min_radius > 0;
-  I.default_min_radius = 0.25 * T;
-  if (I.options.containment_tolerance <= 0) I.options.containment_tolerance = 0.01 * r_eq;
-  if (I.radius_given && I.options.min_radius > 0.5 * T)
-    throw Error(fmt::format("minimum radius {:.4g} mm is more than half the mesh thickness (T = {:.4g} mm): no such "
-                            "sphere fits; use a minimum radius below {:.4g} mm",
-                            I.options.min_radius / mm, T / mm, 0.5 * T / mm));
-  if (!(I.options.min_reach >= 0 && I.options.min_reach <= 1))
-    throw Error(fmt::format("the minimum reach must lie in [0, 1] (got {})", I.options.min_reach));
-  if (I.options.volume_samples < 1000 || I.options.surface_samples < 100)
-    throw Error("use at least 1000 volume samples and 100 surface samples");
+  const double r_eq = I.props.equivalent_diameter / 2;
+  I.check_options(I.props.dimensions.thickness, r_eq);
   I.oracle = std::make_unique<MeshOracle>(I.mesh);
 
   Random rng(options.seed);
@@ -192,42 +227,9 @@ ClumpFitter::ClumpFitter(const Mesh& mesh, const FitOptions& options) : impl_(st
   fit::build_sample_grid(d, r_eq / 3);
   I.sample_spacing = std::cbrt(d.cell_volume);
   // The smallest ball the samples resolve: two sample spacings.
-  I.floor_radius = I.radius_given ? I.options.min_radius : std::min(I.default_min_radius, 2 * I.sample_spacing);
-
-  // Candidate balls: inside samples with their inscribed radius, thinned to about 3000.
-  std::vector<std::size_t> inside;
-  for (std::size_t k = 0; k < d.points.size(); ++k)
-    if (d.label[k] > 0) inside.push_back(k);
-  for (std::size_t k : inside) I.inside_points.push_back(d.points[k]);
-  if (inside.empty()) throw Error("no sample fell inside the mesh: it is too thin to fit; check its units");
-  const std::size_t stride = std::max<std::size_t>(1, inside.size() / 3000);
-  for (std::size_t k = 0; k < inside.size(); k += stride) {
-    const Eigen::Vector3d c = d.points[inside[k]];
-    const double r = I.oracle->signed_distance(c) + I.options.containment_tolerance;
-    I.max_inscribed = std::max(I.max_inscribed, r);
-    if (r >= I.floor_radius) I.candidates.push_back({c, r});
-  }
-  if (I.candidates.empty())
-    throw Error(I.radius_given
-                    ? fmt::format("no sphere of radius {:.4g} mm fits inside the mesh (largest inscribed radius found: "
-                                  "{:.4g} mm); lower --min-radius",
-                                  I.options.min_radius / mm, I.max_inscribed / mm)
-                    : fmt::format("no sphere of radius {:.4g} mm (two volume-sample spacings) fits inside the mesh "
-                                  "(largest inscribed radius found: {:.4g} mm): the mesh is thin for its samples; "
-                                  "raise --volume-samples",
-                                  I.floor_radius / mm, I.max_inscribed / mm));
-  // Coverage bitsets over a subset of the inside samples.
-  const std::size_t cstride = std::max<std::size_t>(1, inside.size() / 8000);
-  std::vector<Eigen::Vector3d> cov;
-  for (std::size_t k = 0; k < inside.size(); k += cstride) cov.push_back(d.points[inside[k]]);
-  I.coverage_points = cov;
-  const std::size_t words = (cov.size() + 63) / 64;
-  I.covers.assign(I.candidates.size(), std::vector<std::uint64_t>(words, 0));
-  for (std::size_t c = 0; c < I.candidates.size(); ++c) {
-    const double r2 = I.candidates[c].radius * I.candidates[c].radius;
-    for (std::size_t s = 0; s < cov.size(); ++s)
-      if ((cov[s] - I.candidates[c].centre).squaredNorm() <= r2) I.covers[c][s / 64] |= std::uint64_t(1) << (s % 64);
-  }
+  I.floor_radius = I.radius_given ? std::max(I.options.min_radius, I.options.radius)
+                                  : std::min(I.default_min_radius, 2 * I.sample_spacing);
+  I.make_candidates();
 }
 
 ClumpFitter::~ClumpFitter() = default;
@@ -237,7 +239,7 @@ const Mesh& ClumpFitter::mesh() const { return impl_->mesh; }
 
 double ClumpFitter::reach(double radius) const {
   const Impl& I = *impl_;
-  std::vector<std::uint64_t> covered(I.covers.front().size(), 0);
+  fit::Bitset covered(I.covers.front().size(), 0);
   for (std::size_t c = 0; c < I.candidates.size(); ++c)
     if (I.candidates[c].radius >= radius)
       for (std::size_t w = 0; w < covered.size(); ++w) covered[w] |= I.covers[c][w];
@@ -248,118 +250,117 @@ double ClumpFitter::reach(double radius) const {
 
 double ClumpFitter::min_radius_for(int spheres) const {
   const Impl& I = *impl_;
+  if (I.options.radius > 0) return I.options.radius;
   if (I.radius_given) return I.options.min_radius;
   const std::size_t n = static_cast<std::size_t>(std::max(spheres, 1));
+  const double step = 0.8;
   double r = I.default_min_radius;
-  while ((I.candidates_from(r) < n || reach(r) < I.options.min_reach) && r > I.floor_radius)
-    r = std::max(I.floor_radius, 0.8 * r);
+  // Lowered while N balls do not fit (disjoint ones with no_overlap) or the reach is short of
+  // min_reach, down to the floor.
+  const auto room_for_n = [&](double radius) {
+    return I.options.no_overlap ? fit::disjoint_packing(I.candidates, spheres, radius, radius, radius).size() / 4 >= n
+                                : I.candidates_from(radius) >= n;
+  };
+  while ((!room_for_n(r) || reach(r) < I.options.min_reach) && r > I.floor_radius)
+    r = std::max(I.floor_radius, step * r);
+  // Then the shape's own: lowered while a step reaches reach_step_gain more of the volume (each
+  // step costs 20 % of the time step), not below T/8 by this rule.
+  const double lowest = std::max(I.floor_radius, 0.5 * I.default_min_radius);
+  while (r * step >= lowest && reach(r * step) - reach(r) >= I.options.reach_step_gain) r *= step;
   return r;
 }
 
-namespace {
+// The minimum radius for n spheres; throws when n such spheres have no room.
+double ClumpFitter::Impl::checked_min_radius(const ClumpFitter& fitter, int n) const {
+  if (n < 1 || n > max_spheres)
+    throw Error(fmt::format("sphere count {} is out of range; use 1 to {}", n, max_spheres));
+  const double r_min = fitter.min_radius_for(n);
+  if (const std::size_t room = candidates_from(r_min); static_cast<std::size_t>(n) > room)
+    throw Error(radius_given
+                    ? fmt::format("{} spheres do not fit: only {} candidate positions inside the mesh hold a sphere of "
+                                  "the {} {:.4g} mm; use fewer spheres or a smaller {}",
+                                  n, room, options.radius > 0 ? "radius" : "minimum radius", r_min / mm,
+                                  options.radius > 0 ? "--radius" : "minimum radius (0, the default, has it chosen for N)")
+                    : fmt::format("{} spheres do not fit: only {} candidate positions inside the mesh even at the "
+                                  "smallest radius the samples resolve ({:.4g} mm); use fewer spheres or more "
+                                  "volume samples",
+                                  n, room, r_min / mm));
+  return r_min;
+}
 
-// Greedy: n times, the candidate ball that covers the most not-yet-covered samples.
-std::vector<double> greedy_start(const std::vector<Candidate>& candidates,
-                                 const std::vector<std::vector<std::uint64_t>>& covers, int n, double min_radius) {
-  std::vector<std::uint64_t> covered(covers.front().size(), 0);
-  std::vector<char> used(candidates.size(), 0);
+LayoutBounds ClumpFitter::Impl::bounds(int n, double r_min) const {
+  const Bounds b = oracle->box();
+  LayoutBounds out{std::vector<double>(4 * static_cast<std::size_t>(n)), std::vector<double>(4 * static_cast<std::size_t>(n))};
+  for (int i = 0; i < n; ++i) {
+    for (int k = 0; k < 3; ++k) out.lower[4 * i + k] = b.lo[k], out.upper[4 * i + k] = b.hi[k];
+    out.lower[4 * i + 3] = r_min;
+    out.upper[4 * i + 3] = options.radius > 0 ? r_min : std::max(r_min * 1.0001, 1.05 * max_inscribed);
+  }
+  return out;
+}
+
+// Two starts: the greedy cover (for disjoint spheres, the greedy packing), and k-means centres
+// with their inscribed radii.
+std::vector<std::vector<double>> ClumpFitter::Impl::starts(int n, double r_min, const LayoutBounds& b) const {
+  std::vector<std::vector<double>> out;
+  if (options.no_overlap) {
+    std::vector<double> x = fit::capped_packing(candidates, n, r_min, options.radius);
+    if (static_cast<int>(x.size() / 4) < n)
+      throw Error(fmt::format("only {} spheres of at least {:.4g} mm fit inside the mesh without overlapping, not {}: "
+                              "use fewer spheres or a smaller {}",
+                              x.size() / 4, r_min / mm, n, options.radius > 0 ? "--radius" : "--min-radius"));
+    out.push_back(b.clamped(x));
+  } else {
+    out.push_back(b.clamped(fit::greedy_cover(candidates, covers, n, r_min, options.radius)));
+  }
+  Random rng(options.seed + static_cast<std::uint64_t>(n));
   std::vector<double> x;
-  for (int s = 0; s < n; ++s) {
-    std::size_t best = 0;
-    long best_gain = -1;
-    for (std::size_t c = 0; c < candidates.size(); ++c) {
-      if (used[c] || candidates[c].radius < min_radius) continue;
-      long gain = 0;
-      for (std::size_t w = 0; w < covered.size(); ++w) gain += std::popcount(covers[c][w] & ~covered[w]);
-      if (gain > best_gain || (gain == best_gain && candidates[c].radius > candidates[best].radius)) {
-        best_gain = gain;
-        best = c;
-      }
-    }
-    used[best] = 1;
-    for (std::size_t w = 0; w < covered.size(); ++w) covered[w] |= covers[best][w];
-    const Candidate& c = candidates[best];
-    x.insert(x.end(), {c.centre.x(), c.centre.y(), c.centre.z(), c.radius});
-  }
-  return x;
+  for (const auto& c : fit::kmeans_centres(inside_points, n, rng))
+    x.insert(x.end(), {c.x(), c.y(), c.z(), oracle->signed_distance(c) + tolerance()});
+  out.push_back(b.clamped(x));
+  return out;
 }
 
-// Moves c inward until a ball of radius r_min at c sticks out by at most tol (signed distance
-// sd(c) >= r_min - tol): steps along the distance gradient, else the nearest candidate centre
-// that holds r_min. Returns whether c moved.
-bool move_inward(const MeshOracle& oracle, const std::vector<Candidate>& candidates, double r_min, double tol,
-                 Eigen::Vector3d& c) {
-  Eigen::Vector3d g;
-  double sd = oracle.signed_distance(c, &g);
-  if (sd + tol >= r_min) return false;
-  const Eigen::Vector3d start = c;
-  for (int step = 0; step < 20 && sd + tol < r_min; ++step) {
-    c += (r_min - tol - sd + 1e-3 * tol) * g;
-    sd = oracle.signed_distance(c, &g);
-  }
-  if (sd + tol >= r_min) return true;
-  double best = 1e300;
-  for (const Candidate& k : candidates)
-    if (k.radius >= r_min)
-      if (const double d = (k.centre - start).squaredNorm(); d < best) best = d, c = k.centre;
-  return true;
+// The objective at an edge of one sample spacing, with the constraints' last weights: how the starts are ranked.
+double ClumpFitter::Impl::final_objective(const std::vector<double>& x) const {
+  double e = fit::evaluate_objective(data, sample_spacing, x, nullptr).total();
+  if (inside()) e += 1e4 * fit::containment_penalty(data.surface, tolerance(), data.r_eq, x.data(), x.size(), nullptr);
+  if (options.no_overlap) e += 1e4 * fit::overlap_penalty(data.r_eq, x.data(), x.size(), nullptr);
+  return e;
 }
-
-// The soft ball's edge half-width per stage, from the sample spacing h: 4h, 2h, h, then h/2.
-// The occupancy 1 - prod(1 - s_i) counts overlapping soft edges more than once, so at a finite
-// eps the optimiser sees gaps between neighbouring spheres as covered; the bias grows with the
-// spheres meeting at the surface (a 2 : 1.2 : 1 ellipsoid lost precision from N = 30 to 60,
-// 0.976 to 0.961, with h last; with h/2 last it gains, 0.983 to 0.985: bench/RESULTS.md).
-std::vector<double> edge_stages(double h) { return {4 * h, 2 * h, h, h / 2}; }
-
-// Threads for the starts: options.threads (0: the hardware's), at most one per start.
-std::size_t fit_threads(int requested, std::size_t starts) {
-  const std::size_t hw = std::max(1u, std::thread::hardware_concurrency());
-  return std::clamp<std::size_t>(requested > 0 ? static_cast<std::size_t>(requested) : hw, 1, starts);
-}
-
-}  // namespace
 
 // Runs the smoothing stages from x (in place); returns the stage records.
-std::vector<FitStage> ClumpFitter::optimise(std::vector<double>& x, const std::vector<double>& lower,
-                                            const std::vector<double>& upper, int start, int first_stage) const {
-  const Impl& I = *impl_;
-  const int n = static_cast<int>(x.size() / 4);
+std::vector<FitStage> ClumpFitter::Impl::optimise(std::vector<double>& x, const LayoutBounds& b, int start,
+                                                  int first_stage) const {
   struct Context {
-    const fit::ObjectiveData* data;
-    bool contain = false;
-    double tolerance = 0, eps = 0, penalty = 0;
+    const Impl* fitter;
+    double eps = 0, penalty = 0;
     int evaluations = 0, stage = 0, stages = 0, n = 0, start = 0;
-    const FitOptions* options;
-    std::mutex* progress_lock;
     nlopt_opt opt = nullptr;  // the stage's optimiser, for a stop
     bool stopped = false;
   };
-  const double h = I.sample_spacing;
-  const std::vector<double> eps_stages = edge_stages(h);  // half-width of the soft ball's edge
-  const double penalty_stages[] = {1e2, 1e3, 1e4};  // weight of the containment penalty
+  const std::vector<double> eps_stages = edge_stages(sample_spacing);  // half-width of the soft ball's edge
+  const double penalty_stages[] = {1e2, 1e3, 1e4};  // weight of the constraints' penalties
   const int stage_count = static_cast<int>(eps_stages.size());
-  const bool inside = I.options.containment == Containment::inside;
-  Context ctx{&I.data,  inside, I.options.containment_tolerance, 0, 0, 0, 0, stage_count, n, start, &I.options,
-              &I.progress_lock};
+  Context ctx{this, 0, 0, 0, 0, stage_count, static_cast<int>(x.size() / 4), start};
   const auto objective = [](unsigned dimension, const double* xv, double* grad, void* data) -> double {
     auto* c = static_cast<Context*>(data);
+    const Impl& I = *c->fitter;
     const std::vector<double> xs(xv, xv + dimension);
-    const fit::ObjectiveTerms t = fit::evaluate_objective(*c->data, c->eps, xs, grad);
+    const fit::ObjectiveTerms t = fit::evaluate_objective(I.data, c->eps, xs, grad);
     double total = t.total();
-    if (c->contain) {
-      std::vector<double> g(grad ? dimension : 0, 0.0);
-      const double p = containment_penalty(c->data->surface, c->tolerance, c->data->r_eq, xv, dimension,
-                                           grad ? g.data() : nullptr);
-      total += c->penalty * p;
-      for (std::size_t j = 0; j < g.size(); ++j) grad[j] += c->penalty * g[j];
-    }
+    std::vector<double> g(grad ? dimension : 0, 0.0);
+    if (I.inside())
+      total += c->penalty * fit::containment_penalty(I.data.surface, I.tolerance(), I.data.r_eq, xv, dimension,
+                                                     grad ? g.data() : nullptr);
+    if (I.options.no_overlap) total += c->penalty * fit::overlap_penalty(I.data.r_eq, xv, dimension, grad ? g.data() : nullptr);
+    for (std::size_t j = 0; j < g.size(); ++j) grad[j] += c->penalty * g[j];
     ++c->evaluations;
-    if (c->options->progress && c->evaluations % 25 == 0) {
-      const std::lock_guard lock(*c->progress_lock);
-      c->options->progress({c->n, c->start, c->stage + 1, c->stages, c->evaluations, total, 1 - t.volume});
+    if (I.options.progress && c->evaluations % 25 == 0) {
+      const std::lock_guard lock(I.progress_lock);
+      I.options.progress({c->n, c->start, c->stage + 1, c->stages, c->evaluations, total, 1 - t.volume});
     }
-    if (c->options->stop && c->evaluations % 25 == 0 && c->options->stop()) {
+    if (I.options.stop && c->evaluations % 25 == 0 && I.options.stop()) {
       c->stopped = true;
       nlopt_force_stop(c->opt);
     }
@@ -374,16 +375,16 @@ std::vector<FitStage> ClumpFitter::optimise(std::vector<double>& x, const std::v
     ctx.penalty = penalty_stages[std::min(s, 2)];
     const int before = ctx.evaluations;
     nlopt_opt opt = nlopt_create(NLOPT_LD_LBFGS, static_cast<unsigned>(x.size()));
-    nlopt_set_lower_bounds(opt, lower.data());
-    nlopt_set_upper_bounds(opt, upper.data());
+    nlopt_set_lower_bounds(opt, b.lower.data());
+    nlopt_set_upper_bounds(opt, b.upper.data());
     nlopt_set_min_objective(opt, objective, &ctx);
     nlopt_set_ftol_rel(opt, s + 1 < stage_count ? 1e-5 : 1e-7);
-    nlopt_set_maxeval(opt, I.options.max_evaluations);
+    nlopt_set_maxeval(opt, options.max_evaluations);
     ctx.opt = opt;
     double f = 0;
     const nlopt_result status = nlopt_optimize(opt, x.data(), &f);
     nlopt_destroy(opt);
-    if (ctx.stopped) throw Stopped(fmt::format("the fit of {} spheres was stopped", n));
+    if (ctx.stopped) throw Stopped(fmt::format("the fit of {} spheres was stopped", ctx.n));
     if (status < 0 && status != NLOPT_ROUNDOFF_LIMITED)
       throw Error(fmt::format("the optimiser failed at stage {} (NLopt status {}); try another --seed", s + 1,
                               static_cast<int>(status)));
@@ -392,72 +393,277 @@ std::vector<FitStage> ClumpFitter::optimise(std::vector<double>& x, const std::v
   return stages;
 }
 
+// The last stage of an inside fit: every sphere as large as it can be at its centre, r_i =
+// clamp(sd(c_i) + tol, r_min, r_max) with sd the exact signed distance, and only the centres
+// optimised (dr_i/dc_i = grad sd). Inside containment P rises with every radius up to that room,
+// so its optimum has maximal spheres (as the greedy cover's); the stages before see the surface
+// only through samples, and their radii, cut back to the room afterwards, lost 1-4 % of the
+// volume (the sesame at N = 10: 0.697 on the samples before the cut, 0.658 after).
+FitStage ClumpFitter::Impl::optimise_maximal(std::vector<double>& x, const LayoutBounds& b, int start) const {
+  const auto t0 = Clock::now();
+  const std::size_t n = x.size() / 4;
+  struct Context {
+    const Impl* fitter;
+    const LayoutBounds* bounds;
+    std::vector<double> full;             // the 4N layout the centres make
+    std::vector<Eigen::Vector3d> normals;  // grad sd at each centre
+    std::vector<char> at_room;             // the radius is the room (not clamped to a bound)
+    int evaluations = 0, start = 0;
+    nlopt_opt opt = nullptr;
+    bool stopped = false;
+    void spread(const double* centres) {
+      for (std::size_t i = 0; i < normals.size(); ++i) {
+        const Eigen::Vector3d p(centres[3 * i], centres[3 * i + 1], centres[3 * i + 2]);
+        const double room = fitter->oracle->signed_distance(p, &normals[i]) + fitter->tolerance();
+        const double lo = bounds->lower[4 * i + 3], hi = bounds->upper[4 * i + 3];
+        at_room[i] = room > lo && room < hi;
+        for (int k = 0; k < 3; ++k) full[4 * i + k] = p[k];
+        full[4 * i + 3] = std::clamp(room, lo, hi);
+      }
+    }
+  };
+  Context ctx{this, &b, x, std::vector<Eigen::Vector3d>(n), std::vector<char>(n), 0, start};
+  constexpr double penalty = 1e4;  // the last stages' weight: binds only where a radius is held at r_min
+  const auto objective = [](unsigned dimension, const double* xv, double* grad, void* data) -> double {
+    auto* c = static_cast<Context*>(data);
+    const Impl& I = *c->fitter;
+    c->spread(xv);
+    std::vector<double> g(grad ? c->full.size() : 0, 0.0), gp(g.size(), 0.0);
+    const fit::ObjectiveTerms t = fit::evaluate_objective(I.data, I.sample_spacing / 2, c->full, grad ? g.data() : nullptr);
+    const double p = fit::containment_penalty(I.data.surface, I.tolerance(), I.data.r_eq, c->full.data(), c->full.size(),
+                                              grad ? gp.data() : nullptr);
+    if (grad)
+      for (std::size_t i = 0; i < dimension / 3; ++i) {
+        const double dr = g[4 * i + 3] + penalty * gp[4 * i + 3];
+        for (int k = 0; k < 3; ++k)
+          grad[3 * i + k] = g[4 * i + k] + penalty * gp[4 * i + k] + (c->at_room[i] ? dr * c->normals[i][k] : 0.0);
+      }
+    ++c->evaluations;
+    if (I.options.stop && c->evaluations % 25 == 0 && I.options.stop()) {
+      c->stopped = true;
+      nlopt_force_stop(c->opt);
+    }
+    return t.total() + penalty * p;
+  };
+  std::vector<double> centres, lower, upper;
+  for (std::size_t i = 0; i < n; ++i)
+    for (int k = 0; k < 3; ++k)
+      centres.push_back(x[4 * i + k]), lower.push_back(b.lower[4 * i + k]), upper.push_back(b.upper[4 * i + k]);
+  nlopt_opt opt = nlopt_create(NLOPT_LD_LBFGS, static_cast<unsigned>(centres.size()));
+  nlopt_set_lower_bounds(opt, lower.data());
+  nlopt_set_upper_bounds(opt, upper.data());
+  nlopt_set_min_objective(opt, objective, &ctx);
+  nlopt_set_ftol_rel(opt, 1e-7);
+  nlopt_set_maxeval(opt, options.max_evaluations);
+  ctx.opt = opt;
+  double f = 0;
+  const nlopt_result status = nlopt_optimize(opt, centres.data(), &f);
+  nlopt_destroy(opt);
+  if (ctx.stopped) throw Stopped(fmt::format("the fit of {} spheres was stopped", n));
+  // A polish that fails (L-BFGS meeting the distance's kink at the medial axis) leaves x as it was.
+  if (status < 0 && status != NLOPT_ROUNDOFF_LIMITED) return {sample_spacing / 2, ctx.evaluations, f, 0};
+  ctx.spread(centres.data());
+  x = ctx.full;
+  return {sample_spacing / 2, ctx.evaluations, f, std::chrono::duration<double>(Clock::now() - t0).count()};
+}
+
+// Inside containment with free radii: the exact layout re-optimised with maximal spheres, kept
+// when it is more precise on the samples.
+void ClumpFitter::Impl::polish_maximal(FitResult& result, const LayoutBounds& b, double r_min) const {
+  if (!inside() || options.radius > 0 || options.no_overlap) return;
+  std::vector<double> x;
+  for (const auto& s : result.spheres) x.insert(x.end(), {s.centre.x(), s.centre.y(), s.centre.z(), s.radius});
+  const FitStage stage = optimise_maximal(x, b, result.start);
+  result.evaluations += stage.evaluations;
+  std::vector<Sphere> polished = as_spheres(x);
+  FitResult scratch;
+  make_exact(polished, r_min, scratch);
+  if (sample_precision(polished) <= sample_precision(result.spheres)) return;
+  result.spheres = std::move(polished);
+  result.stages.push_back(stage);
+  result.centres_moved = scratch.centres_moved;
+}
+
+// Relocation: spheres that cover almost nothing on their own (buried in others, so without
+// gradient) move to the candidate ball that covers the most of what is still empty; the move is
+// kept only when the re-optimised objective is lower.
+void ClumpFitter::Impl::relocate(std::vector<double>& best_x, double& best, const LayoutBounds& b, double r_min,
+                                 FitResult& result) const {
+  const int n = static_cast<int>(best_x.size() / 4);
+  const auto holds = [&](const std::vector<double>& x, int i, const Eigen::Vector3d& p) {
+    return (p - Eigen::Vector3d(x[4 * i], x[4 * i + 1], x[4 * i + 2])).squaredNorm() <= x[4 * i + 3] * x[4 * i + 3];
+  };
+  for (int round = 0; round < options.relocation_rounds && n > 1 && !options.no_overlap; ++round) {
+    const std::size_t words = covers.front().size();
+    std::vector<int> owners(coverage_points.size(), 0), sole(coverage_points.size(), -1);
+    for (std::size_t k = 0; k < coverage_points.size(); ++k)
+      for (int i = 0; i < n; ++i)
+        if (holds(best_x, i, coverage_points[k])) ++owners[k], sole[k] = i;
+    std::vector<int> unique(n, 0);
+    for (std::size_t k = 0; k < owners.size(); ++k)
+      if (owners[k] == 1) ++unique[sole[k]];
+    const int moves = std::max(1, n / 10);
+    std::vector<int> order(n);
+    for (int i = 0; i < n; ++i) order[i] = i;
+    std::stable_sort(order.begin(), order.end(), [&](int a, int c) { return unique[a] < unique[c]; });
+    std::vector<double> x = best_x;
+    fit::Bitset covered(words, 0);
+    std::vector<char> moving(n, 0);
+    for (int m = 0; m < moves; ++m) moving[order[m]] = 1;
+    for (std::size_t k = 0; k < owners.size(); ++k)
+      for (int i = 0; i < n; ++i)
+        if (!moving[i] && holds(x, i, coverage_points[k])) {
+          covered[k / 64] |= std::uint64_t(1) << (k % 64);
+          break;
+        }
+    for (int m = 0; m < moves; ++m) {
+      std::size_t pick = 0;
+      long gain_best = -1;
+      for (std::size_t c = 0; c < candidates.size(); ++c) {
+        if (candidates[c].radius < r_min) continue;
+        long gain = 0;
+        for (std::size_t w = 0; w < words; ++w) gain += std::popcount(covers[c][w] & ~covered[w]);
+        if (gain > gain_best) gain_best = gain, pick = c;
+      }
+      for (std::size_t w = 0; w < words; ++w) covered[w] |= covers[pick][w];
+      const Candidate& c = candidates[pick];
+      const int i = order[m];
+      x[4 * i] = c.centre.x(), x[4 * i + 1] = c.centre.y(), x[4 * i + 2] = c.centre.z();
+      x[4 * i + 3] = std::clamp(c.radius, b.lower[4 * i + 3], b.upper[4 * i + 3]);
+    }
+    for (const auto& st : optimise(x, b, 3 + round, 1)) result.evaluations += st.evaluations;
+    const double f = final_objective(x);
+    ++result.relocation_rounds;
+    if (f >= best) break;
+    best = f;
+    best_x = x;
+    ++result.relocations_kept;
+  }
+}
+
+// The constraints made exact. Inside: a sphere that still sticks out past the tolerance shrinks
+// (one radius: its centre moves inward instead); one that would have to shrink below the minimum
+// radius moves inward first. No overlap: overlapping spheres shrink until they touch (one radius:
+// their centres move apart, and back inside, until no two overlap).
+void ClumpFitter::Impl::make_exact(std::vector<Sphere>& spheres, double r_min, FitResult& result) const {
+  const double tol = tolerance();
+  const auto contain = [&] {
+    if (!inside()) return;
+    for (auto& s : spheres) {
+      if (fit::move_inward(*oracle, candidates, r_min, tol, s.centre)) ++result.centres_moved;
+      if (options.radius <= 0) s.radius = std::min(s.radius, oracle->signed_distance(s.centre) + tol);
+    }
+  };
+  contain();
+  if (!options.no_overlap) return;
+  if (options.radius <= 0) {
+    fit::shrink_apart(spheres);
+    std::vector<double> room;
+    const double bound = std::max(r_min * 1.0001, 1.05 * max_inscribed);
+    for (const auto& s : spheres) room.push_back(inside() ? std::min(bound, oracle->signed_distance(s.centre) + tol) : bound);
+    fit::grow_to_touch(spheres, room);
+  } else {
+    for (int sweep = 0; sweep < 200 && fit::largest_overlap(spheres) > 0; ++sweep) {
+      for (std::size_t i = 0; i < spheres.size(); ++i)
+        for (std::size_t j = i + 1; j < spheres.size(); ++j) {
+          Eigen::Vector3d d = spheres[i].centre - spheres[j].centre;
+          const double gap = 2 * options.radius - d.norm();
+          if (gap <= 0) continue;
+          d = d.norm() > 0 ? Eigen::Vector3d(d.normalized()) : Eigen::Vector3d::UnitX();
+          spheres[i].centre += (0.5 * gap + 1e-9 * options.radius) * d;
+          spheres[j].centre -= (0.5 * gap + 1e-9 * options.radius) * d;
+        }
+      contain();
+    }
+    if (const double o = fit::largest_overlap(spheres); o > 0)
+      throw Error(fmt::format("{} spheres of radius {:.4g} mm do not fit inside the mesh without overlapping (the "
+                              "closest pair still overlaps by {:.3g} mm): use fewer spheres or a smaller --radius",
+                              spheres.size(), options.radius / mm, o / mm));
+  }
+  result.largest_overlap = fit::largest_overlap(spheres);
+  result.no_overlap_shrunk = static_cast<int>(std::count_if(
+      spheres.begin(), spheres.end(), [&](const Sphere& s) { return s.radius < r_min * (1 - 1e-9); }));
+}
+
+double ClumpFitter::Impl::sample_precision(const std::vector<Sphere>& spheres) const {
+  long in_both = 0, in_mesh = 0, in_clump = 0;
+  for (std::size_t k = 0; k < data.points.size(); ++k) {
+    const Eigen::Vector3d& p = data.points[k];
+    const bool c = std::any_of(spheres.begin(), spheres.end(), [&](const Sphere& s) {
+      return (p - s.centre).squaredNorm() <= s.radius * s.radius;
+    });
+    const bool t = data.label[k] > 0;
+    in_mesh += t, in_clump += c, in_both += c && t;
+  }
+  return 1 - static_cast<double>(in_mesh + in_clump - 2 * in_both) / static_cast<double>(in_mesh);  // 1 - |C xor T| / |T|
+}
+
+// The layout kept is the most precise on the samples among the polished fit, the polished fit
+// with every radius grown to its room inside the mesh, and the greedy start as it is: a whole-set
+// optimiser handed the greedy cover can then never end below it.
+void ClumpFitter::Impl::keep_best_layout(int n, double r_min, FitResult& result) const {
+  result.sample_precision = sample_precision(result.spheres);
+  const auto consider = [&](std::vector<Sphere> spheres, int start) {
+    const double p = sample_precision(spheres);
+    if (p <= result.sample_precision) return;
+    result.sample_precision = p;
+    result.spheres = std::move(spheres);
+    result.start = start;
+  };
+  if (inside() && options.radius <= 0 && !options.no_overlap) {
+    std::vector<Sphere> grown = result.spheres;
+    for (auto& s : grown) s.radius = std::max(s.radius, oracle->signed_distance(s.centre) + tolerance());
+    consider(grown, result.start);
+  }
+  if (options.no_overlap) return;  // the packing start is not a cover; the polish is kept
+  std::vector<Sphere> greedy = as_spheres(fit::greedy_cover(candidates, covers, n, r_min, options.radius));
+  FitResult scratch;
+  make_exact(greedy, r_min, scratch);
+  consider(greedy, 3);
+}
+
+std::string ClumpFitter::Impl::algorithm() const {
+  return fmt::format(
+      "two starts ({}; k-means centres with inscribed radii), each NLopt L-BFGS on 4N parameters{}{}; then up to {} "
+      "relocation rounds (the N/10 spheres covering least on their own moved to the emptiest candidate ball, kept "
+      "when the objective falls); objective smooth |C xor T|/|T| + {:g} mean d^2/r_eq^2 + {:g} "
+      "||G_C - G_T||^2/||G_T||^2 on {} volume and {} surface samples; soft-ball edge half-width eps {:.3g} m by stage; "
+      "best start kept{}; then the most precise on the samples of it, it with radii grown to their room, and the greedy "
+      "cover unpolished{}",
+      options.no_overlap ? "greedy packing of disjoint balls, largest first" : "greedy maximal inscribed balls by newly covered volume",
+      inside() ? " with containment (no surface sample deeper than tol inside a sphere) as a growing exterior penalty "
+                 "(1e2, 1e3, 1e4), then exact projection on the mesh distance"
+               : "",
+      options.no_overlap ? "; no overlap (sum over pairs of max(0, r_i + r_j - d_ij)^2) as a growing exterior penalty, "
+                           "then overlapping pairs shrunk (one radius: pushed apart) until they touch"
+                         : "",
+      options.relocation_rounds, options.waviness_weight, options.inertia_weight, data.points.size(),
+      data.surface.size(), fmt::join(edge_stages(sample_spacing), ", "),
+      inside() && options.radius <= 0 && !options.no_overlap
+          ? ", made exact, then its centres re-optimised with every sphere as large as it can be there (r = sd(c) + tol, "
+            "the exact distance) at eps h/2, kept when more precise"
+          : "",
+      options.radius > 0 ? fmt::format("; every radius {:.4g} m", options.radius) : "");
+}
+
 FitResult ClumpFitter::fit(int n) const {
   const Impl& I = *impl_;
-  if (n < 1 || n > max_spheres)
-    throw Error(fmt::format("sphere count {} is out of range; use 1 to {}", n, max_spheres));
-  const double r_min = min_radius_for(n);
-  if (const std::size_t room = I.candidates_from(r_min); static_cast<std::size_t>(n) > room)
-    throw Error(I.radius_given
-                    ? fmt::format("{} spheres do not fit: only {} candidate positions inside the mesh hold a sphere of "
-                                  "the minimum radius {:.4g} mm; use fewer spheres or a smaller minimum radius (0, "
-                                  "the default, has it chosen for N)",
-                                  n, room, r_min / mm)
-                    : fmt::format("{} spheres do not fit: only {} candidate positions inside the mesh even at the "
-                                  "smallest radius the samples resolve ({:.4g} mm); use fewer spheres or more "
-                                  "volume samples",
-                                  n, room, r_min / mm));
+  const double r_min = I.checked_min_radius(*this, n);
   const auto t0 = Clock::now();
   FitResult result;
   result.min_radius = r_min;
   result.default_min_radius = I.radius_given ? r_min : I.default_min_radius;
-  result.containment_tolerance = I.options.containment_tolerance;
-  if (I.options.containment == Containment::inside) result.reach = reach(r_min);
+  result.containment_tolerance = I.tolerance();
+  if (I.inside()) result.reach = reach(r_min), result.default_reach = reach(I.default_min_radius);
 
-  // Bounds: centres in the mesh box, radii between the minimum and the largest inscribed.
-  const Bounds b = I.oracle->box();
-  const std::size_t dim = 4 * static_cast<std::size_t>(n);
-  std::vector<double> lower(dim), upper(dim);
-  for (int i = 0; i < n; ++i) {
-    for (int k = 0; k < 3; ++k) lower[4 * i + k] = b.lo[k], upper[4 * i + k] = b.hi[k];
-    lower[4 * i + 3] = r_min;
-    upper[4 * i + 3] = std::max(r_min * 1.0001, 1.05 * I.max_inscribed);
-  }
-  const auto clamped = [&](std::vector<double> x) {
-    for (std::size_t k = 0; k < dim; ++k) x[k] = std::clamp(x[k], lower[k], upper[k]);
-    return x;
-  };
-
-  // Two starts: the greedy cover, and k-means centres with their inscribed radii.
-  std::vector<std::vector<double>> starts{clamped(greedy_start(I.candidates, I.covers, n, r_min))};
-  {
-    Random rng(I.options.seed + static_cast<std::uint64_t>(n));
-    std::vector<double> x;
-    for (const auto& c : kmeans_centres(I.inside_points, n, rng)) {
-      const double r = I.oracle->signed_distance(c) + I.options.containment_tolerance;
-      x.insert(x.end(), {c.x(), c.y(), c.z(), r});
-    }
-    starts.push_back(clamped(x));
-  }
-  const double eps_final = I.sample_spacing;
-  const auto final_objective = [&](const std::vector<double>& x) {
-    return fit::evaluate_objective(I.data, eps_final, x, nullptr).total() +
-           (I.options.containment == Containment::inside
-                ? 1e4 * containment_penalty(I.data.surface, I.options.containment_tolerance, I.data.r_eq, x.data(),
-                                            dim, nullptr)
-                : 0.0);
-  };
+  const LayoutBounds bounds = I.bounds(n, r_min);
+  const std::vector<std::vector<double>> starts = I.starts(n, r_min, bounds);
   // The starts are independent: each runs on a thread of its own (up to options.threads), and
   // the better is kept in start order, so the result does not depend on the thread count.
-  struct Refined {
-    std::vector<double> x;
-    std::vector<FitStage> stages;
-    double objective = 0;
-  };
   const auto refine = [&](std::size_t s) {
     Refined r{starts[s], {}, 0};
-    r.stages = optimise(r.x, lower, upper, static_cast<int>(s) + 1, 0);
-    r.objective = final_objective(r.x);
+    r.stages = I.optimise(r.x, bounds, static_cast<int>(s) + 1, 0);
+    r.objective = I.final_objective(r.x);
     return r;
   };
   const std::size_t threads = fit_threads(I.options.threads, starts.size());
@@ -478,86 +684,35 @@ FitResult ClumpFitter::fit(int n) const {
       result.start = static_cast<int>(s) + 1;
     }
   }
-
-  // Relocation: spheres that cover almost nothing on their own (buried in others, so without
-  // gradient) move to the candidate ball that covers the most of what is still empty; the
-  // move is kept only when the re-optimised objective is lower.
-  for (int round = 0; round < I.options.relocation_rounds && n > 1; ++round) {
-    const std::size_t words = I.covers.front().size();
-    std::vector<int> owners(I.coverage_points.size(), 0), sole(I.coverage_points.size(), -1);
-    for (std::size_t k = 0; k < I.coverage_points.size(); ++k)
-      for (int i = 0; i < n; ++i)
-        if ((I.coverage_points[k] - Eigen::Vector3d(best_x[4 * i], best_x[4 * i + 1], best_x[4 * i + 2])).squaredNorm() <=
-            best_x[4 * i + 3] * best_x[4 * i + 3])
-          ++owners[k], sole[k] = i;
-    std::vector<int> unique(n, 0);
-    for (std::size_t k = 0; k < owners.size(); ++k)
-      if (owners[k] == 1) ++unique[sole[k]];
-    const int moves = std::max(1, n / 10);
-    std::vector<int> order(n);
-    for (int i = 0; i < n; ++i) order[i] = i;
-    std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return unique[a] < unique[b]; });
-    std::vector<double> x = best_x;
-    std::vector<std::uint64_t> covered(words, 0);
-    std::vector<char> moving(n, 0);
-    for (int m = 0; m < moves; ++m) moving[order[m]] = 1;
-    for (std::size_t k = 0; k < owners.size(); ++k)
-      for (int i = 0; i < n; ++i)
-        if (!moving[i] &&
-            (I.coverage_points[k] - Eigen::Vector3d(x[4 * i], x[4 * i + 1], x[4 * i + 2])).squaredNorm() <=
-                x[4 * i + 3] * x[4 * i + 3]) {
-          covered[k / 64] |= std::uint64_t(1) << (k % 64);
-          break;
-        }
-    for (int m = 0; m < moves; ++m) {
-      std::size_t pick = 0;
-      long gain_best = -1;
-      for (std::size_t c = 0; c < I.candidates.size(); ++c) {
-        if (I.candidates[c].radius < r_min) continue;
-        long gain = 0;
-        for (std::size_t w = 0; w < words; ++w) gain += std::popcount(I.covers[c][w] & ~covered[w]);
-        if (gain > gain_best) gain_best = gain, pick = c;
-      }
-      for (std::size_t w = 0; w < words; ++w) covered[w] |= I.covers[pick][w];
-      const Candidate& c = I.candidates[pick];
-      const int i = order[m];
-      x[4 * i] = c.centre.x(), x[4 * i + 1] = c.centre.y(), x[4 * i + 2] = c.centre.z();
-      x[4 * i + 3] = std::clamp(c.radius, lower[4 * i + 3], upper[4 * i + 3]);
-    }
-    auto stages = optimise(x, lower, upper, 3 + round, 1);
-    for (const auto& st : stages) result.evaluations += st.evaluations;
-    const double f = final_objective(x);
-    ++result.relocation_rounds;
-    if (f >= best) break;
-    best = f;
-    best_x = x;
-    ++result.relocations_kept;
-  }
+  I.relocate(best_x, best, bounds, r_min, result);
   result.objective = best;
-  for (int i = 0; i < n; ++i)
-    result.spheres.push_back({{best_x[4 * i], best_x[4 * i + 1], best_x[4 * i + 2]}, best_x[4 * i + 3]});
-
-  // Enforce containment exactly: shrink a sphere that still sticks out past the tolerance; one
-  // that would have to shrink below the minimum radius moves inward first.
-  if (I.options.containment == Containment::inside)
-    for (auto& s : result.spheres) {
-      const double tol = I.options.containment_tolerance;
-      if (move_inward(*I.oracle, I.candidates, r_min, tol, s.centre)) ++result.centres_moved;
-      s.radius = std::min(s.radius, I.oracle->signed_distance(s.centre) + tol);
-    }
+  result.spheres = as_spheres(best_x);
+  I.make_exact(result.spheres, r_min, result);
+  I.polish_maximal(result, bounds, r_min);
+  I.keep_best_layout(n, r_min, result);
   result.max_protrusion = std::max(0.0, max_protrusion(*I.oracle, result.spheres));
+  result.smallest_radius = std::min_element(result.spheres.begin(), result.spheres.end(), [](const Sphere& a, const Sphere& b) {
+                             return a.radius < b.radius;
+                           })->radius;
   result.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
-  const double h = I.sample_spacing;
-  result.algorithm = fmt::format(
-      "two starts (greedy maximal inscribed balls by newly covered volume; k-means centres with inscribed radii), "
-      "each NLopt L-BFGS on 4N parameters{}; then up to {} relocation rounds (the N/10 spheres covering least on "
-      "their own moved to the emptiest candidate ball, kept when the objective falls); objective smooth |C xor T|/|T| + {:g} mean d^2/r_eq^2 + {:g} "
-      "||G_C - G_T||^2/||G_T||^2 on {} volume and {} surface samples; soft-ball edge half-width eps {:.3g} m by stage; best start kept",
-      I.options.containment == Containment::inside
-          ? " with containment (no surface sample deeper than tol inside a sphere) as a growing exterior penalty "
-            "(1e2, 1e3, 1e4), then exact projection on the mesh distance"
-          : "",
-      I.options.relocation_rounds, I.options.waviness_weight, I.options.inertia_weight, I.data.points.size(), I.data.surface.size(), fmt::join(edge_stages(h), ", "));
+  result.algorithm = I.algorithm();
+  return result;
+}
+
+FitResult ClumpFitter::greedy(int n) const {
+  const Impl& I = *impl_;
+  const double r_min = I.checked_min_radius(*this, n);
+  FitResult result;
+  result.min_radius = r_min;
+  result.default_min_radius = I.radius_given ? r_min : I.default_min_radius;
+  result.containment_tolerance = I.tolerance();
+  if (I.inside()) result.reach = reach(r_min);
+  result.spheres = as_spheres(I.starts(n, r_min, I.bounds(n, r_min)).front());
+  I.make_exact(result.spheres, r_min, result);
+  result.sample_precision = I.sample_precision(result.spheres);
+  result.max_protrusion = std::max(0.0, max_protrusion(*I.oracle, result.spheres));
+  result.start = 3;
+  result.algorithm = "the greedy start alone, unpolished";
   return result;
 }
 

@@ -6,12 +6,18 @@ namespace clumpkit::shape {
 
 const char* containment_name(Containment c) { return c == Containment::free ? "free" : "inside"; }
 
+const char* start_name(int start_kept) {
+  return start_kept == 1 ? "greedy" : start_kept == 2 ? "k-means" : start_kept == 3 ? "greedy, unpolished" : "";
+}
+
 FitRecord fit_record(const FitResult& r, const FitOptions& o) {
   FitRecord f;
   f.spheres = static_cast<int>(r.spheres.size());
   f.n = std::to_string(f.spheres);
   f.allow_components = o.allow_components;
   f.min_radius = r.min_radius;
+  f.radius = o.radius;
+  f.no_overlap = o.no_overlap;
   f.containment_tolerance = r.containment_tolerance;
   f.containment = o.containment;
   f.waviness_weight = o.waviness_weight;
@@ -44,6 +50,10 @@ std::vector<std::string> fit_notes(const FitResult& r) {
     notes.push_back(fmt::format("{} sphere centres moved inward so that spheres of the minimum radius stay inside "
                                 "the tolerance",
                                 r.centres_moved));
+  if (r.no_overlap_shrunk > 0)
+    notes.push_back(fmt::format("{} spheres shrank below the minimum radius {:.4g} mm to stop overlapping their "
+                                "neighbours (the smallest is {:.4g} mm): it sets the DEM time step",
+                                r.no_overlap_shrunk, r.min_radius * 1e3, r.smallest_radius * 1e3));
   return notes;
 }
 

@@ -16,7 +16,7 @@ constexpr double default_target_precision = 0.85;
 
 struct AutoFitOptions {
   int max_spheres = 100;      // the largest count tried (the ladder's last rung at or below it)
-  double min_gain = 0.002;    // climbing stops when two ladder steps in a row raise the best precision by less
+  double min_gain_per_sphere = 0.001;  // the climb stops when a rung gains less precision than this per sphere added
   std::function<void(int spheres, double precision)> on_fit;  // after each count fitted
 };
 
@@ -34,14 +34,19 @@ struct AutoFit {
   double precision = 0;     // its precision
   bool reached = false;     // precision >= target
   std::vector<AutoFitStep> tried;  // each count tried once, in the order tried
-  std::string stopped;      // why the search ended
+  std::string stopped;      // why the search ended, in words
+  std::string rule;         // which rule ended it: "target", "gain per sphere", "largest count" or "no room"
+  double reach_bound = 1;   // inside containment: the most precision any count can reach (the reach of its minimum radius)
+  bool target_beyond_reach = false;  // the target is above reach_bound: no count can reach it
 };
 
 // Climbs the ladder 1, 2, 3, 4, 6, 8, 11, 15, 20, 28, 38, 50, 70, 100 (about 1.4x apart; on to
 // 1000 with a larger max_spheres, the cap itself its last rung) until a count reaches `target`, then bisects down to the smallest count that reaches
-// it. Every count is fitted once (cached). The climb stops early when the best precision stops
-// rising (less than min_gain over two steps) or a count does not fit; the result is then the
-// best fit found, with `reached` false and `stopped` saying why. Throws clumpkit::Error only
+// it. Every count is fitted once (cached). The climb stops early when a rung gains less than
+// min_gain_per_sphere per sphere added over the rung below, or a count does not fit; the result is
+// then the best fit found, with `reached` false and `stopped` and `rule` saying why. With inside
+// containment no count can pass the reach of its smallest spheres (reach_bound): a target above
+// it is said (target_beyond_reach) and the climb ends by the other rules. Throws clumpkit::Error only
 // when no count fits at all, or for a target outside (0, 1).
 AutoFit fit_to_precision(const ClumpFitter& fitter, double target, const AutoFitOptions& options = {});
 

@@ -36,6 +36,9 @@ struct FitProgress {
 struct FitOptions {
   double min_radius = 0;              // m; 0: chosen per N: T/4, lowered (x0.8 steps) until N candidate balls fit and they reach min_reach of the volume
   double min_reach = 0.9;             // with the default radius: the fraction of the volume balls of the minimum radius must be able to reach
+  double reach_step_gain = 0.01;      // with the default radius: then lowered (x0.8, not below T/8) while a step reaches this much more of the volume
+  double radius = 0;                  // m; > 0: every sphere has this radius (not with min_radius)
+  bool no_overlap = false;            // spheres touch but do not overlap (a breakable clump: the union is the sum of the spheres)
   double waviness_weight = 0.2;
   double inertia_weight = 0.5;
   Containment containment = Containment::inside;
@@ -63,7 +66,7 @@ struct FitStage {
 struct FitResult {
   std::vector<Sphere> spheres;          // mesh frame
   std::vector<FitStage> stages;  // of the start kept
-  int start = 0;                 // which start was kept (1 greedy, 2 k-means)
+  int start = 0;                 // which layout was kept (1 greedy start polished, 2 k-means polished, 3 the greedy start unpolished)
   int evaluations = 0;           // over all starts
   int relocation_rounds = 0, relocations_kept = 0;
   double objective = 0;                 // final value of E
@@ -73,6 +76,11 @@ struct FitResult {
   double max_protrusion = 0;            // m, max_i (r_i - signed distance of c_i): how far a sphere sticks out
   int centres_moved = 0;                // inside: spheres whose centre moved inward so the minimum radius fits
   double reach = 1;                     // inside: the fraction of the volume balls of min_radius inside the mesh can reach
+  double default_reach = 1;             // inside: the reach of balls of T/4, to say what lowering the radius bought
+  double sample_precision = 0;          // 1 - |C xor T| / |T| on the fit's volume samples, of the layout kept
+  double largest_overlap = 0;           // no_overlap: max over pairs of r_i + r_j - d_ij, m (<= 0)
+  int no_overlap_shrunk = 0;            // no_overlap: spheres shrunk below min_radius to stop overlapping
+  double smallest_radius = 0;           // m, of the spheres kept
   std::string algorithm;                // as recorded in the clump file
 };
 
@@ -87,10 +95,14 @@ public:
   ClumpFitter& operator=(const ClumpFitter&) = delete;
 
   FitResult fit(int spheres) const;
+  // The greedy start alone (made exact as a fit is), unpolished: the baseline a fit never ends below.
+  FitResult greedy(int spheres) const;
   const FitOptions& options() const;
-  // The minimum radius fit(spheres) uses: options.min_radius when given, else T/4 lowered in
-  // x0.8 steps (not below two volume-sample spacings) until `spheres` candidate balls fit and
-  // balls that large can reach options.min_reach of the volume (a bone's shaft thinner than T/4).
+  // The minimum radius fit(spheres) uses: options.radius or options.min_radius when given, else
+  // T/4 lowered in x0.8 steps (not below two volume-sample spacings) until `spheres` candidate
+  // balls fit and balls that large can reach options.min_reach of the volume (a bone's shaft
+  // thinner than T/4), then lowered further, not below T/8, while each step reaches
+  // options.reach_step_gain more of the volume (a bean's thin rim).
   double min_radius_for(int spheres) const;
   // The fraction of the mesh's volume that balls of at least `radius` inside it can reach (the
   // union of every candidate ball that large, on the coverage samples).
@@ -98,8 +110,6 @@ public:
   const Mesh& mesh() const;
 
 private:
-  std::vector<FitStage> optimise(std::vector<double>& x, const std::vector<double>& lower,
-                                 const std::vector<double>& upper, int start, int first_stage) const;
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };

@@ -29,6 +29,8 @@ struct FitRecord {
   std::optional<bool> target_reached;  // -n auto: whether the count chosen reaches it
   bool allow_components = false;
   double min_radius = 0, containment_tolerance = 0;  // m, as used
+  double radius = 0;                   // m: every sphere's radius, 0 when each has its own
+  bool no_overlap = false;             // the spheres touch but do not overlap
   Containment containment = Containment::inside;
   double waviness_weight = 0, inertia_weight = 0;
   std::uint64_t seed = 0;
@@ -41,7 +43,7 @@ struct FitRecord {
   // The optimiser's history of the start kept.
   int evaluations = 0;
   double final_objective = 0, seconds = 0;
-  int start_kept = 0;  // 1 greedy, 2 k-means (0: not recorded)
+  int start_kept = 0;  // 1 greedy, 2 k-means, 3 the greedy start unpolished (0: not recorded)
   std::vector<FitStage> stages;
 };
 
@@ -54,5 +56,7 @@ FitRecord fit_record(const FitResult& r, const FitOptions& o);
 std::vector<std::string> fit_notes(const FitResult& r);
 
 const char* containment_name(Containment c);
+// The layout a fit kept, as the clump file names it: "greedy", "k-means", "greedy, unpolished" ("" for 0).
+const char* start_name(int start_kept);
 
 }  // namespace clumpkit::shape
