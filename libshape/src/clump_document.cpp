@@ -59,10 +59,11 @@ ClumpDocument fitted_clump_document(const Mesh& mesh, const FitResult& result, c
     doc.notes.push_back(fmt::format("minimum radius {:.4g} {}: lowered from the default T/4 ({:.4g} {}) so that {} "
                                     "spheres fit and reach the thin parts (balls of T/4 reach {:.1f} % of the volume, "
                                     "balls of this radius {:.1f} %; below {:.0f} %, or while a x0.8 step reaches {:.0f} % "
-                                    "more, not below T/8, it is lowered); it sets the DEM time step",
+                                    "more, not below T/8, it is lowered); the smallest sphere, {:.4g} {}, sets the DEM time step",
                                     result.min_radius / per_unit, to_string(unit), result.default_min_radius / per_unit,
                                     to_string(unit), result.spheres.size(), 100 * result.default_reach,
-                                    100 * result.reach, 100 * options.min_reach, 100 * options.reach_step_gain));
+                                    100 * result.reach, 100 * options.min_reach, 100 * options.reach_step_gain,
+                                    result.smallest_radius / per_unit, to_string(unit)));
   for (const std::string& note : fit_notes(result)) doc.notes.push_back(note);
   doc.source_mesh.file_units = to_string(unit);
   doc.source_mesh.properties = mesh_properties(mesh);

@@ -24,12 +24,7 @@ Mesh ellipsoid(double L, double W, double T) {
   return make_seed(s, {48, 32});
 }
 
-FitOptions quick() {
-  FitOptions o;
-  o.volume_samples = 15000;
-  o.surface_samples = 1500;
-  return o;
-}
+FitOptions quick() { return test::quick_fit(); }
 }  // namespace
 
 TEST(FitClump, EllipsoidInsideContainment) {

@@ -21,12 +21,7 @@ using namespace clumpkit::shape;
 namespace {
 constexpr double mm = 1e-3, pi = std::numbers::pi;
 
-FitOptions quick() {
-  FitOptions o;
-  o.volume_samples = 15000;
-  o.surface_samples = 1500;
-  return o;
-}
+FitOptions quick() { return test::quick_fit(); }
 
 Mesh ellipsoid() {
   SeedShape s;

@@ -21,12 +21,7 @@ using namespace clumpkit::shape;
 namespace {
 constexpr double mm = 1e-3;
 
-FitOptions quick() {
-  FitOptions o;
-  o.volume_samples = 15000;
-  o.surface_samples = 1500;
-  return o;
-}
+FitOptions quick() { return test::quick_fit(); }
 
 // Regular tetrahedron, corners (+-1 mm): extent 2 mm along every principal axis, so T/4 = 0.5 mm,
 // but its inradius is 0.577 mm: hardly any point lies 0.5 mm deep.

@@ -2,6 +2,7 @@
 // Small closed meshes with known mass properties, and scratch directories, for tests.
 #include "clumpkit/error.hpp"
 #include "clumpkit/shape/clump_document.hpp"
+#include "clumpkit/shape/fit_clump.hpp"
 #include "clumpkit/shape/mesh.hpp"
 
 #include <gtest/gtest.h>
@@ -31,6 +32,13 @@ shape::Mesh dumbbell();
 // Four overlapping spheres of distinct radii, no symmetry (distinct moments), density 1500: the
 // engines' and exporters' test clump.
 shape::ClumpDocument asymmetric_clump();
+// The fitter's defaults with fewer samples (15,000 volume, 1,500 surface): fits in a test's time.
+inline shape::FitOptions quick_fit() {
+  shape::FitOptions o;
+  o.volume_samples = 15000;
+  o.surface_samples = 1500;
+  return o;
+}
 // A fresh empty directory under the system temp dir, named after the running test.
 std::filesystem::path scratch_dir();
 // Writes text (or bytes) to a file.

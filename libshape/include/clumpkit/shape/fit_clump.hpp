@@ -8,9 +8,12 @@
 // smoothstep over the ball's edge of half-width eps, on stratified samples, d(q) is the soft-min
 // signed distance of the union at surface samples q, and G = I/V is the mass-normalised inertia
 // tensor. eps shrinks over four stages (4h, 2h, h, h/2, h the sample spacing); inside containment
-// is a growing exterior penalty, then an exact projection. The starts run in parallel and the
-// better is kept; spheres that cover little on their own can then be relocated (off by default).
-// See docs/fitting.md.
+// is a growing exterior penalty, then an exact projection, then a last stage with every sphere
+// maximal at its centre (r = exact distance + tol, centres optimised). The starts run in parallel
+// and the better is kept; spheres that cover little on their own can then be relocated (off by
+// default). The layout kept is the most precise on the samples of the polished fit, it with radii
+// grown to their room, and the greedy start unpolished: never below the greedy cover. Breakable
+// clumps (no_overlap) and one radius for all (radius) are options. See docs/fitting.md.
 #include "clumpkit/shape/mesh.hpp"
 #include "clumpkit/shape/sphere_union.hpp"
 
