@@ -70,10 +70,10 @@ TEST(FitLayouts, NoOverlapSpheresTouchButNeverOverlapAndTheUnionIsTheirSum) {
   EXPECT_NEAR(u.volume / v, 1, 1e-6);
   EXPECT_NEAR(sum.volume / v, 1, 1e-12);
   EXPECT_LT((u.inertia - sum.inertia).norm() / sum.inertia.norm(), 1e-5);
-  // A packing of disjoint balls fills less than a cover, but not far less.
+  // A packing of disjoint balls fills less than the greedy cover of overlapping ones, but not far less.
   const double p = precision_of(r.spheres, mesh);
   EXPECT_GT(p, 0.5);
-  EXPECT_LT(p, precision_of(fit_clump(mesh, 10, quick()).spheres, mesh));
+  EXPECT_LT(p, precision_of(ClumpFitter(mesh, quick()).greedy(10).spheres, mesh));
   EXPECT_NE(r.algorithm.find("no overlap"), std::string::npos) << r.algorithm;
 }
 
