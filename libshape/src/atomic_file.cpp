@@ -40,12 +40,16 @@ bool still_at_its_path(const ProtectedInput& input) {
 
 // Removes the `NAME.tmp.PID` files in `dir` left by writes whose process no longer exists (a
 // killed run): they are never an output, and would otherwise stay. Each directory is swept once
-// per process, at its first write, not at every frame written into it.
+// per process, at its first write, not at every frame written into it; the set of directories
+// swept is bounded (a long-lived process that writes into ever new directories forgets them, and
+// a directory swept again costs one listing).
 void remove_stale_temporaries(const std::filesystem::path& dir) {
+  constexpr std::size_t most_remembered = 4096;
   static std::mutex swept_mutex;
   static std::set<std::string> swept;
   {
     const std::lock_guard<std::mutex> lock(swept_mutex);
+    if (swept.size() >= most_remembered) swept.clear();
     if (!swept.insert(std::filesystem::absolute(dir).lexically_normal().string()).second) return;
   }
   std::error_code ec;
