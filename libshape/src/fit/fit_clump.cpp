@@ -125,14 +125,15 @@ struct ClumpFitter::Impl {
   void make_candidates();
   double checked_min_radius(const ClumpFitter& fitter, int n) const;
   LayoutBounds bounds(int n, double r_min) const;
+  std::vector<double> greedy_start(int n, double r_min, const LayoutBounds& b) const;
   std::vector<std::vector<double>> starts(int n, double r_min, const LayoutBounds& b) const;
   double final_objective(const std::vector<double>& x) const;
   std::vector<FitStage> optimise(std::vector<double>& x, const LayoutBounds& b, int start, int first_stage) const;
-  FitStage optimise_maximal(std::vector<double>& x, const LayoutBounds& b, int start) const;
+  FitStage optimise_maximal(std::vector<double>& x, const LayoutBounds& b) const;
   void polish_maximal(FitResult& result, const LayoutBounds& b, double r_min) const;
   void relocate(std::vector<double>& best_x, double& best, const LayoutBounds& b, double r_min, FitResult& result) const;
   void make_exact(std::vector<Sphere>& spheres, double r_min, FitResult& result) const;
-  void keep_best_layout(int n, double r_min, FitResult& result) const;
+  void keep_best_layout(const std::vector<double>& greedy, double r_min, FitResult& result) const;
   double sample_precision(const std::vector<Sphere>& spheres) const;
   std::string algorithm() const;
 };
@@ -266,7 +267,11 @@ double ClumpFitter::min_radius_for(int spheres) const {
   // Then the shape's own: lowered while a step reaches reach_step_gain more of the volume (each
   // step costs 20 % of the time step), not below T/8 by this rule.
   const double lowest = std::max(I.floor_radius, 0.5 * I.default_min_radius);
-  while (r * step >= lowest && reach(r * step) - reach(r) >= I.options.reach_step_gain) r *= step;
+  for (double here = reach(r); r * step >= lowest; r *= step) {
+    const double below = reach(r * step);
+    if (below - here < I.options.reach_step_gain) break;
+    here = below;
+  }
   return r;
 }
 
@@ -299,20 +304,20 @@ LayoutBounds ClumpFitter::Impl::bounds(int n, double r_min) const {
   return out;
 }
 
-// Two starts: the greedy cover (for disjoint spheres, the greedy packing), and k-means centres
-// with their inscribed radii.
+// The greedy start: the greedy cover, or for disjoint spheres the greedy packing.
+std::vector<double> ClumpFitter::Impl::greedy_start(int n, double r_min, const LayoutBounds& b) const {
+  if (!options.no_overlap) return b.clamped(fit::greedy_cover(candidates, covers, n, r_min, options.radius));
+  std::vector<double> x = fit::capped_packing(candidates, n, r_min, options.radius);
+  if (static_cast<int>(x.size() / 4) < n)
+    throw Error(fmt::format("only {} spheres of at least {:.4g} mm fit inside the mesh without overlapping, not {}: "
+                            "use fewer spheres or a smaller {}",
+                            x.size() / 4, r_min / mm, n, options.radius > 0 ? "--radius" : "--min-radius"));
+  return b.clamped(x);
+}
+
+// Two starts: the greedy start, and k-means centres with their inscribed radii.
 std::vector<std::vector<double>> ClumpFitter::Impl::starts(int n, double r_min, const LayoutBounds& b) const {
-  std::vector<std::vector<double>> out;
-  if (options.no_overlap) {
-    std::vector<double> x = fit::capped_packing(candidates, n, r_min, options.radius);
-    if (static_cast<int>(x.size() / 4) < n)
-      throw Error(fmt::format("only {} spheres of at least {:.4g} mm fit inside the mesh without overlapping, not {}: "
-                              "use fewer spheres or a smaller {}",
-                              x.size() / 4, r_min / mm, n, options.radius > 0 ? "--radius" : "--min-radius"));
-    out.push_back(b.clamped(x));
-  } else {
-    out.push_back(b.clamped(fit::greedy_cover(candidates, covers, n, r_min, options.radius)));
-  }
+  std::vector<std::vector<double>> out{greedy_start(n, r_min, b)};
   Random rng(options.seed + static_cast<std::uint64_t>(n));
   std::vector<double> x;
   for (const auto& c : fit::kmeans_centres(inside_points, n, rng))
@@ -399,7 +404,7 @@ std::vector<FitStage> ClumpFitter::Impl::optimise(std::vector<double>& x, const 
 // so its optimum has maximal spheres (as the greedy cover's); the stages before see the surface
 // only through samples, and their radii, cut back to the room afterwards, lost 1-4 % of the
 // volume (the sesame at N = 10: 0.697 on the samples before the cut, 0.658 after).
-FitStage ClumpFitter::Impl::optimise_maximal(std::vector<double>& x, const LayoutBounds& b, int start) const {
+FitStage ClumpFitter::Impl::optimise_maximal(std::vector<double>& x, const LayoutBounds& b) const {
   const auto t0 = Clock::now();
   const std::size_t n = x.size() / 4;
   struct Context {
@@ -408,7 +413,7 @@ FitStage ClumpFitter::Impl::optimise_maximal(std::vector<double>& x, const Layou
     std::vector<double> full;             // the 4N layout the centres make
     std::vector<Eigen::Vector3d> normals;  // grad sd at each centre
     std::vector<char> at_room;             // the radius is the room (not clamped to a bound)
-    int evaluations = 0, start = 0;
+    int evaluations = 0;
     nlopt_opt opt = nullptr;
     bool stopped = false;
     void spread(const double* centres) {
@@ -422,7 +427,7 @@ FitStage ClumpFitter::Impl::optimise_maximal(std::vector<double>& x, const Layou
       }
     }
   };
-  Context ctx{this, &b, x, std::vector<Eigen::Vector3d>(n), std::vector<char>(n), 0, start};
+  Context ctx{this, &b, x, std::vector<Eigen::Vector3d>(n), std::vector<char>(n)};
   constexpr double penalty = 1e4;  // the last stages' weight: binds only where a radius is held at r_min
   const auto objective = [](unsigned dimension, const double* xv, double* grad, void* data) -> double {
     auto* c = static_cast<Context*>(data);
@@ -473,7 +478,7 @@ void ClumpFitter::Impl::polish_maximal(FitResult& result, const LayoutBounds& b,
   if (!inside() || options.radius > 0 || options.no_overlap) return;
   std::vector<double> x;
   for (const auto& s : result.spheres) x.insert(x.end(), {s.centre.x(), s.centre.y(), s.centre.z(), s.radius});
-  const FitStage stage = optimise_maximal(x, b, result.start);
+  const FitStage stage = optimise_maximal(x, b);
   result.evaluations += stage.evaluations;
   std::vector<Sphere> polished = as_spheres(x);
   FitResult scratch;
@@ -575,12 +580,12 @@ void ClumpFitter::Impl::make_exact(std::vector<Sphere>& spheres, double r_min, F
         }
       contain();
     }
-    if (const double o = fit::largest_overlap(spheres); o > 0)
-      throw Error(fmt::format("{} spheres of radius {:.4g} mm do not fit inside the mesh without overlapping (the "
-                              "closest pair still overlaps by {:.3g} mm): use fewer spheres or a smaller --radius",
-                              spheres.size(), options.radius / mm, o / mm));
   }
   result.largest_overlap = fit::largest_overlap(spheres);
+  if (options.radius > 0 && result.largest_overlap > 0)
+    throw Error(fmt::format("{} spheres of radius {:.4g} mm do not fit inside the mesh without overlapping (the "
+                            "closest pair still overlaps by {:.3g} mm): use fewer spheres or a smaller --radius",
+                            spheres.size(), options.radius / mm, result.largest_overlap / mm));
   result.no_overlap_shrunk = static_cast<int>(std::count_if(
       spheres.begin(), spheres.end(), [&](const Sphere& s) { return s.radius < r_min * (1 - 1e-9); }));
 }
@@ -601,7 +606,7 @@ double ClumpFitter::Impl::sample_precision(const std::vector<Sphere>& spheres) c
 // The layout kept is the most precise on the samples among the polished fit, the polished fit
 // with every radius grown to its room inside the mesh, and the greedy start as it is: a whole-set
 // optimiser handed the greedy cover can then never end below it.
-void ClumpFitter::Impl::keep_best_layout(int n, double r_min, FitResult& result) const {
+void ClumpFitter::Impl::keep_best_layout(const std::vector<double>& greedy_x, double r_min, FitResult& result) const {
   result.sample_precision = sample_precision(result.spheres);
   const auto consider = [&](std::vector<Sphere> spheres, int start) {
     const double p = sample_precision(spheres);
@@ -616,7 +621,7 @@ void ClumpFitter::Impl::keep_best_layout(int n, double r_min, FitResult& result)
     consider(grown, result.start);
   }
   if (options.no_overlap) return;  // the packing start is not a cover; the polish is kept
-  std::vector<Sphere> greedy = as_spheres(fit::greedy_cover(candidates, covers, n, r_min, options.radius));
+  std::vector<Sphere> greedy = as_spheres(greedy_x);
   FitResult scratch;
   make_exact(greedy, r_min, scratch);
   consider(greedy, 3);
@@ -689,7 +694,7 @@ FitResult ClumpFitter::fit(int n) const {
   result.spheres = as_spheres(best_x);
   I.make_exact(result.spheres, r_min, result);
   I.polish_maximal(result, bounds, r_min);
-  I.keep_best_layout(n, r_min, result);
+  I.keep_best_layout(starts.front(), r_min, result);
   result.max_protrusion = std::max(0.0, max_protrusion(*I.oracle, result.spheres));
   result.smallest_radius = std::min_element(result.spheres.begin(), result.spheres.end(), [](const Sphere& a, const Sphere& b) {
                              return a.radius < b.radius;
@@ -707,7 +712,7 @@ FitResult ClumpFitter::greedy(int n) const {
   result.default_min_radius = I.radius_given ? r_min : I.default_min_radius;
   result.containment_tolerance = I.tolerance();
   if (I.inside()) result.reach = reach(r_min);
-  result.spheres = as_spheres(I.starts(n, r_min, I.bounds(n, r_min)).front());
+  result.spheres = as_spheres(I.greedy_start(n, r_min, I.bounds(n, r_min)));
   I.make_exact(result.spheres, r_min, result);
   result.sample_precision = I.sample_precision(result.spheres);
   result.max_protrusion = std::max(0.0, max_protrusion(*I.oracle, result.spheres));
