@@ -54,15 +54,16 @@ find_package(OpenMP REQUIRED)
 find_package(EXPAT REQUIRED)
 find_package(ZLIB REQUIRED)
 
+add_subdirectory(libcore)
 add_subdirectory(libshape)
 add_subdirectory(libdem)
 add_subdirectory(libstudy)
 add_subdirectory(tools)
 
-# The libraries as a CMake package: find_package(clumpkit) and clumpkit::shape, ::dem, ::study.
+# The libraries as a CMake package: find_package(clumpkit) and clumpkit::core, ::shape, ::dem, ::study.
 include(CMakePackageConfigHelpers)
-install(TARGETS clumpkit_shape clumpkit_dem clumpkit_study EXPORT clumpkitTargets ARCHIVE DESTINATION lib)
-install(DIRECTORY libshape/include/ libdem/include/ libstudy/include/ DESTINATION include)
+install(TARGETS clumpkit_core clumpkit_shape clumpkit_dem clumpkit_study EXPORT clumpkitTargets ARCHIVE DESTINATION lib)
+install(DIRECTORY libcore/include/ libshape/include/ libdem/include/ libstudy/include/ DESTINATION include)
 install(EXPORT clumpkitTargets NAMESPACE clumpkit:: DESTINATION lib/cmake/clumpkit)
 configure_package_config_file(cmake/clumpkitConfig.cmake.in ${CMAKE_BINARY_DIR}/clumpkitConfig.cmake INSTALL_DESTINATION lib/cmake/clumpkit)
 write_basic_package_version_file(${CMAKE_BINARY_DIR}/clumpkitConfigVersion.cmake COMPATIBILITY SameMinorVersion)

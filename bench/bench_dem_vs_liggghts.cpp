@@ -5,10 +5,10 @@
 // one and two threads and for LIGGGHTS on one and two MPI processes.
 //
 //   bench_dem_vs_liggghts CLUMP.json [--clumps N] [--pour S] [--settle S] [--ours-only T] [--sort-every K] [--dir D]
-#include "clumpkit/dem/insertion.hpp"
-#include "clumpkit/dem/neighbour_list.hpp"
-#include "clumpkit/dem/piling_liggghts.hpp"
-#include "clumpkit/dem/step.hpp"
+#include "clumpkit/dem/engine/insertion.hpp"
+#include "clumpkit/dem/engine/neighbour_list.hpp"
+#include "clumpkit/dem/liggghts/piling_liggghts.hpp"
+#include "clumpkit/dem/engine/step.hpp"
 #include "clumpkit/shape/clump_file.hpp"
 
 #include <fmt/format.h>

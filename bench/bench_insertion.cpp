@@ -2,8 +2,8 @@
 // against the all-pairs test it replaced (every trial against every sphere placed), on the
 // laboratory box's charge of the paper's 9-sphere seed, timed in one run; both must place the
 // same bodies in the same places. Usage: bench_insertion CLUMP.json [SCALE ...] (default 0.4 0.6 1.0)
-#include "clumpkit/dem/insertion.hpp"
-#include "clumpkit/dem/piling.hpp"
+#include "clumpkit/dem/engine/insertion.hpp"
+#include "clumpkit/dem/piling/piling.hpp"
 #include "clumpkit/shape/clump_file.hpp"
 
 #include <fmt/format.h>

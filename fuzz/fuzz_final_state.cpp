@@ -4,8 +4,8 @@
 // A clumpkit::Error is the reader refusing the file; anything else is a defect.
 #include "fuzz_input.hpp"
 
-#include "clumpkit/dem/piling.hpp"
-#include "clumpkit/dem/piling_readout.hpp"
+#include "clumpkit/dem/piling/piling.hpp"
+#include "clumpkit/dem/piling/piling_readout.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   return clumpkit::fuzz::read_as_file(data, size, "final.dump", [](const auto& path) {

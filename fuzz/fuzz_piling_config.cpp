@@ -3,7 +3,7 @@
 // file; anything else is a defect.
 #include "fuzz_input.hpp"
 
-#include "clumpkit/dem/piling.hpp"
+#include "clumpkit/dem/piling/piling.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   return clumpkit::fuzz::read_as_file(data, size, "pile.toml",

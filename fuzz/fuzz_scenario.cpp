@@ -2,7 +2,7 @@
 // reader refusing the file; anything else is a defect.
 #include "fuzz_input.hpp"
 
-#include "clumpkit/dem/scenario.hpp"
+#include "clumpkit/dem/scenario/scenario.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   return clumpkit::fuzz::read_as_file(data, size, "scenario.toml",

@@ -1,9 +1,5 @@
 add_library(clumpkit_shape
-  src/atomic_file.cpp
-  src/value_text.cpp
   src/fit_ladder.cpp
-  src/input_file.cpp
-  src/progress.cpp
   src/units.cpp
   src/mesh.cpp
   src/mesh_load.cpp
@@ -24,6 +20,8 @@ add_library(clumpkit_shape
   src/surface_samples.cpp
   src/fit/fit_objective.cpp
   src/fit/fit_clump.cpp
+  src/fit/fit_optimise.cpp
+  src/fit/fit_polish.cpp
   src/fit/fit_starts.cpp
   src/fit/fit_constraints.cpp
   src/fit/fit_auto.cpp
@@ -46,5 +44,5 @@ add_library(clumpkit::shape ALIAS clumpkit_shape)
 target_include_directories(clumpkit_shape PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 set_target_properties(clumpkit_shape PROPERTIES EXPORT_NAME shape)
 target_link_libraries(clumpkit_shape
-  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
+  PUBLIC clumpkit::core Eigen3::Eigen nlohmann_json::nlohmann_json
   PRIVATE CGAL::CGAL assimp::assimp ${CLUMPKIT_NLOPT} fmt::fmt OpenMP::OpenMP_CXX)

@@ -7,4 +7,4 @@ add_library(clumpkit_study src/statistics.cpp src/design.cpp src/response_surfac
 add_library(clumpkit::study ALIAS clumpkit_study)
 target_include_directories(clumpkit_study PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 set_target_properties(clumpkit_study PROPERTIES EXPORT_NAME study)
-target_link_libraries(clumpkit_study PUBLIC clumpkit::dem clumpkit::shape PRIVATE Boost::headers fmt::fmt nlohmann_json::nlohmann_json ${CLUMPKIT_NLOPT})
+target_link_libraries(clumpkit_study PUBLIC clumpkit::core clumpkit::dem clumpkit::shape PRIVATE Boost::headers fmt::fmt nlohmann_json::nlohmann_json ${CLUMPKIT_NLOPT})

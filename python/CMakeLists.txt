@@ -12,7 +12,7 @@ endif()
 
 set(package_dir ${CMAKE_BINARY_DIR}/python/clumpkit)
 pybind11_add_module(_clumpkit MODULE NO_EXTRAS src/module.cpp src/bind_mesh.cpp src/bind_clump.cpp src/bind_pile.cpp)
-target_link_libraries(_clumpkit PRIVATE clumpkit::shape clumpkit::dem clumpkit::study fmt::fmt)
+target_link_libraries(_clumpkit PRIVATE clumpkit::core clumpkit::shape clumpkit::dem clumpkit::study fmt::fmt)
 set_target_properties(_clumpkit PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${package_dir})
 
 file(GLOB package_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/clumpkit/*.py)

@@ -14,6 +14,8 @@ function(clumpkit_test name label)
   gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
 endfunction()
 
+clumpkit_test(core_tests unit core/atomic_file_test.cpp)
+
 clumpkit_test(shape_mesh_tests unit
   shape/mesh_properties_test.cpp
   shape/principal_frame_test.cpp
@@ -21,8 +23,7 @@ clumpkit_test(shape_mesh_tests unit
   shape/mesh_health_test.cpp
   shape/mesh_repair_test.cpp
   shape/seed_shapes_test.cpp
-  shape/sphere_union_test.cpp
-  shape/atomic_file_test.cpp)
+  shape/sphere_union_test.cpp)
 target_link_libraries(shape_mesh_tests PRIVATE OpenMP::OpenMP_CXX)
 
 clumpkit_test(shape_fit_tests unit
@@ -59,3 +60,9 @@ add_dependencies(bad_input_tests clumpkit)
 # Another project links the installed libraries (find_package(clumpkit)).
 add_test(NAME Package.AConsumerProjectLinksTheInstalledLibraries COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/consumer/check ${CMAKE_BINARY_DIR})
 set_tests_properties(Package.AConsumerProjectLinksTheInstalledLibraries PROPERTIES LABELS package)
+
+# The libraries' functions read as the procedure they implement: none over 80 lines but a hot
+# loop argued with its benchmark (scripts/long-functions).
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME Style.NoLibraryFunctionIsOver80Lines COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/long-functions)
+set_tests_properties(Style.NoLibraryFunctionIsOver80Lines PROPERTIES LABELS unit)

@@ -18,5 +18,5 @@ add_executable(clumpkit
   report.cpp
 )
 target_compile_definitions(clumpkit PRIVATE CLUMPKIT_VERSION="${PROJECT_VERSION}")
-target_link_libraries(clumpkit PRIVATE clumpkit::shape clumpkit::dem clumpkit::study CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)
+target_link_libraries(clumpkit PRIVATE clumpkit::core clumpkit::shape clumpkit::dem clumpkit::study CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)
 install(TARGETS clumpkit RUNTIME DESTINATION bin)

@@ -6,7 +6,7 @@
 #include "cli.hpp"
 #include "progress_line.hpp"
 #include "clumpkit/atomic_file.hpp"
-#include "clumpkit/dem/seed_meter.hpp"
+#include "clumpkit/dem/meter/seed_meter.hpp"
 #include "clumpkit/error.hpp"
 #include "clumpkit/shape/clump_file.hpp"
 #include "clumpkit/shape/mesh_io.hpp"

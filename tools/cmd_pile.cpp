@@ -1,8 +1,8 @@
 // clumpkit pile CLUMP.json [--config FILE.toml] [--scale S] [--engine native|liggghts] [--np K] [-o DIR] [--resume]
 #include "cli.hpp"
 #include "clumpkit/atomic_file.hpp"
-#include "clumpkit/dem/pile.hpp"
-#include "clumpkit/dem/piling.hpp"
+#include "clumpkit/dem/piling/pile.hpp"
+#include "clumpkit/dem/piling/piling.hpp"
 #include "clumpkit/shape/clump_file.hpp"
 #include "pile_run.hpp"
 #include "progress_line.hpp"

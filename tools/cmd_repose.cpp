@@ -2,7 +2,7 @@
 // The piling read-out of any engine's final state (a clumpkit VTP frame, a LIGGGHTS dump). Given a
 // pile's directory, or a file inside one, the box and read-out are the pile's own (its pile.toml).
 #include "cli.hpp"
-#include "clumpkit/dem/piling_readout.hpp"
+#include "clumpkit/dem/piling/piling_readout.hpp"
 #include "clumpkit/error.hpp"
 #include "clumpkit/shape/clump_file.hpp"
 #include "pile_run.hpp"

@@ -1,7 +1,7 @@
 // clumpkit run SCENARIO.toml [-o DIR]
 #include "cli.hpp"
 #include "progress_line.hpp"
-#include "clumpkit/dem/scenario.hpp"
+#include "clumpkit/dem/scenario/scenario.hpp"
 
 #include <fmt/format.h>
 

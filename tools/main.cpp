@@ -122,7 +122,7 @@ int main(int argc, char** argv) {
   CLI::App app{"clumpkit: multi-sphere clumps for DEM, from a seed mesh to the DEM codes"};
   app.set_version_flag("--version", std::string("clumpkit ") + CLUMPKIT_VERSION);
   app.require_subcommand(1);
-  clumpkit::set_progress_sink(clumpkit::cli::print_progress);
+  const clumpkit::ProgressScope progress(clumpkit::cli::print_progress);  // this command's progress lines on stderr
   clumpkit::cli::Status status;
   clumpkit::cli::add_mesh_command(app, status);
   clumpkit::cli::add_fit_command(app, status);

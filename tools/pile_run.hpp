@@ -1,8 +1,8 @@
 #pragma once
 // Terminal pieces shared by `clumpkit pile`, `repose`, `study` and `calibrate`: the progress
 // line of a pile, the read-out in lines, the range check of --scale, the measured values.
-#include "clumpkit/dem/pile.hpp"
-#include "clumpkit/dem/piling.hpp"
+#include "clumpkit/dem/piling/pile.hpp"
+#include "clumpkit/dem/piling/piling.hpp"
 #include "clumpkit/study/statistics.hpp"
 
 #include <filesystem>

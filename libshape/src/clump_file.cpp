@@ -310,7 +310,8 @@ ClumpMetrics metrics_from_json(const nlohmann::json& j) {
   return m;
 }
 
-ClumpDocument document_from_json(const nlohmann::json& j, const std::string& where) {
+// The file's format and version: a clumpkit clump file no newer than this clumpkit reads.
+void check_format(const nlohmann::json& j, const std::string& where) {
   if (!j.is_object() || j.value("format", "") != "clumpkit-clump")
     throw Error(where + " is not a clumpkit clump file (no \"format\": \"clumpkit-clump\"); to bring in another "
                         "tool's clump use `clumpkit import`");
@@ -323,6 +324,10 @@ ClumpDocument document_from_json(const nlohmann::json& j, const std::string& whe
     throw Error(fmt::format("{} is clump file version {}, newer than this clumpkit reads ({}); upgrade clumpkit",
                             where, version, clump_file_version));
   if (version < 1) throw Error(fmt::format("{} has an invalid version {}", where, version));
+}
+
+// The body-frame spheres [x, y, z, r]: finite, with positive radii.
+std::vector<Sphere> spheres_from_json(const nlohmann::json& j, const std::string& where) {
   if (!j.contains("spheres") || !j["spheres"].is_array() || j["spheres"].empty())
     throw Error(where + ": \"spheres\" must be a non-empty list of [x, y, z, r]");
   std::vector<Sphere> body;
@@ -339,6 +344,14 @@ ClumpDocument document_from_json(const nlohmann::json& j, const std::string& whe
     if (!(v[3] > 0)) throw Error(fmt::format("{}: sphere {} has radius {} (must be positive)", where, i, v[3]));
     body.push_back({{v[0], v[1], v[2]}, v[3]});
   }
+  return body;
+}
+
+// The clump of the spheres as written, and body_from_mesh after it. The union is recomputed from
+// the body-frame spheres: a file in its canonical frame keeps its numbers bit for bit
+// (canonical_clump leaves such spheres where they are), a hand-edited one is re-framed, and
+// body_from_mesh follows: x' = Rc (R x_mesh + t) + tc.
+Clump framed_clump(const nlohmann::json& j, const std::vector<Sphere>& body, const std::string& where) {
   Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
   Eigen::Vector3d t = Eigen::Vector3d::Zero();
   if (j.contains("body_from_mesh")) {
@@ -347,54 +360,67 @@ ClumpDocument document_from_json(const nlohmann::json& j, const std::string& whe
     if ((R * R.transpose() - Eigen::Matrix3d::Identity()).norm() > 1e-6 || R.determinant() < 0)
       throw Error(where + ": body_from_mesh.rotation is not a rotation matrix");
   }
-  // Recompute the union from the body-frame spheres as written: a file in its canonical frame
-  // keeps its numbers bit for bit (canonical_clump leaves such spheres where they are), a
-  // hand-edited one is re-framed, and body_from_mesh follows: x' = Rc (R x_mesh + t) + tc.
-  ClumpDocument doc;
-  doc.clump = canonical_clump(body);
-  doc.clump.translation = doc.clump.rotation * t + doc.clump.translation;
-  doc.clump.rotation = doc.clump.rotation * R;
-  // A number the file must hold, bounded by its kind (clumpkit/bounds.hpp).
-  const auto number = [&](const nlohmann::json& v, const Bound& b, const std::string& key) {
-    if (!v.is_number()) throw Error(fmt::format("{}: {} must be a number", where, key));
-    return checked(v.get<double>(), b, where + ": " + key);
-  };
-  // A section of the wrong kind is a damaged file, not one to read around.
+  Clump clump = canonical_clump(body);
+  clump.translation = clump.rotation * t + clump.translation;
+  clump.rotation = clump.rotation * R;
+  return clump;
+}
+
+// A section of the wrong kind is a damaged file, not one to read around.
+void check_sections(const nlohmann::json& j, const std::string& where) {
   for (const char* key : {"mass_properties", "metrics", "time_step", "body_from_mesh", "source_mesh", "fit"})
     if (j.contains(key) && !j[key].is_object())
       throw Error(fmt::format("{}: \"{}\" must be an object (a {{...}} section), not {}", where, key, j[key].type_name()));
   if (j.contains("notes") && (!j["notes"].is_array() || !std::all_of(j["notes"].begin(), j["notes"].end(), [](const auto& n) { return n.is_string(); })))
     throw Error(fmt::format("{}: \"notes\" must be a list of strings", where));
+}
+
+// A number the file must hold, bounded by its kind (clumpkit/bounds.hpp).
+double bounded_number(const nlohmann::json& v, const Bound& b, const std::string& key, const std::string& where) {
+  if (!v.is_number()) throw Error(fmt::format("{}: {} must be a number", where, key));
+  return checked(v.get<double>(), b, where + ": " + key);
+}
+
+// The metrics section, within its ranges. Metrics of other spheres (edited after the fit) are
+// dropped; metrics with no stamp (a file of a clumpkit before the stamp, or made by hand) are
+// kept, and both said.
+void read_metrics(const nlohmann::json& j, const std::string& where, ClumpDocument& doc) {
+  if (!j.contains("metrics") || !j["metrics"].is_object()) return;
+  try {
+    doc.metrics = metrics_from_json(j["metrics"]);
+  } catch (const nlohmann::json::exception&) {
+    throw Error(where + ": the \"metrics\" section is malformed; recompute it with `clumpkit info FILE --against MESH`");
+  } catch (const Error& e) {
+    throw Error(fmt::format("{}: {}; recompute the metrics with `clumpkit info FILE --against MESH`", where, e.what()));
+  }
+  const auto& stamp = j["metrics"];
+  if (!stamp.contains("spheres_hash")) {
+    doc.notes.push_back(unstamped_metrics_note);
+  } else if (stamp["spheres_hash"] != spheres_hash(j["spheres"])) {
+    doc.metrics.reset();
+    doc.notes.push_back(stale_metrics_note);
+  }
+}
+
+ClumpDocument document_from_json(const nlohmann::json& j, const std::string& where) {
+  check_format(j, where);
+  const std::vector<Sphere> body = spheres_from_json(j, where);
+  ClumpDocument doc;
+  doc.clump = framed_clump(j, body, where);
+  check_sections(j, where);
   double density = 1000;
   if (j.contains("mass_properties") && j["mass_properties"].contains("density"))
-    density = number(j["mass_properties"]["density"], density_bound, "mass_properties.density");
+    density = bounded_number(j["mass_properties"]["density"], density_bound, "mass_properties.density", where);
   doc.clump.density = density;
   if (j.contains("particle_mass") && !j["particle_mass"].is_null())
-    doc.particle_mass = number(j["particle_mass"], particle_mass_bound, "particle_mass");
-  if (j.contains("metrics") && j["metrics"].is_object()) {
-    try {
-      doc.metrics = metrics_from_json(j["metrics"]);
-    } catch (const nlohmann::json::exception&) {
-      throw Error(where + ": the \"metrics\" section is malformed; recompute it with `clumpkit info FILE --against MESH`");
-    } catch (const Error& e) {
-      throw Error(fmt::format("{}: {}; recompute the metrics with `clumpkit info FILE --against MESH`", where, e.what()));
-    }
-    // Metrics of other spheres (edited after the fit) are dropped; metrics with no stamp (a file
-    // of a clumpkit before the stamp, or made by hand) are kept within their ranges, and both said.
-    const auto& stamp = j["metrics"];
-    if (!stamp.contains("spheres_hash")) {
-      doc.notes.push_back(unstamped_metrics_note);
-    } else if (stamp["spheres_hash"] != spheres_hash(j["spheres"])) {
-      doc.metrics.reset();
-      doc.notes.push_back(stale_metrics_note);
-    }
-  }
+    doc.particle_mass = bounded_number(j["particle_mass"], particle_mass_bound, "particle_mass", where);
+  read_metrics(j, where, doc);
   if (j.contains("time_step") && j["time_step"].contains("material")) {
     const auto& m = j["time_step"]["material"];
     if (m.contains("shear_modulus"))
-      doc.material.shear_modulus = number(m["shear_modulus"], shear_modulus_bound, "time_step.material.shear_modulus");
+      doc.material.shear_modulus = bounded_number(m["shear_modulus"], shear_modulus_bound, "time_step.material.shear_modulus", where);
     if (m.contains("poisson_ratio"))
-      doc.material.poisson_ratio = number(m["poisson_ratio"], poisson_ratio_bound, "time_step.material.poisson_ratio");
+      doc.material.poisson_ratio = bounded_number(m["poisson_ratio"], poisson_ratio_bound, "time_step.material.poisson_ratio", where);
   }
   if (j.contains("notes") && j["notes"].is_array())
     for (const auto& n : j["notes"])

@@ -139,25 +139,16 @@ void check_stl_size(const std::filesystem::path& path, std::uintmax_t size) {
                             "it is cut short or not an STL (export it again)", path.string(), triangles, needed, size));
 }
 
-}  // namespace
-
-Mesh load_mesh(const std::filesystem::path& path, LengthUnit unit, LoadReport* report) {
-  Assimp::Importer importer;
-  check_file(path, importer);
-  const std::string ext = lower(path.extension().string());
-  if (ext == ".ply") check_ply(path, std::filesystem::file_size(path));
-  if (ext == ".off") check_off_counts(path, std::filesystem::file_size(path));
-  if (ext == ".stl") check_stl_size(path, std::filesystem::file_size(path));
-  protect_input(path);
+// The scene assimp reads, validated first (ValidateDataStructure turns bad indices and short
+// arrays of a broken file into an error instead of a crash in the steps after it), triangulated
+// and flattened. A reader can flag a mesh as holding polygons it does not hold (a malformed ASCII
+// PLY, found by fuzzing: fuzz/corpus/mesh/assimp-ply-flags.ply, whose broken last face has no
+// vertices); Triangulate then aborts on an assertion, so the flags are set from the faces
+// themselves before the other steps run.
+const aiScene* read_scene(Assimp::Importer& importer, const std::filesystem::path& path) {
   importer.SetPropertyBool(AI_CONFIG_PP_PTV_NORMALIZE, false);
-  // ValidateDataStructure runs first: it turns bad indices and short arrays of a broken file into
-  // an error instead of a crash in the steps after it.
   const aiScene* scene = importer.ReadFile(path.string(), aiProcess_ValidateDataStructure);
   if (scene) {
-    // A reader can flag a mesh as holding polygons it does not hold (a malformed ASCII PLY, found
-    // by fuzzing: fuzz/corpus/mesh/assimp-ply-flags.ply, whose broken last face has no vertices);
-    // Triangulate then aborts on an assertion.
-    // The flags are set from the faces themselves before the other steps run.
     for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
       aiMesh* am = scene->mMeshes[m];
       unsigned types = 0;
@@ -179,11 +170,12 @@ Mesh load_mesh(const std::filesystem::path& path, LengthUnit unit, LoadReport* r
   if (!scene)
     throw Error(fmt::format("cannot read '{}' as a mesh: {}; check that the file is a valid mesh of its format",
                             path.string(), importer.GetErrorString()));
+  return scene;
+}
 
-  LoadReport local;
-  LoadReport& rep = report ? *report : local;
-  rep = LoadReport{};
-  const double s = metres_per(unit);
+// Every mesh of the scene as one: vertices in metres welded at exactly equal positions, the
+// triangles kept, points and lines counted in `rep` and dropped.
+Mesh welded_triangles(const aiScene* scene, double metres, const std::filesystem::path& path, LoadReport& rep) {
   Mesh mesh;
   std::map<std::array<double, 3>, int> index_of;  // exact-position welding
   for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
@@ -194,7 +186,7 @@ Mesh load_mesh(const std::filesystem::path& path, LengthUnit unit, LoadReport* r
       if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
         throw Error(fmt::format("'{}': vertex {} has a non-finite coordinate ({}, {}, {}); the file is corrupt, "
                                 "re-export it", path.string(), v, p.x, p.y, p.z));
-      const std::array<double, 3> key{p.x * s, p.y * s, p.z * s};
+      const std::array<double, 3> key{p.x * metres, p.y * metres, p.z * metres};
       auto [it, inserted] = index_of.try_emplace(key, static_cast<int>(mesh.vertices.size()));
       if (inserted) mesh.vertices.emplace_back(key[0], key[1], key[2]);
       else ++rep.merged_vertices;
@@ -213,13 +205,11 @@ Mesh load_mesh(const std::filesystem::path& path, LengthUnit unit, LoadReport* r
       mesh.faces.push_back({remap[face.mIndices[0]], remap[face.mIndices[1]], remap[face.mIndices[2]]});
     }
   }
-  rep.input_faces = mesh.faces.size();
-  if (rep.dropped_primitives > 0)
-    rep.warnings.push_back(fmt::format("ignored {} point or line primitives", rep.dropped_primitives));
-  if (mesh.faces.empty())
-    throw Error(fmt::format("'{}' holds no triangle faces ({} vertices, {} meshes); a solid needs a closed "
-                            "surface of faces", path.string(), mesh.vertices.size(), scene->mNumMeshes));
-  // Drop vertices no face uses, so the mesh is exactly its faces.
+  return mesh;
+}
+
+// The mesh without the vertices no face uses, so that it is exactly its faces.
+Mesh without_unused_vertices(Mesh mesh) {
   std::vector<int> used(mesh.vertices.size(), -1);
   Mesh compact;
   for (auto& f : mesh.faces)
@@ -231,6 +221,31 @@ Mesh load_mesh(const std::filesystem::path& path, LengthUnit unit, LoadReport* r
       i = used[i];
     }
   compact.faces = std::move(mesh.faces);
+  return compact;
+}
+
+}  // namespace
+
+Mesh load_mesh(const std::filesystem::path& path, LengthUnit unit, LoadReport* report) {
+  Assimp::Importer importer;
+  check_file(path, importer);
+  const std::string ext = lower(path.extension().string());
+  if (ext == ".ply") check_ply(path, std::filesystem::file_size(path));
+  if (ext == ".off") check_off_counts(path, std::filesystem::file_size(path));
+  if (ext == ".stl") check_stl_size(path, std::filesystem::file_size(path));
+  protect_input(path);
+  const aiScene* scene = read_scene(importer, path);
+  LoadReport local;
+  LoadReport& rep = report ? *report : local;
+  rep = LoadReport{};
+  Mesh mesh = welded_triangles(scene, metres_per(unit), path, rep);
+  rep.input_faces = mesh.faces.size();
+  if (rep.dropped_primitives > 0)
+    rep.warnings.push_back(fmt::format("ignored {} point or line primitives", rep.dropped_primitives));
+  if (mesh.faces.empty())
+    throw Error(fmt::format("'{}' holds no triangle faces ({} vertices, {} meshes); a solid needs a closed "
+                            "surface of faces", path.string(), mesh.vertices.size(), scene->mNumMeshes));
+  Mesh compact = without_unused_vertices(std::move(mesh));
   if (auto w = implausible_size_warning(compact, unit); !w.empty()) rep.warnings.push_back(std::move(w));
   return compact;
 }

@@ -171,36 +171,27 @@ Factor parse_factor(const std::string& text, const dem::PilingConfig& base) {
   return f;
 }
 
-CalibrationResult run_calibration(const CalibrationSpec& spec, const shape::Clump& clump, const PileRunner& runner_in,
-                                  const std::function<void(const CalibrationProgress&)>& progress) {
-  const auto say = [&](const std::string& m) {
-    if (progress) progress({m});
-  };
-  CalibrationResult out;
-  out.factors = spec.factors.empty() ? default_calibration_factors() : spec.factors;
-  out.design = spec.design;
-  const int k = static_cast<int>(out.factors.size());
+namespace {
+
+// The spec's settings, refused before any pile: factors given twice or out of their keys'
+// ranges, angles outside [0, 90], a bulk density not positive, fewer than 2 confirmations.
+void check_calibration_spec(const CalibrationSpec& spec, const std::vector<Factor>& factors) {
   std::set<std::string> keys;
-  for (const Factor& f : out.factors) {
+  for (const Factor& f : factors) {
     if (!keys.insert(f.key).second) throw Error(fmt::format("factor {} is given twice", f.key));
     check_factor(f, spec.config);
   }
   for (const auto& [m, what] : {std::pair{spec.internal, "the measured internal angle"}, std::pair{spec.external, "the measured external angle"}})
     if (!(m.mean >= 0 && m.mean <= 90)) throw Error(fmt::format("{} must be an angle in [0, 90] degrees", what));
-  const bool with_bulk = std::isfinite(spec.bulk.mean);
-  if (with_bulk && !(spec.bulk.mean > 0)) throw Error("the measured bulk density must be positive, in kg/m^3");
+  if (std::isfinite(spec.bulk.mean) && !(spec.bulk.mean > 0)) throw Error("the measured bulk density must be positive, in kg/m^3");
   if (spec.confirmations < 2) throw Error("use at least 2 confirmation piles (a CI needs two)");
   if (!(spec.tolerance > 0)) throw Error("the tolerance must be positive");
-  const auto coded = design_points(spec.design, k);  // throws for a design too small for the surface
-  dem::PilingConfig base = spec.config;
-  base.threads = threads_per_pile(base.threads, spec.piles.jobs);
-  dem::plan_piling(base, clump);  // a box too small for the seeds, before any pile
-  const PileRunner runner = runner_in ? runner_in : [&](const std::vector<PileJob>& jobs) {
-    return run_pile_jobs(jobs, spec.piles, say);
-  };
+}
 
-  // The design: one pile per run, each with an insertion seed of its own (the centre's
-  // replicates are real repeats, not one pile three times).
+// The design: one pile per run, each with an insertion seed of its own (the centre's
+// replicates are real repeats, not one pile three times).
+std::vector<PileJob> design_jobs(const CalibrationSpec& spec, const dem::PilingConfig& base, const shape::Clump& clump,
+                                 const std::vector<std::vector<double>>& coded, CalibrationResult& out) {
   std::vector<PileJob> jobs;
   for (std::size_t r = 0; r < coded.size(); ++r) {
     CalibrationRun run;
@@ -215,24 +206,21 @@ CalibrationResult run_calibration(const CalibrationSpec& spec, const shape::Clum
     jobs.push_back(std::move(job));
     out.runs.push_back(std::move(run));
   }
-  say(fmt::format("{} over {} factor{}: {} runs ({} at the centre)", design_name(spec.design), k, k > 1 ? "s" : "", coded.size(),
-                  spec.design.centre_points));
-  auto piles = runner(jobs);
-  const auto pending = [&](const std::vector<PileJob>& js, const std::vector<dem::ReposeResult>& ps) {
-    out.pending = pending_decks(js, ps);
-    if (!out.pending.empty())
-      say(fmt::format("{} of {} piles are decks not yet run: run them (run-decks.sh), then collect again", out.pending.size(), ps.size()));
-    return !out.pending.empty();
-  };
-  if (pending(jobs, piles)) return out;
+  return jobs;
+}
+
+// The design's piles into its runs, the failed ones listed.
+void keep_design_piles(std::vector<dem::ReposeResult>& piles, CalibrationResult& out) {
   for (std::size_t r = 0; r < piles.size(); ++r) {
     out.runs[r].pile = std::move(piles[r]);
     if (out.runs[r].pile.failed)
       out.failed.push_back(fmt::format("design run {} ({}): {}", r + 1, factor_values(out.factors, out.runs[r].natural),
                                        out.runs[r].pile.notes.empty() ? "failed" : out.runs[r].pile.notes.back()));
   }
+}
 
-  // The surfaces.
+// The quadratic surface of each response over the coded design.
+void fit_surfaces(const CalibrationSpec& spec, const std::vector<std::vector<double>>& coded, CalibrationResult& out) {
   const auto column = [&](double (CalibrationRun::*get)() const) {
     std::vector<double> v;
     for (const auto& r : out.runs) v.push_back((r.*get)());
@@ -248,9 +236,12 @@ CalibrationResult run_calibration(const CalibrationSpec& spec, const shape::Clum
   };
   add("internal angle", "°", spec.internal, 1 / spec.tolerance, &CalibrationRun::internal, "internal-angle");
   add("external angle", "°", spec.external, 1 / spec.tolerance, &CalibrationRun::external, "external-angle");
-  if (with_bulk) add("bulk density", "kg/m³", spec.bulk, 1 / (spec.bulk_tolerance * spec.bulk.mean), &CalibrationRun::bulk, "bulk-density");
+  if (std::isfinite(spec.bulk.mean))
+    add("bulk density", "kg/m³", spec.bulk, 1 / (spec.bulk_tolerance * spec.bulk.mean), &CalibrationRun::bulk, "bulk-density");
+}
 
-  // The optimum inside the box, and what holds it there.
+// The optimum inside the box, each response's reach over it, and the factors held at an end.
+void find_optimum(const CalibrationSpec& spec, const std::vector<std::vector<double>>& coded, CalibrationResult& out) {
   const Objective objective{&out.responses};
   out.optimum_coded = minimise(objective, coded, out.objective);
   for (Response& r : out.responses) find_reach(r, coded);
@@ -263,7 +254,7 @@ CalibrationResult run_calibration(const CalibrationSpec& spec, const shape::Clum
   }
   std::vector<double> g;
   objective(out.optimum_coded, &g);
-  for (int i = 0; i < k; ++i) {
+  for (std::size_t i = 0; i < out.factors.size(); ++i) {
     const int end = held_at_end(out.optimum_coded[i], -g[i]);  // the objective falls along -g
     if (end)
       out.at_bounds.push_back(fmt::format("{} at its {} end {:g}: a {} value would bring the responses nearer", out.factors[i].key,
@@ -271,25 +262,32 @@ CalibrationResult run_calibration(const CalibrationSpec& spec, const shape::Clum
                                           end > 0 ? "higher" : "lower"));
   }
   out.calibrated = with_factors(spec.config, out.factors, out.optimum);
-  say(fmt::format("optimum: {}; predicted {}", factor_values(out.factors, out.optimum), [&] {
-        std::string s;
-        for (const Response& r : out.responses) s += fmt::format("{}{} {:.4g} {}", s.empty() ? "" : ", ", r.name, r.predicted, r.unit);
-        return s;
-      }()));
+}
 
-  // Confirmation piles at the optimum, with insertion seeds the design did not use.
+std::string predicted_at_optimum(const CalibrationResult& out) {
+  std::string s;
+  for (const Response& r : out.responses) s += fmt::format("{}{} {:.4g} {}", s.empty() ? "" : ", ", r.name, r.predicted, r.unit);
+  return s;
+}
+
+// Confirmation piles at the optimum, with insertion seeds the design did not use.
+std::vector<PileJob> confirmation_jobs(const CalibrationSpec& spec, const dem::PilingConfig& base, const shape::Clump& clump,
+                                       std::size_t design_runs, const CalibrationResult& out) {
   std::vector<PileJob> confirm;
   for (int c = 0; c < spec.confirmations; ++c) {
     PileJob job;
     job.config = with_factors(base, out.factors, out.optimum);
-    job.config.seed = base.seed + coded.size() + static_cast<std::uint64_t>(c);
+    job.config.seed = base.seed + design_runs + static_cast<std::uint64_t>(c);
     job.clump = &clump;
     job.dir = spec.dir / "confirm" / fmt::format("pile{}", c + 1);
     job.label = fmt::format("confirmation pile {}/{}", c + 1, spec.confirmations);
     confirm.push_back(std::move(job));
   }
-  out.confirmations = runner(confirm);
-  if (pending(confirm, out.confirmations)) return out;
+  return confirm;
+}
+
+// Each response's confirmed mean and CI, its test against the measured value and its tolerance.
+void judge_confirmations(CalibrationResult& out) {
   std::vector<double> a, b, rho;
   for (std::size_t c = 0; c < out.confirmations.size(); ++c) {
     const auto& p = out.confirmations[c];
@@ -307,16 +305,19 @@ CalibrationResult run_calibration(const CalibrationSpec& spec, const shape::Clum
     r.within_tolerance = std::isfinite(r.confirmed.mean) && std::abs(r.confirmed.mean - r.measured.mean) * r.weight <= 1;
     out.confirmed = out.confirmed && r.within_tolerance;
   }
+}
 
-  // The verdict.
+// The verdict's first part: calibrated, out of reach, or not confirmed.
+std::string outcome_text(const CalibrationSpec& spec, const CalibrationResult& out) {
   std::string v;
   if (out.confirmed) {
     v = fmt::format("Calibrated: {}. The {} confirmation piles there give", factor_values(out.factors, out.optimum), spec.confirmations);
     for (const Response& r : out.responses)
       v += fmt::format(" {} {:.1f} ± {:.1f} {} (measured {:.1f}, p = {:.2f});", r.name, r.confirmed.mean, r.confirmed.ci95, r.unit,
                        r.measured.mean, r.vs_measured.p);
-    v += " each within its tolerance of the measured value. ";
-  } else if (!out.reachable) {
+    return v + " each within its tolerance of the measured value. ";
+  }
+  if (!out.reachable) {
     v = fmt::format("No point in the factor box reaches the measured values by the fitted surfaces: at the nearest point ({}) "
                     "they predict",
                     factor_values(out.factors, out.optimum));
@@ -327,16 +328,21 @@ CalibrationResult run_calibration(const CalibrationSpec& spec, const shape::Clum
     else
       v += fmt::format(" {}. ", fmt::join(out.at_bounds, "; "));
     for (const Response& r : out.responses) v += beyond_reach(r, out.factors);
-  } else {
-    v = fmt::format("The surfaces predict the measured values at {}, but the confirmation piles there do not hold them within "
-                    "the tolerance:",
-                    factor_values(out.factors, out.optimum));
-    for (const Response& r : out.responses)
-      v += fmt::format(" {} {:.1f} ± {:.1f} {} (predicted {:.1f}, measured {:.1f});", r.name, r.confirmed.mean, r.confirmed.ci95,
-                       r.unit, r.predicted, r.measured.mean);
-    v += " the surfaces are not good enough there (see their R² and lack of fit): narrow the ranges around the optimum and run "
-         "again, or use more piles. ";
+    return v;
   }
+  v = fmt::format("The surfaces predict the measured values at {}, but the confirmation piles there do not hold them within "
+                  "the tolerance:",
+                  factor_values(out.factors, out.optimum));
+  for (const Response& r : out.responses)
+    v += fmt::format(" {} {:.1f} ± {:.1f} {} (predicted {:.1f}, measured {:.1f});", r.name, r.confirmed.mean, r.confirmed.ci95,
+                     r.unit, r.predicted, r.measured.mean);
+  return v + " the surfaces are not good enough there (see their R² and lack of fit): narrow the ranges around the optimum and run "
+             "again, or use more piles. ";
+}
+
+// The verdict: the outcome, then what the surfaces' fit and the failed piles take from it.
+std::string calibration_verdict(const CalibrationSpec& spec, const CalibrationResult& out) {
+  std::string v = outcome_text(spec, out);
   // A surface that explains little of the spread cannot say where the optimum lies.
   for (const Response& r : out.responses)
     if (!(r.surface.adjusted_r2 >= 0.5))
@@ -351,7 +357,50 @@ CalibrationResult run_calibration(const CalibrationSpec& spec, const shape::Clum
                        "ranges. ",
                        r.name, r.surface.lack_of_fit_p);
   if (!out.failed.empty()) v += fmt::format("Failed piles, left out of the fit: {}. ", out.failed.size());
-  out.verdict = v;
+  return v;
+}
+
+}  // namespace
+
+// The design's piles, the surfaces fitted to them, the optimum, its confirmation piles, the verdict.
+CalibrationResult run_calibration(const CalibrationSpec& spec, const shape::Clump& clump, const PileRunner& runner_in,
+                                  const std::function<void(const CalibrationProgress&)>& progress) {
+  const auto say = [&](const std::string& m) {
+    if (progress) progress({m});
+  };
+  CalibrationResult out;
+  out.factors = spec.factors.empty() ? default_calibration_factors() : spec.factors;
+  out.design = spec.design;
+  const int k = static_cast<int>(out.factors.size());
+  check_calibration_spec(spec, out.factors);
+  const auto coded = design_points(spec.design, k);  // throws for a design too small for the surface
+  dem::PilingConfig base = spec.config;
+  base.threads = threads_per_pile(base.threads, spec.piles.jobs);
+  dem::plan_piling(base, clump);  // a box too small for the seeds, before any pile
+  const PileRunner runner = runner_in ? runner_in : [&](const std::vector<PileJob>& jobs) {
+    return run_pile_jobs(jobs, spec.piles, say);
+  };
+  const auto pending = [&](const std::vector<PileJob>& js, const std::vector<dem::ReposeResult>& ps) {
+    out.pending = pending_decks(js, ps);
+    if (!out.pending.empty())
+      say(fmt::format("{} of {} piles are decks not yet run: run them (run-decks.sh), then collect again", out.pending.size(), ps.size()));
+    return !out.pending.empty();
+  };
+
+  const std::vector<PileJob> jobs = design_jobs(spec, base, clump, coded, out);
+  say(fmt::format("{} over {} factor{}: {} runs ({} at the centre)", design_name(spec.design), k, k > 1 ? "s" : "", coded.size(),
+                  spec.design.centre_points));
+  auto piles = runner(jobs);
+  if (pending(jobs, piles)) return out;
+  keep_design_piles(piles, out);
+  fit_surfaces(spec, coded, out);
+  find_optimum(spec, coded, out);
+  say(fmt::format("optimum: {}; predicted {}", factor_values(out.factors, out.optimum), predicted_at_optimum(out)));
+  const std::vector<PileJob> confirm = confirmation_jobs(spec, base, clump, coded.size(), out);
+  out.confirmations = runner(confirm);
+  if (pending(confirm, out.confirmations)) return out;
+  judge_confirmations(out);
+  out.verdict = calibration_verdict(spec, out);
   return out;
 }
 

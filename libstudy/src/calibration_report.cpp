@@ -52,9 +52,7 @@ std::string surface_table(const CalibrationResult& r) {
   return md;
 }
 
-}  // namespace
-
-void write_calibration_report(const CalibrationSpec& spec, const CalibrationResult& r) {
+nlohmann::json calibration_json(const CalibrationResult& r) {
   nlohmann::json j;
   j["design"] = design_name(r.design);
   for (const auto& f : r.factors) j["factors"].push_back({{"key", f.key}, {"lo", f.lo}, {"hi", f.hi}});
@@ -86,12 +84,12 @@ void write_calibration_report(const CalibrationSpec& spec, const CalibrationResu
   j["confirmed"] = r.confirmed;
   j["failed"] = r.failed;
   j["verdict"] = r.verdict;
+  return j;
+}
 
-  std::string md = fmt::format("# Calibration\n\n{} over {} ({} runs, {} at the centre); each run one pile with an insertion seed "
-                               "of its own; {} confirmation piles at the optimum.\n\n",
-                               design_name(r.design), fmt::join(factor_keys(r.factors), ", "), r.runs.size(),
-                               r.design.centre_points, spec.confirmations);
-  md += "## Design\n\n| run |";
+// The design's runs: each run's factor values and what its pile gave.
+std::string design_table(const CalibrationResult& r) {
+  std::string md = "## Design\n\n| run |";
   for (const auto& f : r.factors) md += fmt::format(" {} [{:g}, {:g}] |", f.key, f.lo, f.hi);
   md += " internal ° | external ° | bulk kg/m³ | seeds | s |\n|---|";
   for (std::size_t i = 0; i < r.factors.size() + 5; ++i) md += "---|";
@@ -105,6 +103,30 @@ void write_calibration_report(const CalibrationSpec& spec, const CalibrationResu
       md += fmt::format(" {:.1f} | {:.1f} | {:.0f} | {} | {:.0f} |\n", run.internal(), run.external(), run.bulk(), run.pile.particles,
                         run.pile.wall_seconds);
   }
+  return md;
+}
+
+// The optimum, the factors held at an end, and each response measured, predicted and confirmed.
+std::string optimum_table(const CalibrationResult& r) {
+  std::string md = "## Optimum\n\n";
+  for (std::size_t i = 0; i < r.factors.size(); ++i) md += fmt::format("- {} = {:.4g}\n", r.factors[i].key, r.optimum[i]);
+  for (const auto& f : r.at_bounds) md += fmt::format("- {}\n", f);
+  md += "\n| response | measured | predicted (± se) | confirmed (95 % CI) | p | within tolerance |\n|---|---|---|---|---|---|\n";
+  for (const auto& resp : r.responses)
+    md += fmt::format("| {} ({}) | {:.1f} | {:.1f} ± {:.1f} | {} | {} | {} |\n", resp.name, resp.unit, resp.measured.mean, resp.predicted,
+                      resp.predicted_se, ci(resp.confirmed), p_value(resp.vs_measured), resp.within_tolerance ? "yes" : "no");
+  return md;
+}
+
+}  // namespace
+
+// calibration.md (with its pictures), calibration.json and calibrated.toml.
+void write_calibration_report(const CalibrationSpec& spec, const CalibrationResult& r) {
+  std::string md = fmt::format("# Calibration\n\n{} over {} ({} runs, {} at the centre); each run one pile with an insertion seed "
+                               "of its own; {} confirmation piles at the optimum.\n\n",
+                               design_name(r.design), fmt::join(factor_keys(r.factors), ", "), r.runs.size(),
+                               r.design.centre_points, spec.confirmations);
+  md += design_table(r);
   md += "\n## Response surfaces\n\nQuadratic in the coded factors (−1 at the low end, +1 at the high end), least squares, ± the "
         "coefficients' standard errors; lack of fit against the centre's replicates.\n\n" +
         surface_table(r);
@@ -117,13 +139,7 @@ void write_calibration_report(const CalibrationSpec& spec, const CalibrationResu
   pictures.emplace_back("predicted_vs_simulated.svg", predicted_vs_simulated_svg(r));
   md += "\n";
   for (const auto& [file, svg] : pictures) md += fmt::format("![{}]({})\n\n", file.substr(0, file.size() - 4), file);
-  md += "## Optimum\n\n";
-  for (std::size_t i = 0; i < r.factors.size(); ++i) md += fmt::format("- {} = {:.4g}\n", r.factors[i].key, r.optimum[i]);
-  for (const auto& f : r.at_bounds) md += fmt::format("- {}\n", f);
-  md += "\n| response | measured | predicted (± se) | confirmed (95 % CI) | p | within tolerance |\n|---|---|---|---|---|---|\n";
-  for (const auto& resp : r.responses)
-    md += fmt::format("| {} ({}) | {:.1f} | {:.1f} ± {:.1f} | {} | {} | {} |\n", resp.name, resp.unit, resp.measured.mean, resp.predicted,
-                      resp.predicted_se, ci(resp.confirmed), p_value(resp.vs_measured), resp.within_tolerance ? "yes" : "no");
+  md += optimum_table(r);
   md += "\n## Verdict\n\n" + r.verdict + "\n\n`calibrated.toml` is the piling config at the optimum: `clumpkit pile CLUMP --config "
         "calibrated.toml` and `clumpkit study ... --config calibrated.toml` take it as it is.\n";
   if (!r.failed.empty()) {
@@ -131,7 +147,7 @@ void write_calibration_report(const CalibrationSpec& spec, const CalibrationResu
     for (const auto& f : r.failed) md += "- " + f + "\n";
   }
   for (const auto& [file, svg] : pictures) write_file_atomically(spec.dir / file, svg);
-  write_file_atomically(spec.dir / "calibration.json", j.dump(2) + "\n");
+  write_file_atomically(spec.dir / "calibration.json", calibration_json(r).dump(2) + "\n");
   write_file_atomically(spec.dir / "calibrated.toml",
                         "# The piling config at the calibration's optimum (calibration.md): every key.\n" +
                             dem::piling_config_toml(r.calibrated));

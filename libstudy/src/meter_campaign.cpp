@@ -1,7 +1,7 @@
 #include "clumpkit/study/meter_campaign.hpp"
 
 #include "clumpkit/atomic_file.hpp"
-#include "clumpkit/dem/seed_meter_liggghts.hpp"
+#include "clumpkit/dem/liggghts/seed_meter_liggghts.hpp"
 #include "clumpkit/error.hpp"
 #include "clumpkit/study/job_pool.hpp"
 #include "report_format.hpp"
@@ -231,22 +231,87 @@ MeterCampaign run_meter_design(const MeterCampaignSpec& spec, const std::vector<
   return c;
 }
 
-void write_meter_campaign_report(const MeterCampaign& c, const MeterCampaignSpec& spec) {
-  using report::num;
-  const bool design = !c.ranges.empty();
-  nlohmann::json j;
-  for (const auto& f : c.factors) j["factors"].push_back({{"name", f.name}, {"key", f.key}, {"unit", f.unit}});
-  std::string csv;
-  for (const auto& f : c.factors) csv += f.name + ",";
-  csv += "flow_g_per_min,flow_ci95,seeds_per_oscillation,seeds_ci95,cut_per_oscillation,runs\n";
-  std::string md = fmt::format("# Seed meter: {}\n\n{} run(s) per point (insertion seeds {} to {}), {} oscillations each; mean ± the half-width "
-                               "of the 95 % confidence interval (Student t over the runs).\n\n| ",
-                               design ? design_name(c.design) + " design" : "sweep of " + c.factors[0].name, spec.repeats, spec.base.seed,
-                               spec.base.seed + spec.repeats - 1, spec.base.oscillations);
+namespace {
+
+// flow.svg: the flow against the swept factor with 95 % CIs (and the paper's ends for the clearance).
+std::string flow_svg(const MeterCampaign& c, const MeterCampaignSpec& spec) {
+  const auto& f = c.factors[0];
+  double lo = INFINITY, hi = -INFINITY, ylo = 0, yhi = -INFINITY;
+  for (const auto& p : c.points) {
+    lo = std::min(lo, p.values[0]), hi = std::max(hi, p.values[0]);
+    if (std::isfinite(p.flow.mean)) yhi = std::max(yhi, p.flow.mean + (std::isfinite(p.flow.ci95) ? p.flow.ci95 : 0));
+  }
+  const bool paper = f.key == "device.clearance";
+  if (paper) yhi = std::max(yhi, 10.0), lo = std::min(lo, -10.0), hi = std::max(hi, 30.0);
+  if (!std::isfinite(yhi) || yhi <= 0) yhi = 1;
+  const double ystep = report::tick_step(ylo, yhi);
+  yhi = std::ceil(yhi / ystep) * ystep;
+  const double W = 600, H = 380, l = 60, r = 20, t = 30, b = 50;
+  const auto X = [&](double x) { return l + (x - lo) / std::max(hi - lo, 1e-12) * (W - l - r); };
+  const auto Y = [&](double y) { return t + (yhi - y) / (yhi - ylo) * (H - t - b); };
+  std::string s = fmt::format("<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{}\" height=\"{}\" font-family=\"sans-serif\" font-size=\"12\">\n"
+                              "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n<text x=\"{}\" y=\"18\" font-size=\"14\">Flow rate against "
+                              "{} (mean, 95 % CI over {} run(s) per point)</text>\n",
+                              W, H, l, f.name, spec.repeats);
+  s += fmt::format("<line x1=\"{0}\" y1=\"{1}\" x2=\"{0}\" y2=\"{2}\" stroke=\"#333\"/><line x1=\"{0}\" y1=\"{2}\" x2=\"{3}\" y2=\"{2}\" stroke=\"#333\"/>\n",
+                   l, t, H - b, W - r);
+  for (double y = ylo; y <= yhi + 1e-9; y += ystep)
+    s += fmt::format("<text x=\"{}\" y=\"{:.1f}\" text-anchor=\"end\">{:g}</text>", l - 6, Y(y) + 4, y);
+  const double xstep = report::tick_step(lo, hi);
+  for (double x = std::ceil(lo / xstep) * xstep; x <= hi + 1e-9; x += xstep)
+    s += fmt::format("<text x=\"{:.1f}\" y=\"{}\" text-anchor=\"middle\">{:g}</text>", X(x), H - b + 16, x);
+  s += fmt::format("\n<text x=\"{:.1f}\" y=\"{}\" text-anchor=\"middle\">{} ({})</text>\n", 0.5 * (l + W - r), H - 10, f.name, f.unit);
+  s += fmt::format("<text x=\"14\" y=\"{0:.1f}\" transform=\"rotate(-90 14 {0:.1f})\" text-anchor=\"middle\">g/min</text>\n", 0.5 * (t + H - b));
+  std::string line;
+  for (const auto& p : c.points) {
+    if (!std::isfinite(p.flow.mean)) continue;
+    line += fmt::format("{:.1f},{:.1f} ", X(p.values[0]), Y(p.flow.mean));
+    s += fmt::format("<circle cx=\"{:.1f}\" cy=\"{:.1f}\" r=\"3.5\" fill=\"#1060c0\"/>", X(p.values[0]), Y(p.flow.mean));
+    if (std::isfinite(p.flow.ci95))
+      s += fmt::format("<line x1=\"{0:.1f}\" y1=\"{1:.1f}\" x2=\"{0:.1f}\" y2=\"{2:.1f}\" stroke=\"#1060c0\"/>", X(p.values[0]),
+                       Y(std::max(ylo, p.flow.mean - p.flow.ci95)), Y(p.flow.mean + p.flow.ci95));
+  }
+  s += fmt::format("\n<polyline points=\"{}\" fill=\"none\" stroke=\"#1060c0\" stroke-width=\"2\"/>\n", line);
+  if (paper)
+    s += fmt::format("<line x1=\"{:.1f}\" y1=\"{:.1f}\" x2=\"{:.1f}\" y2=\"{:.1f}\" stroke=\"#c02020\" stroke-dasharray=\"5,4\"/><text x=\"{:.1f}\" "
+                     "y=\"{:.1f}\" fill=\"#c02020\">paper (EDEM): 2.4 g/min at -10 mm, 10 g/min at +30 mm</text>\n",
+                     X(-10), Y(2.4), X(30), Y(10), X(-10) + 4, Y(10));
+  s += "</svg>\n";
+  return s;
+}
+
+// The points' table: one row per point, its factors' values and its estimates.
+std::string points_table(const MeterCampaign& c, const MeterCampaignSpec& spec) {
+  std::string md = "| ";
   for (const auto& f : c.factors) md += fmt::format("{} ({}) | ", f.name, f.unit);
   md += "flow g/min | seeds per oscillation | kg/ha | seeds cut per oscillation |\n|";
   for (std::size_t i = 0; i < c.factors.size() + 4; ++i) md += "---|";
   md += "\n";
+  for (const auto& p : c.points) {
+    md += "| ";
+    for (double v : p.values) md += fmt::format("{:g} | ", v);
+    const double ha = p.flow.mean / 60e3 / (spec.base.working_speed * spec.base.row_spacing) * 1e4;
+    md += fmt::format("{} | {} | {} | {} |\n", report::ci(p.flow, 2, "one run"), report::ci(p.count, 2, "one run"),
+                      std::isfinite(ha) ? fmt::format("{:.2f}", ha) : "—", report::ci(p.cut, 2, "one run"));
+  }
+  return md;
+}
+
+std::string points_csv(const MeterCampaign& c) {
+  std::string csv;
+  for (const auto& f : c.factors) csv += f.name + ",";
+  csv += "flow_g_per_min,flow_ci95,seeds_per_oscillation,seeds_ci95,cut_per_oscillation,runs\n";
+  for (const auto& p : c.points) {
+    for (double v : p.values) csv += fmt::format("{:g},", v);
+    csv += fmt::format("{},{},{},{},{},{}\n", p.flow.mean, p.flow.ci95, p.count.mean, p.count.ci95, p.cut.mean, p.flow.n);
+  }
+  return csv;
+}
+
+nlohmann::json points_json(const MeterCampaign& c) {
+  using report::num;
+  nlohmann::json j;
+  for (const auto& f : c.factors) j["factors"].push_back({{"name", f.name}, {"key", f.key}, {"unit", f.unit}});
   for (const auto& p : c.points) {
     nlohmann::json pj;
     pj["values"] = p.values;
@@ -255,75 +320,44 @@ void write_meter_campaign_report(const MeterCampaign& c, const MeterCampaignSpec
     pj["cut_per_oscillation"] = {{"mean", num(p.cut.mean)}, {"ci95", num(p.cut.ci95)}, {"n", p.cut.n}};
     pj["counts"] = p.all_counts;
     j["points"].push_back(pj);
-    md += "| ";
-    for (double v : p.values) md += fmt::format("{:g} | ", v);
-    const double ha = p.flow.mean / 60e3 / (spec.base.working_speed * spec.base.row_spacing) * 1e4;
-    md += fmt::format("{} | {} | {} | {} |\n", report::ci(p.flow, 2, "one run"), report::ci(p.count, 2, "one run"),
-                      std::isfinite(ha) ? fmt::format("{:.2f}", ha) : "—", report::ci(p.cut, 2, "one run"));
-    for (double v : p.values) csv += fmt::format("{:g},", v);
-    csv += fmt::format("{},{},{},{},{},{}\n", p.flow.mean, p.flow.ci95, p.count.mean, p.count.ci95, p.cut.mean, p.flow.n);
   }
+  return j;
+}
+
+// A design's flow surface: its terms with their standard errors, R², the point nearest the target.
+std::string surface_table(const MeterCampaign& c) {
+  std::vector<std::string> k;
+  for (const auto& f : c.factors) k.push_back(f.name);
+  const std::vector<std::string> names = quadratic_term_names(k);
+  std::string md = "\n## Flow-rate surface (coded factors)\n\n| term | coefficient ± se |\n|---|---|\n";
+  for (std::size_t t = 0; t < names.size(); ++t)
+    md += fmt::format("| {} | {:.4g} ± {:.2g} |\n", names[t], c.surface.coefficients[static_cast<Eigen::Index>(t)],
+                      c.surface.standard_errors[static_cast<Eigen::Index>(t)]);
+  md += fmt::format("\nR² {:.3f}, adjusted R² {:.3f}. Nearest the target {:g} g/min: {} (predicted {:.2f} ± {:.2f} g/min).\n", c.surface.r2,
+                    c.surface.adjusted_r2, c.target, values_text(c.factors, c.best), c.best_flow, c.best_se);
+  return md;
+}
+
+}  // namespace
+
+// design.md or sweep.md, campaign.json and campaign.csv; flow.svg for a sweep.
+void write_meter_campaign_report(const MeterCampaign& c, const MeterCampaignSpec& spec) {
+  using report::num;
+  const bool design = !c.ranges.empty();
+  nlohmann::json j = points_json(c);
+  std::string md = fmt::format("# Seed meter: {}\n\n{} run(s) per point (insertion seeds {} to {}), {} oscillations each; mean ± the half-width "
+                               "of the 95 % confidence interval (Student t over the runs).\n\n",
+                               design ? design_name(c.design) + " design" : "sweep of " + c.factors[0].name, spec.repeats, spec.base.seed,
+                               spec.base.seed + spec.repeats - 1, spec.base.oscillations);
+  md += points_table(c, spec);
   if (design) {
-    const std::vector<std::string> names = [&] {
-      std::vector<std::string> k;
-      for (const auto& f : c.factors) k.push_back(f.name);
-      return quadratic_term_names(k);
-    }();
-    md += "\n## Flow-rate surface (coded factors)\n\n| term | coefficient ± se |\n|---|---|\n";
-    for (std::size_t t = 0; t < names.size(); ++t)
-      md += fmt::format("| {} | {:.4g} ± {:.2g} |\n", names[t], c.surface.coefficients[static_cast<Eigen::Index>(t)],
-                        c.surface.standard_errors[static_cast<Eigen::Index>(t)]);
-    md += fmt::format("\nR² {:.3f}, adjusted R² {:.3f}. Nearest the target {:g} g/min: {} (predicted {:.2f} ± {:.2f} g/min).\n", c.surface.r2,
-                      c.surface.adjusted_r2, c.target, values_text(c.factors, c.best), c.best_flow, c.best_se);
+    md += surface_table(c);
     j["surface"] = {{"r2", num(c.surface.r2)}, {"adjusted_r2", num(c.surface.adjusted_r2)}};
     j["best"] = c.best;
     j["best_flow_g_per_min"] = {num(c.best_flow), num(c.best_se)};
     j["target_g_per_min"] = c.target;
   } else {
-    // flow.svg: the flow against the swept factor with 95 % CIs (and the paper's ends for the clearance).
-    const auto& f = c.factors[0];
-    double lo = INFINITY, hi = -INFINITY, ylo = 0, yhi = -INFINITY;
-    for (const auto& p : c.points) {
-      lo = std::min(lo, p.values[0]), hi = std::max(hi, p.values[0]);
-      if (std::isfinite(p.flow.mean)) yhi = std::max(yhi, p.flow.mean + (std::isfinite(p.flow.ci95) ? p.flow.ci95 : 0));
-    }
-    const bool paper = f.key == "device.clearance";
-    if (paper) yhi = std::max(yhi, 10.0), lo = std::min(lo, -10.0), hi = std::max(hi, 30.0);
-    if (!std::isfinite(yhi) || yhi <= 0) yhi = 1;
-    const double ystep = report::tick_step(ylo, yhi);
-    yhi = std::ceil(yhi / ystep) * ystep;
-    const double W = 600, H = 380, l = 60, r = 20, t = 30, b = 50;
-    const auto X = [&](double x) { return l + (x - lo) / std::max(hi - lo, 1e-12) * (W - l - r); };
-    const auto Y = [&](double y) { return t + (yhi - y) / (yhi - ylo) * (H - t - b); };
-    std::string s = fmt::format("<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{}\" height=\"{}\" font-family=\"sans-serif\" font-size=\"12\">\n"
-                                "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n<text x=\"{}\" y=\"18\" font-size=\"14\">Flow rate against "
-                                "{} (mean, 95 % CI over {} run(s) per point)</text>\n",
-                                W, H, l, f.name, spec.repeats);
-    s += fmt::format("<line x1=\"{0}\" y1=\"{1}\" x2=\"{0}\" y2=\"{2}\" stroke=\"#333\"/><line x1=\"{0}\" y1=\"{2}\" x2=\"{3}\" y2=\"{2}\" stroke=\"#333\"/>\n",
-                     l, t, H - b, W - r);
-    for (double y = ylo; y <= yhi + 1e-9; y += ystep)
-      s += fmt::format("<text x=\"{}\" y=\"{:.1f}\" text-anchor=\"end\">{:g}</text>", l - 6, Y(y) + 4, y);
-    const double xstep = report::tick_step(lo, hi);
-    for (double x = std::ceil(lo / xstep) * xstep; x <= hi + 1e-9; x += xstep)
-      s += fmt::format("<text x=\"{:.1f}\" y=\"{}\" text-anchor=\"middle\">{:g}</text>", X(x), H - b + 16, x);
-    s += fmt::format("\n<text x=\"{:.1f}\" y=\"{}\" text-anchor=\"middle\">{} ({})</text>\n", 0.5 * (l + W - r), H - 10, f.name, f.unit);
-    s += fmt::format("<text x=\"14\" y=\"{0:.1f}\" transform=\"rotate(-90 14 {0:.1f})\" text-anchor=\"middle\">g/min</text>\n", 0.5 * (t + H - b));
-    std::string line;
-    for (const auto& p : c.points) {
-      if (!std::isfinite(p.flow.mean)) continue;
-      line += fmt::format("{:.1f},{:.1f} ", X(p.values[0]), Y(p.flow.mean));
-      s += fmt::format("<circle cx=\"{:.1f}\" cy=\"{:.1f}\" r=\"3.5\" fill=\"#1060c0\"/>", X(p.values[0]), Y(p.flow.mean));
-      if (std::isfinite(p.flow.ci95))
-        s += fmt::format("<line x1=\"{0:.1f}\" y1=\"{1:.1f}\" x2=\"{0:.1f}\" y2=\"{2:.1f}\" stroke=\"#1060c0\"/>", X(p.values[0]),
-                         Y(std::max(ylo, p.flow.mean - p.flow.ci95)), Y(p.flow.mean + p.flow.ci95));
-    }
-    s += fmt::format("\n<polyline points=\"{}\" fill=\"none\" stroke=\"#1060c0\" stroke-width=\"2\"/>\n", line);
-    if (paper)
-      s += fmt::format("<line x1=\"{:.1f}\" y1=\"{:.1f}\" x2=\"{:.1f}\" y2=\"{:.1f}\" stroke=\"#c02020\" stroke-dasharray=\"5,4\"/><text x=\"{:.1f}\" "
-                       "y=\"{:.1f}\" fill=\"#c02020\">paper (EDEM): 2.4 g/min at -10 mm, 10 g/min at +30 mm</text>\n",
-                       X(-10), Y(2.4), X(30), Y(10), X(-10) + 4, Y(10));
-    s += "</svg>\n";
-    write_file_atomically(spec.dir / "flow.svg", s);
+    write_file_atomically(spec.dir / "flow.svg", flow_svg(c, spec));
     md += "\n![flow rate](flow.svg)\n";
   }
   int failed = 0;
@@ -337,7 +371,7 @@ void write_meter_campaign_report(const MeterCampaign& c, const MeterCampaignSpec
   const std::string name = design ? "design" : "sweep";
   write_file_atomically(spec.dir / (name + ".md"), md);
   write_file_atomically(spec.dir / "campaign.json", j.dump(2) + "\n");
-  write_file_atomically(spec.dir / "campaign.csv", csv);
+  write_file_atomically(spec.dir / "campaign.csv", points_csv(c));
 }
 
 }  // namespace clumpkit::study

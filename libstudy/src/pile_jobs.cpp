@@ -1,8 +1,8 @@
 #include "clumpkit/study/pile_jobs.hpp"
 
 #include "clumpkit/atomic_file.hpp"
-#include "clumpkit/dem/checkpoint.hpp"
-#include "clumpkit/dem/piling_liggghts.hpp"
+#include "clumpkit/dem/engine/checkpoint.hpp"
+#include "clumpkit/dem/liggghts/piling_liggghts.hpp"
 #include "clumpkit/error.hpp"
 #include "clumpkit/value_text.hpp"
 #include "clumpkit/study/job_pool.hpp"

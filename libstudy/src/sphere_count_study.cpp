@@ -1,6 +1,6 @@
 #include "clumpkit/study/sphere_count_study.hpp"
 
-#include "clumpkit/dem/piling_readout.hpp"
+#include "clumpkit/dem/piling/piling_readout.hpp"
 #include "clumpkit/error.hpp"
 #include "clumpkit/shape/clump_file.hpp"
 #include "clumpkit/shape/fit_clump.hpp"
@@ -97,22 +97,119 @@ std::vector<StudyRow> run_study(const StudySpec& spec, const shape::Mesh& mesh,
   return rows;
 }
 
+namespace {
+
+// One count's piles: both angles and the bulk density with their CIs, tested against the
+// measured angles; equal and precise when both tests pass and both CIs are within tolerance.
+RowSummary row_summary(const StudySpec& spec, const StudyRow& r) {
+  RowSummary row;
+  std::vector<double> a, b, rho;
+  for (const auto& p : r.piles) {
+    a.push_back(p.internal.mean_deg()), b.push_back(p.external.mean_deg()), rho.push_back(p.bulk_density);
+    row.wall_seconds += p.wall_seconds;
+  }
+  row.internal = estimate(a), row.external = estimate(b), row.bulk = estimate(rho);
+  row.vs_internal = welch_test(row.internal, spec.internal);
+  row.vs_external = welch_test(row.external, spec.external);
+  row.equal = std::isfinite(row.vs_internal.p) && std::isfinite(row.vs_external.p) && !row.vs_internal.significant(spec.alpha) &&
+              !row.vs_external.significant(spec.alpha);
+  row.precise = row.internal.ci95 <= spec.tolerance && row.external.ci95 <= spec.tolerance;
+  return row;
+}
+
+// The plateau: the smallest N (not the largest) that no larger N differs from, in either angle.
+int plateau_row(const StudySpec& spec, const StudySummary& s) {
+  for (std::size_t i = 0; i + 1 < s.rows.size(); ++i) {
+    bool same = true;
+    for (std::size_t j = i + 1; j < s.rows.size() && same; ++j) {
+      const TTest ti = welch_test(s.rows[i].internal, s.rows[j].internal), te = welch_test(s.rows[i].external, s.rows[j].external);
+      same = std::isfinite(ti.p) && std::isfinite(te.p) && !ti.significant(spec.alpha) && !te.significant(spec.alpha);
+    }
+    if (same) return static_cast<int>(i);
+  }
+  return -1;
+}
+
+// What would decide a study no count matched: more repeats, calibration, a larger box.
+std::string what_would_decide(const StudySpec& spec, const StudySummary& s) {
+  const RowSummary& c = s.rows[s.closest];
+  std::vector<std::string> would;
+  bool wide = false;
+  for (const auto& r : s.rows) wide = wide || !(r.internal.ci95 <= spec.tolerance) || !(r.external.ci95 <= spec.tolerance);
+  if (wide) {
+    const double sd = std::max(c.internal.sd, c.external.sd);
+    const double n = std::isfinite(sd) ? std::ceil(std::pow(2.0 * sd / spec.tolerance, 2)) : NAN;  // t ~ 2: n = (2 s / tol)^2
+    would.push_back(std::isfinite(n) ? fmt::format("more repeats (CIs wider than ±{:g}°: about {:.0f} piles per count for that "
+                                                   "spread)", spec.tolerance, std::max(n, 3.0))
+                                     : "more repeats (some counts have fewer than two piles with an angle)");
+  }
+  bool all_low = true, all_high = true;
+  for (const auto& r : s.rows)
+    for (auto [e, m] : {std::pair{r.internal, spec.internal.mean}, std::pair{r.external, spec.external.mean}}) {
+      all_low = all_low && e.hi() < m;
+      all_high = all_high && e.lo() > m;
+    }
+  if (all_low || all_high)
+    would.push_back(fmt::format("calibration of the contact parameters: every count's angles lie {} the measured ones, so the "
+                                "sphere count alone cannot reach them (`clumpkit calibrate`, friction and rolling friction)",
+                                all_low ? "below" : "above"));
+  if (spec.config.scale < 1) would.push_back(fmt::format("a larger box (scale {:g} now; the angles still move with scale, docs/piling.md)", spec.config.scale));
+  std::string v = "What would decide it: ";
+  for (std::size_t k = 0; k < would.size(); ++k) v += (k ? "; " : "") + would[k];
+  return v + ". ";
+}
+
+// The choice: the matched count, or the closest and what would decide it.
+std::string choice_text(const StudySpec& spec, const std::vector<StudyRow>& rows, const StudySummary& s) {
+  if (s.matched >= 0) {
+    const RowSummary& m = s.rows[s.matched];
+    return fmt::format("Chosen: N = {}, the smallest count whose angles are both statistically equal to the measured ones (Welch, "
+                       "alpha {:g}: internal {:.1f} ± {:.1f}° against {:.1f}°, p = {:.2f}; external {:.1f} ± {:.1f}° against {:.1f}°, "
+                       "p = {:.2f}) with 95 % CIs within ±{:g}°; its {} piles took {:.0f} s. ",
+                       rows[s.matched].spheres, spec.alpha, m.internal.mean, m.internal.ci95, spec.internal.mean, m.vs_internal.p,
+                       m.external.mean, m.external.ci95, spec.external.mean, m.vs_external.p, spec.tolerance, m.internal.of,
+                       m.wall_seconds);
+  }
+  if (s.closest >= 0) {
+    const RowSummary& c = s.rows[s.closest];
+    return fmt::format("No count is statistically equal to the measured {:.1f}° / {:.1f}° with CIs within ±{:g}°. Closest: N = {} "
+                       "(internal {:.1f} ± {:.1f}°, {:+.1f}°; external {:.1f} ± {:.1f}°, {:+.1f}°; 95 % CIs over {} / {} piles). ",
+                       spec.internal.mean, spec.external.mean, spec.tolerance, rows[s.closest].spheres, c.internal.mean, c.internal.ci95,
+                       c.internal.mean - spec.internal.mean, c.external.mean, c.external.ci95, c.external.mean - spec.external.mean,
+                       c.internal.n, c.external.n) +
+           what_would_decide(spec, s);
+  }
+  return "No count gave both angles (every pile failed to measure); see the notes in each result.json. ";
+}
+
+// The failed piles and the plateau, after the choice.
+std::string failures_and_plateau(const StudySpec& spec, const std::vector<StudyRow>& rows, const StudySummary& s) {
+  std::string v, failed;
+  for (const auto& r : rows)
+    for (std::size_t k = 0; k < r.piles.size(); ++k)
+      if (r.piles[k].failed) failed += fmt::format("{}N = {} pile {}", failed.empty() ? "" : ", ", r.spheres, k + 1);
+  if (!failed.empty())
+    v += fmt::format("Failed piles, counted as missing (their notes say why): {}. ", failed);
+  if (s.plateau >= 0) {
+    v += fmt::format("Plateau: from N = {} on, more spheres no longer change either angle significantly (Welch, alpha {:g}, "
+                     "against every larger count)", rows[s.plateau].spheres, spec.alpha);
+    bool wide = false;
+    for (std::size_t i = s.plateau; i < s.rows.size(); ++i) wide = wide || !s.rows[i].precise;
+    v += wide ? "; with CIs wider than the tolerance this is weak evidence (the tests have little power), not a plateau shown."
+              : ".";
+  } else if (rows.size() > 1) {
+    v += "Plateau: none within these counts (a larger count still differs significantly, or too few piles to say).";
+  }
+  return v;
+}
+
+}  // namespace
+
 StudySummary summarise(const StudySpec& spec, const std::vector<StudyRow>& rows) {
   StudySummary s;
   double best = INFINITY;
   for (std::size_t i = 0; i < rows.size(); ++i) {
-    RowSummary row;
-    std::vector<double> a, b, rho;
-    for (const auto& p : rows[i].piles) {
-      a.push_back(p.internal.mean_deg()), b.push_back(p.external.mean_deg()), rho.push_back(p.bulk_density);
-      row.wall_seconds += p.wall_seconds;
-    }
-    row.internal = estimate(a), row.external = estimate(b), row.bulk = estimate(rho);
-    row.vs_internal = welch_test(row.internal, spec.internal);
-    row.vs_external = welch_test(row.external, spec.external);
-    row.equal = std::isfinite(row.vs_internal.p) && std::isfinite(row.vs_external.p) && !row.vs_internal.significant(spec.alpha) &&
-                !row.vs_external.significant(spec.alpha);
-    row.precise = row.internal.ci95 <= spec.tolerance && row.external.ci95 <= spec.tolerance;
+    const RowSummary row = row_summary(spec, rows[i]);
     if (row.equal && row.precise && s.matched < 0) s.matched = static_cast<int>(i);
     const double worst = std::max(std::abs(row.internal.mean - spec.internal.mean), std::abs(row.external.mean - spec.external.mean));
     if (std::isfinite(worst) && worst < best) best = worst, s.closest = static_cast<int>(i);
@@ -122,82 +219,12 @@ StudySummary summarise(const StudySpec& spec, const std::vector<StudyRow>& rows)
     s.rows[i].to_next_internal = welch_test(s.rows[i].internal, s.rows[i + 1].internal);
     s.rows[i].to_next_external = welch_test(s.rows[i].external, s.rows[i + 1].external);
   }
-  // The plateau: the smallest N (not the largest) that no larger N differs from, in either angle.
-  for (std::size_t i = 0; i + 1 < rows.size() && s.plateau < 0; ++i) {
-    bool same = true;
-    for (std::size_t j = i + 1; j < rows.size() && same; ++j) {
-      const TTest ti = welch_test(s.rows[i].internal, s.rows[j].internal), te = welch_test(s.rows[i].external, s.rows[j].external);
-      same = std::isfinite(ti.p) && std::isfinite(te.p) && !ti.significant(spec.alpha) && !te.significant(spec.alpha);
-    }
-    if (same) s.plateau = static_cast<int>(i);
-  }
-
-  // The verdict.
-  const auto n_of = [&](int row) { return rows[row].spheres; };
+  s.plateau = plateau_row(spec, s);
   std::string v;
   if (spec.quick)
     v += "Quick preset: its piles are too small to decide N (each slope is a few bins, and one pile's sides differ by more "
          "than the effect of N); use the default scale for a decision. ";
-  if (s.matched >= 0) {
-    const RowSummary& m = s.rows[s.matched];
-    v += fmt::format("Chosen: N = {}, the smallest count whose angles are both statistically equal to the measured ones (Welch, "
-                     "alpha {:g}: internal {:.1f} ± {:.1f}° against {:.1f}°, p = {:.2f}; external {:.1f} ± {:.1f}° against {:.1f}°, "
-                     "p = {:.2f}) with 95 % CIs within ±{:g}°; its {} piles took {:.0f} s. ",
-                     n_of(s.matched), spec.alpha, m.internal.mean, m.internal.ci95, spec.internal.mean, m.vs_internal.p,
-                     m.external.mean, m.external.ci95, spec.external.mean, m.vs_external.p, spec.tolerance, m.internal.of,
-                     m.wall_seconds);
-  } else if (s.closest >= 0) {
-    const RowSummary& c = s.rows[s.closest];
-    v += fmt::format("No count is statistically equal to the measured {:.1f}° / {:.1f}° with CIs within ±{:g}°. Closest: N = {} "
-                     "(internal {:.1f} ± {:.1f}°, {:+.1f}°; external {:.1f} ± {:.1f}°, {:+.1f}°; 95 % CIs over {} / {} piles). ",
-                     spec.internal.mean, spec.external.mean, spec.tolerance, n_of(s.closest), c.internal.mean, c.internal.ci95,
-                     c.internal.mean - spec.internal.mean, c.external.mean, c.external.ci95, c.external.mean - spec.external.mean,
-                     c.internal.n, c.external.n);
-    // What would decide it.
-    std::vector<std::string> would;
-    bool wide = false;
-    for (const auto& r : s.rows) wide = wide || !(r.internal.ci95 <= spec.tolerance) || !(r.external.ci95 <= spec.tolerance);
-    if (wide) {
-      const double sd = std::max(c.internal.sd, c.external.sd);
-      const double n = std::isfinite(sd) ? std::ceil(std::pow(2.0 * sd / spec.tolerance, 2)) : NAN;  // t ~ 2: n = (2 s / tol)^2
-      would.push_back(std::isfinite(n) ? fmt::format("more repeats (CIs wider than ±{:g}°: about {:.0f} piles per count for that "
-                                                     "spread)", spec.tolerance, std::max(n, 3.0))
-                                       : "more repeats (some counts have fewer than two piles with an angle)");
-    }
-    bool all_low = true, all_high = true;
-    for (const auto& r : s.rows)
-      for (auto [e, m] : {std::pair{r.internal, spec.internal.mean}, std::pair{r.external, spec.external.mean}}) {
-        all_low = all_low && e.hi() < m;
-        all_high = all_high && e.lo() > m;
-      }
-    if (all_low || all_high)
-      would.push_back(fmt::format("calibration of the contact parameters: every count's angles lie {} the measured ones, so the "
-                                  "sphere count alone cannot reach them (`clumpkit calibrate`, friction and rolling friction)",
-                                  all_low ? "below" : "above"));
-    if (spec.config.scale < 1) would.push_back(fmt::format("a larger box (scale {:g} now; the angles still move with scale, docs/piling.md)", spec.config.scale));
-    v += "What would decide it: ";
-    for (std::size_t k = 0; k < would.size(); ++k) v += (k ? "; " : "") + would[k];
-    v += ". ";
-  } else {
-    v += "No count gave both angles (every pile failed to measure); see the notes in each result.json. ";
-  }
-  std::string failed;
-  for (const auto& r : rows)
-    for (std::size_t k = 0; k < r.piles.size(); ++k)
-      if (r.piles[k].failed) failed += fmt::format("{}N = {} pile {}", failed.empty() ? "" : ", ", r.spheres, k + 1);
-  if (!failed.empty())
-    v += fmt::format("Failed piles, counted as missing (their notes say why): {}. ", failed);
-  if (s.plateau >= 0) {
-    v += fmt::format("Plateau: from N = {} on, more spheres no longer change either angle significantly (Welch, alpha {:g}, "
-                     "against every larger count)", n_of(s.plateau), spec.alpha);
-    bool wide = false;
-    for (std::size_t i = s.plateau; i < s.rows.size(); ++i) wide = wide || !s.rows[i].precise;
-    v += wide ? "; with CIs wider than the tolerance this is weak evidence (the tests have little power), not a plateau shown."
-              : ".";
-  }
-  else if (rows.size() > 1)
-    v += "Plateau: none within these counts (a larger count still differs significantly, or too few piles to say).";
-  s.verdict = v;
+  s.verdict = v + choice_text(spec, rows, s) + failures_and_plateau(spec, rows, s);
   return s;
 }
 

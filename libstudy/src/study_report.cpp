@@ -1,6 +1,6 @@
 // The sphere-count study's report: study.md, study.json, study.csv and two plots.
 #include "clumpkit/atomic_file.hpp"
-#include "clumpkit/dem/piling_readout.hpp"
+#include "clumpkit/dem/piling/piling_readout.hpp"
 #include "clumpkit/study/sphere_count_study.hpp"
 #include "report_format.hpp"
 
@@ -125,7 +125,10 @@ std::string study_table(const StudySpec& spec, const std::vector<StudyRow>& rows
   return t;
 }
 
-void write_study_report(const StudySpec& spec, const std::vector<StudyRow>& rows, const StudySummary& s) {
+namespace {
+
+// angles.svg (both angles with their CIs against N, the measured bands) and cost.svg.
+void write_study_plots(const StudySpec& spec, const std::vector<StudyRow>& rows, const StudySummary& s) {
   std::vector<int> n;
   for (const auto& r : rows) n.push_back(r.spheres);
   std::vector<Estimate> ia, ea, cost;
@@ -141,9 +144,22 @@ void write_study_report(const StudySpec& spec, const std::vector<StudyRow>& rows
                                  {measured_band("measured internal", spec.internal), measured_band("measured external", spec.external)}));
   write_file_atomically(spec.dir / "cost.svg", plot_svg("Cost of the piles against sphere count", "wall seconds (all piles of N)", n,
                                                         {{"piles", cost}}, {}));
+}
 
+std::string study_csv(const std::vector<StudyRow>& rows, const StudySummary& s) {
   std::string csv = "spheres,precision,internal_deg,internal_ci95,internal_n,internal_p,external_deg,external_ci95,external_n,"
                     "external_p,bulk_density,bulk_ci95,seeds,sphere_total,wall_seconds\n";
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const RowSummary& r = s.rows[i];
+    const auto& p = shown_pile(rows[i]);
+    csv += fmt::format("{},{:.4f},{:.3f},{:.3f},{},{:.4f},{:.3f},{:.3f},{},{:.4f},{:.1f},{:.1f},{},{},{:.1f}\n", rows[i].spheres,
+                       rows[i].doc.metrics->precision, r.internal.mean, r.internal.ci95, r.internal.n, r.vs_internal.p, r.external.mean,
+                       r.external.ci95, r.external.n, r.vs_external.p, r.bulk.mean, r.bulk.ci95, p.particles, p.spheres, r.wall_seconds);
+  }
+  return csv;
+}
+
+nlohmann::json study_json(const StudySpec& spec, const std::vector<StudyRow>& rows, const StudySummary& s) {
   const auto measured_json = [](const Measured& m) {
     return nlohmann::json{{"mean_deg", m.mean}, {"sd_deg", num(m.sd)}, {"n", m.n}};
   };
@@ -166,10 +182,6 @@ void write_study_report(const StudySpec& spec, const std::vector<StudyRow>& rows
   };
   for (std::size_t i = 0; i < rows.size(); ++i) {
     const RowSummary& r = s.rows[i];
-    const auto& p = shown_pile(rows[i]);
-    csv += fmt::format("{},{:.4f},{:.3f},{:.3f},{},{:.4f},{:.3f},{:.3f},{},{:.4f},{:.1f},{:.1f},{},{},{:.1f}\n", rows[i].spheres,
-                       rows[i].doc.metrics->precision, r.internal.mean, r.internal.ci95, r.internal.n, r.vs_internal.p, r.external.mean,
-                       r.external.ci95, r.external.n, r.vs_external.p, r.bulk.mean, r.bulk.ci95, p.particles, p.spheres, r.wall_seconds);
     nlohmann::json piles = nlohmann::json::array();
     for (const auto& pile : rows[i].piles) piles.push_back(nlohmann::json::parse(dem::repose_json(pile, spec.config)));
     j["rows"].push_back({{"spheres", rows[i].spheres},
@@ -186,9 +198,12 @@ void write_study_report(const StudySpec& spec, const std::vector<StudyRow>& rows
                          {"wall_seconds", r.wall_seconds},
                          {"piles", piles}});
   }
-  write_file_atomically(spec.dir / "study.csv", csv);
   if (!spec.calibration.empty()) j["calibration"] = spec.calibration;
-  write_file_atomically(spec.dir / "study.json", j.dump(2) + "\n");
+  return j;
+}
+
+// study.md's head: the box, the piles per count and their seeds, the engine, the statistics used.
+std::string study_heading(const StudySpec& spec, const std::vector<StudyRow>& rows) {
   const dem::PilingConfig& c = spec.config;
   int fewest = piles_of(spec, 0), most = fewest;
   for (std::size_t r = 1; r < rows.size(); ++r) fewest = std::min(fewest, piles_of(spec, r)), most = std::max(most, piles_of(spec, r));
@@ -200,7 +215,11 @@ void write_study_report(const StudySpec& spec, const std::vector<StudyRow>& rows
                                spec.mesh_name, c.L() * 1e3, c.H() * 1e3, c.W() * 1e3, c.scale, per_count, c.seed,
                                c.seed + most - 1, dem::piling_engine_name(spec.engine), spec.alpha, spec.tolerance);
   if (!spec.calibration.empty()) md += "Contact parameters: " + spec.calibration + "\n\n";
-  md += study_table(spec, rows, s) + "\n" + s.verdict + "\n\n";
+  return md;
+}
+
+std::string study_markdown(const StudySpec& spec, const std::vector<StudyRow>& rows, const StudySummary& s) {
+  std::string md = study_heading(spec, rows) + study_table(spec, rows, s) + "\n" + s.verdict + "\n\n";
   for (std::size_t i = 0; i < s.rows.size(); ++i) {
     const RowSummary& r = s.rows[i];
     if (r.internal.ci95 > spec.tolerance || r.external.ci95 > spec.tolerance)
@@ -218,7 +237,16 @@ void write_study_report(const StudySpec& spec, const std::vector<StudyRow>& rows
     md += "\n## The piles added until decided (one at a time, each where the decision was least settled)\n\n";
     for (const auto& line : spec.sequence) md += "- " + line + "\n";
   }
-  write_file_atomically(spec.dir / "study.md", md);
+  return md;
+}
+
+}  // namespace
+
+void write_study_report(const StudySpec& spec, const std::vector<StudyRow>& rows, const StudySummary& s) {
+  write_study_plots(spec, rows, s);
+  write_file_atomically(spec.dir / "study.csv", study_csv(rows, s));
+  write_file_atomically(spec.dir / "study.json", study_json(spec, rows, s).dump(2) + "\n");
+  write_file_atomically(spec.dir / "study.md", study_markdown(spec, rows, s));
 }
 
 }  // namespace clumpkit::study

@@ -5,9 +5,9 @@
 
 #include "clumpkit/atomic_file.hpp"
 #include "clumpkit/bounds.hpp"
-#include "clumpkit/dem/pile.hpp"
-#include "clumpkit/dem/piling.hpp"
-#include "clumpkit/dem/piling_readout.hpp"
+#include "clumpkit/dem/piling/pile.hpp"
+#include "clumpkit/dem/piling/piling.hpp"
+#include "clumpkit/dem/piling/piling_readout.hpp"
 #include "clumpkit/error.hpp"
 #include "clumpkit/shape/clump_file.hpp"
 #include "clumpkit/study/sample_comparison.hpp"

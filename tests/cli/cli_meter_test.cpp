@@ -1,7 +1,7 @@
 // The real binary: `clumpkit compare` on files and on the paper's published summary, its bad
 // input; `clumpkit meter --write-geometry` (walls that assimp reads back, a config that reads
 // back, the shipped examples/seed-meter the same), and a tiny clearance sweep with its report, reused on a second run.
-#include "clumpkit/dem/seed_meter.hpp"
+#include "clumpkit/dem/meter/seed_meter.hpp"
 #include "clumpkit/shape/mesh_io.hpp"
 #include "support/run_command.hpp"
 #include "support/test_meshes.hpp"

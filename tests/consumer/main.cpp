@@ -1,6 +1,6 @@
 // Links the installed libraries: the exact union of two spheres against its closed form, and a
 // piling config read through libdem.
-#include "clumpkit/dem/piling.hpp"
+#include "clumpkit/dem/piling/piling.hpp"
 #include "clumpkit/shape/sphere_union.hpp"
 
 #include <cmath>

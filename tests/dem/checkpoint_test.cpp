@@ -1,9 +1,9 @@
 // Checkpoints (checkpoint.hpp): a world and its run cursor come back bit for bit, so the resumed
 // run goes on exactly as the uninterrupted one; a missing, truncated, damaged, foreign or older
 // file is refused with its name and the fix.
-#include "clumpkit/dem/checkpoint.hpp"
-#include "clumpkit/dem/neighbour_list.hpp"
-#include "clumpkit/dem/step.hpp"
+#include "clumpkit/dem/engine/checkpoint.hpp"
+#include "clumpkit/dem/engine/neighbour_list.hpp"
+#include "clumpkit/dem/engine/step.hpp"
 #include "support/clump_pour.hpp"
 #include "support/test_meshes.hpp"
 

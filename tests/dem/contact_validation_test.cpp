@@ -1,9 +1,9 @@
 // libdem against closed forms: Hertz impacts (contact time, restitution), sliding on an
 // incline, a free rigid body, an elastic gas in a box.
-#include "clumpkit/dem/neighbour_list.hpp"
-#include "clumpkit/dem/step.hpp"
-#include "clumpkit/dem/time_step.hpp"
-#include "clumpkit/dem/world_measures.hpp"
+#include "clumpkit/dem/engine/neighbour_list.hpp"
+#include "clumpkit/dem/engine/step.hpp"
+#include "clumpkit/dem/engine/time_step.hpp"
+#include "clumpkit/dem/engine/world_measures.hpp"
 #include "support/clump_pour.hpp"
 
 #include <gtest/gtest.h>

@@ -1,7 +1,7 @@
 // Mesh walls: one contact per face/edge/vertex, the same impact as on an analytic plane, and
 // prescribed motion carrying a resting sphere.
-#include "clumpkit/dem/neighbour_list.hpp"
-#include "clumpkit/dem/step.hpp"
+#include "clumpkit/dem/engine/neighbour_list.hpp"
+#include "clumpkit/dem/engine/step.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,8 +1,8 @@
-// The Verlet neighbour list (libdem/src/neighbours.cpp, neighbour_list.hpp): it finds every
+// The Verlet neighbour list (libdem/src/engine/neighbours.cpp, neighbour_list.hpp): it finds every
 // touching pair a brute-force search finds, across rebuilds; a rebuild carries the contact
 // histories so that a run does not notice it; removing bodies keeps the others' histories.
-#include "clumpkit/dem/neighbour_list.hpp"
-#include "clumpkit/dem/step.hpp"
+#include "clumpkit/dem/engine/neighbour_list.hpp"
+#include "clumpkit/dem/engine/step.hpp"
 #include "support/clump_pour.hpp"
 
 #include <gtest/gtest.h>

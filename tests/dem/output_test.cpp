@@ -2,11 +2,11 @@
 // uses, as the world's spheres (centres, radii, bodies, speeds); the .pvd index lists every
 // frame at its time; a time-series row has a value under each header column, and the values
 // are the world's.
-#include "clumpkit/dem/output.hpp"
-#include "clumpkit/dem/neighbour_list.hpp"
-#include "clumpkit/dem/piling_readout.hpp"
-#include "clumpkit/dem/step.hpp"
-#include "clumpkit/dem/world_measures.hpp"
+#include "clumpkit/dem/engine/output.hpp"
+#include "clumpkit/dem/engine/neighbour_list.hpp"
+#include "clumpkit/dem/piling/piling_readout.hpp"
+#include "clumpkit/dem/engine/step.hpp"
+#include "clumpkit/dem/engine/world_measures.hpp"
 #include "support/clump_pour.hpp"
 #include "support/test_meshes.hpp"
 

@@ -1,9 +1,9 @@
 // The piling test end to end on a small box: a run that comes to rest with both angles, every
 // seed accounted for, a resumed run identical to an uninterrupted one; and the bad input that
 // must fail before any long work.
-#include "clumpkit/dem/piling.hpp"
-#include "clumpkit/dem/piling_liggghts.hpp"
-#include "clumpkit/dem/piling_readout.hpp"
+#include "clumpkit/dem/piling/piling.hpp"
+#include "clumpkit/dem/liggghts/piling_liggghts.hpp"
+#include "clumpkit/dem/piling/piling_readout.hpp"
 #include "clumpkit/shape/clump_file.hpp"
 #include "support/run_command.hpp"
 #include "support/test_meshes.hpp"

@@ -2,9 +2,9 @@
 // seed-sized bumps, one seed standing up on a slope, a cliff at a plate edge, a toe layer of
 // scattered seeds. Each heap is built on known slopes; the read-out must recover them within
 // 1 degree, or refuse the side and say why.
-#include "clumpkit/dem/piling_readout.hpp"
-#include "clumpkit/dem/output.hpp"
-#include "clumpkit/dem/world.hpp"
+#include "clumpkit/dem/piling/piling_readout.hpp"
+#include "clumpkit/dem/engine/output.hpp"
+#include "clumpkit/dem/engine/world.hpp"
 #include "support/test_meshes.hpp"
 
 #include <fmt/format.h>

@@ -1,8 +1,8 @@
 // The angle measurement against closed forms: straight slopes of known angle, with a crest
 // plateau and a toe, must come back exactly; a built heap in the paper's box gives its angles.
-#include "clumpkit/dem/piling.hpp"
-#include "clumpkit/dem/piling_readout.hpp"
-#include "clumpkit/dem/repose.hpp"
+#include "clumpkit/dem/piling/piling.hpp"
+#include "clumpkit/dem/piling/piling_readout.hpp"
+#include "clumpkit/dem/piling/repose.hpp"
 
 #include <gtest/gtest.h>
 

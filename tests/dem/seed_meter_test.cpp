@@ -3,8 +3,8 @@
 // stroke; the plate turns about its hinge), its stroke, and real runs: a gap thinner than a
 // seed passes nothing, an open one passes seeds, every seed is accounted for, a clearance below
 // zero runs and cuts the seeds the plate catches; and the LIGGGHTS dump reader's counting rule.
-#include "clumpkit/dem/seed_meter.hpp"
-#include "clumpkit/dem/seed_meter_liggghts.hpp"
+#include "clumpkit/dem/meter/seed_meter.hpp"
+#include "clumpkit/dem/liggghts/seed_meter_liggghts.hpp"
 #include "clumpkit/error.hpp"
 #include "clumpkit/shape/clump_file.hpp"
 #include "support/run_command.hpp"

@@ -1,8 +1,8 @@
 // Size classes: the medians of equal-probability bins of N(1, sd) (closed form: the normal
 // quantiles), the same classes in the piling config and in `export --sizes`, and the native
 // insertion drawing each body's size from them, each class about equally often.
-#include "clumpkit/dem/insertion.hpp"
-#include "clumpkit/dem/piling.hpp"
+#include "clumpkit/dem/engine/insertion.hpp"
+#include "clumpkit/dem/piling/piling.hpp"
 #include "clumpkit/shape/size_family.hpp"
 #include "support/test_meshes.hpp"
 

@@ -1,8 +1,8 @@
 // sort_bodies: reordering the bodies by place changes nothing physical (forces, contact
 // histories), keeps runs bit-identical on any thread count and across a checkpoint resume.
-#include "clumpkit/dem/checkpoint.hpp"
-#include "clumpkit/dem/neighbour_list.hpp"
-#include "clumpkit/dem/step.hpp"
+#include "clumpkit/dem/engine/checkpoint.hpp"
+#include "clumpkit/dem/engine/neighbour_list.hpp"
+#include "clumpkit/dem/engine/step.hpp"
 #include "support/clump_pour.hpp"
 #include "support/test_meshes.hpp"
 

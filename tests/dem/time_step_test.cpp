@@ -1,7 +1,7 @@
 // Time-step estimates (time_step.hpp) against their closed forms: Rayleigh on the smallest
 // sphere, T_R = pi R sqrt(rho/G) / (0.1631 nu + 0.8766); the Hertz contact time of the lightest
 // head-on pair at the impact speed; and the refusals that name the step to use.
-#include "clumpkit/dem/time_step.hpp"
+#include "clumpkit/dem/engine/time_step.hpp"
 #include "support/test_meshes.hpp"
 
 #include <gtest/gtest.h>

@@ -2,8 +2,8 @@
 // reads back as the same spheres, bit for bit: ASCII, binary and appended (base64 and raw),
 // uncompressed and zlib, 64-bit headers, big-endian, several pieces, and as a .vtu; an LZ4 file,
 // a truncated file and a damaged block are refused with the reason.
-#include "clumpkit/dem/output.hpp"
-#include "clumpkit/dem/piling_readout.hpp"
+#include "clumpkit/dem/engine/output.hpp"
+#include "clumpkit/dem/piling/piling_readout.hpp"
 #include "clumpkit/error.hpp"
 #include "support/clump_pour.hpp"
 #include "support/test_meshes.hpp"

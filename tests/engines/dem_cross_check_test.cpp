@@ -1,9 +1,9 @@
 // libdem against LIGGGHTS (Debian's liggghts) on identical input: a Hertz impact on a wall and
 // a small pour of equal spheres from the same lattice.
-#include "clumpkit/dem/insertion.hpp"
-#include "clumpkit/dem/piling_liggghts.hpp"
-#include "clumpkit/dem/step.hpp"
-#include "clumpkit/dem/world_measures.hpp"
+#include "clumpkit/dem/engine/insertion.hpp"
+#include "clumpkit/dem/liggghts/piling_liggghts.hpp"
+#include "clumpkit/dem/engine/step.hpp"
+#include "clumpkit/dem/engine/world_measures.hpp"
 #include "clumpkit/shape/clump.hpp"
 #include "clumpkit/shape/fit_clump.hpp"
 #include "clumpkit/shape/mesh_io.hpp"

@@ -3,8 +3,8 @@
 // on LIGGGHTS: every seed inserted, the plate swung (seeds pass the sensor), each seed accounted
 // for (in the hopper, in front of the wall, or counted), the tally read from its dump. The counts
 // are printed side by side; 120 seeds and two strokes set them by a handful of seeds.
-#include "clumpkit/dem/seed_meter.hpp"
-#include "clumpkit/dem/seed_meter_liggghts.hpp"
+#include "clumpkit/dem/meter/seed_meter.hpp"
+#include "clumpkit/dem/liggghts/seed_meter_liggghts.hpp"
 #include "clumpkit/shape/clump_file.hpp"
 #include "support/run_command.hpp"
 #include "support/test_meshes.hpp"

@@ -2,7 +2,7 @@
 // pile's LIGGGHTS deck and runs nothing; a deck run elsewhere (here: by hand, with mpirun, as a
 // cluster job would) is read back into a finished pile the next time; a deck whose dumps belong to
 // another config is not read, but written again.
-#include "clumpkit/dem/piling.hpp"
+#include "clumpkit/dem/piling/piling.hpp"
 #include "clumpkit/error.hpp"
 #include "clumpkit/shape/clump_file.hpp"
 #include "clumpkit/study/pile_jobs.hpp"

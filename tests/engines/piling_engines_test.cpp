@@ -3,9 +3,9 @@
 // (seeds and bulk density of the struck fill), the conservation of seeds and the read-out path
 // (LIGGGHTS' dump read as whole seeds with speeds). The angles are printed side by side; in a
 // box this small they are set by a handful of seeds (docs/piling.md).
-#include "clumpkit/dem/piling.hpp"
-#include "clumpkit/dem/piling_readout.hpp"
-#include "clumpkit/dem/piling_liggghts.hpp"
+#include "clumpkit/dem/piling/piling.hpp"
+#include "clumpkit/dem/piling/piling_readout.hpp"
+#include "clumpkit/dem/liggghts/piling_liggghts.hpp"
 #include "clumpkit/shape/clump_file.hpp"
 #include "support/run_command.hpp"
 #include "support/test_meshes.hpp"

@@ -143,20 +143,22 @@ TEST(SphereUnion, LargeUnionIsThreadIndependentReportsProgressAndMatchesTheLensF
   for (int i = 0; i < n; ++i) chain.push_back({Eigen::Vector3d(0, 0, d * i), r});
   double last_fraction = 0;
   int reports = 0;
-  set_progress_sink([&](std::string_view task, double fraction) {
-    EXPECT_EQ(task, "union of 900 spheres");
-    EXPECT_GE(fraction, last_fraction);
-    last_fraction = fraction;
-    ++reports;
-  });
-  omp_set_num_threads(1);
-  const UnionProperties one = union_properties(chain);
-  EXPECT_EQ(last_fraction, 1.0);
-  EXPECT_GT(reports, 10);
-  omp_set_num_threads(2);
-  last_fraction = 0;
-  const UnionProperties two = union_properties(chain);
-  set_progress_sink({});
+  UnionProperties one, two;
+  {
+    const ProgressScope progress([&](std::string_view task, double fraction) {
+      EXPECT_EQ(task, "union of 900 spheres");
+      EXPECT_GE(fraction, last_fraction);
+      last_fraction = fraction;
+      ++reports;
+    });
+    omp_set_num_threads(1);
+    one = union_properties(chain);
+    EXPECT_EQ(last_fraction, 1.0);
+    EXPECT_GT(reports, 10);
+    omp_set_num_threads(2);
+    last_fraction = 0;
+    two = union_properties(chain);
+  }
   EXPECT_EQ(one.volume, two.volume);
   EXPECT_EQ(one.centroid, two.centroid);
   EXPECT_EQ(one.inertia, two.inertia);

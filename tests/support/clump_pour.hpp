@@ -2,9 +2,9 @@
 // A small pour for libdem's thread and ordering tests: three-sphere clumps inserted at random
 // into an 8 mm box (five planes) up to `height` (30 mm), friction 0.5, cdt rolling friction 0.05, gravity,
 // dt 2 us; not yet stepped. Header-only: tests that use it link clumpkit::dem.
-#include "clumpkit/dem/insertion.hpp"
-#include "clumpkit/dem/step.hpp"
-#include "clumpkit/dem/world.hpp"
+#include "clumpkit/dem/engine/insertion.hpp"
+#include "clumpkit/dem/engine/step.hpp"
+#include "clumpkit/dem/engine/world.hpp"
 
 #include <cstdint>
 

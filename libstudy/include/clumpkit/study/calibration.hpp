@@ -4,7 +4,7 @@
 // design point (the centre repeated with other insertion seeds, for the pure error), a
 // quadratic response surface per response, the point of the box whose predicted responses are
 // nearest the measured ones, and confirmation piles there with their 95 % CIs.
-#include "clumpkit/dem/piling.hpp"
+#include "clumpkit/dem/piling/piling.hpp"
 #include "clumpkit/shape/clump.hpp"
 #include "clumpkit/study/design.hpp"
 #include "clumpkit/study/pile_jobs.hpp"

@@ -5,8 +5,8 @@
 // Each run in a directory of its own (meter.json, counts.csv, config.toml), a finished one with
 // the same fingerprint reused; runs J at a time; repeats with other insertion seeds give each
 // point its mean and 95 % CI.
-#include "clumpkit/dem/pile.hpp"
-#include "clumpkit/dem/seed_meter.hpp"
+#include "clumpkit/dem/piling/pile.hpp"
+#include "clumpkit/dem/meter/seed_meter.hpp"
 #include "clumpkit/shape/clump.hpp"
 #include "clumpkit/study/design.hpp"
 #include "clumpkit/study/response_surface.hpp"

@@ -3,8 +3,8 @@
 // directory of its own, a finished one with the same fingerprint reused, an unfinished one of
 // its own resumed, a failure recorded as a failed result with the reason, not the end of the
 // campaign.
-#include "clumpkit/dem/pile.hpp"
-#include "clumpkit/dem/piling.hpp"
+#include "clumpkit/dem/piling/pile.hpp"
+#include "clumpkit/dem/piling/piling.hpp"
 #include "clumpkit/shape/clump.hpp"
 
 #include <filesystem>

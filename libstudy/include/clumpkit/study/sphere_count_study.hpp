@@ -5,8 +5,8 @@
 // the smallest N whose two angles are each statistically equal to the measured ones (Welch,
 // alpha 0.05) with CIs inside the tolerance, and the smallest N beyond which more spheres no
 // longer change the angles significantly.
-#include "clumpkit/dem/pile.hpp"
-#include "clumpkit/dem/piling.hpp"
+#include "clumpkit/dem/piling/pile.hpp"
+#include "clumpkit/dem/piling/piling.hpp"
 #include "clumpkit/shape/clump_document.hpp"
 #include "clumpkit/shape/mesh.hpp"
 #include "clumpkit/study/pile_jobs.hpp"

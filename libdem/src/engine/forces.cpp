@@ -1,0 +1,197 @@
+// The force evaluation of a step: each body's rotation and spin and its spheres' centres, the
+// pair contacts of the neighbour list on threads with a fixed summation order, the wall
+// contacts, and the sums per body and per wall.
+#include "clumpkit/dem/engine/step.hpp"
+
+#include "clumpkit/error.hpp"
+#include "engine/contact_response.hpp"
+#include "engine/neighbours.hpp"
+#include "engine/wall_contacts.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+namespace clumpkit::dem {
+
+namespace {
+
+// Each body's rotation and motion, then (when the list knows which spheres are whose) its
+// spheres' centres in the same pass.
+void place_spheres(World& w, ContactState& cs, int nt) {
+  const std::size_t n = w.spheres.size(), nb = w.bodies.size();
+  cs.body_rotation.resize(nb);
+  cs.body_motion.resize(nb);
+  cs.sphere_xr.resize(n);
+  cs.sphere_owner.resize(n);
+  const bool grouped = body_spheres_known(w);
+  parallel_for(nb, nt, [&](std::size_t b) {
+    const Body& body = w.bodies[b];
+    const Eigen::Matrix3d R = body.q.toRotationMatrix();
+    cs.body_rotation[b] = R;
+    const Eigen::Vector3d omega = R * (R.transpose() * body.L).cwiseQuotient(body.inertia);  // w = R I^-1 R^T L
+    cs.body_motion[b] = {body.x, body.v, omega, body.mass, body.fixed ? INFINITY : body.mass};
+    if (grouped)
+      for (int i = cs.body_first[b]; i < cs.body_first[b + 1]; ++i) {
+        cs.sphere_xr[i] << body.x + R * w.spheres[i].offset, w.spheres[i].radius;
+        cs.sphere_owner[i] = {w.spheres[i].body, w.spheres[i].material};
+      }
+  });
+  if (!grouped)
+    parallel_for(n, nt, [&](std::size_t i) {
+      const Sphere& s = w.spheres[i];
+      cs.sphere_xr[i] << w.bodies[s.body].x + cs.body_rotation[s.body] * s.offset, s.radius;
+      cs.sphere_owner[i] = {s.body, s.material};
+    });
+}
+
+// The pair parameters of every two materials, looked up by the pair loop.
+void fill_pair_table(const World& w, ContactState& cs) {
+  const std::size_t nm = w.materials.size();
+  std::vector<PairParameters>& table = cs.parameters;
+  table.resize(nm * nm);
+  for (std::size_t a = 0; a < nm; ++a)
+    for (std::size_t b = 0; b < nm; ++b) table[a * nm + b] = pair_parameters(w, static_cast<int>(a), static_cast<int>(b));
+}
+
+// The pair contacts of the neighbour list; returns the largest overlap over radius.
+double pair_forces(World& w, ContactState& cs, int nt) {
+  const std::size_t n = w.spheres.size(), nm = w.materials.size();
+  const std::vector<PairParameters>& table = cs.parameters;
+  // Pairs: each entry evaluated once, histories on the entries. Per sphere the forces are summed
+  // in one fixed order: the entries where it is the partner (ascending i), then its own
+  // (ascending j), so the result never depends on the thread count. Each thread takes one run
+  // of rows [lo, hi) and scatters into its own spheres only. Entries reaching past hi ("cross"
+  // entries: the last of their rows) are evaluated first and kept on the entry; after a
+  // barrier each thread starts its spheres from the cross entries that reach them (rows below
+  // lo, which come first in that order), then walks its rows, scattering the rest and adding
+  // its cross entries' kept results at the end of each row. One thread: no cross entries.
+  cs.sphere_load.resize(n);
+  // Evaluates entry e of row i: false when the spheres do not touch (the history then ends).
+  const auto evaluate = [&](std::size_t i, int e, ContactResponse& r, double& worst) __attribute__((always_inline)) {
+    const int j = cs.other[e];
+    const Eigen::Vector4d d4 = cs.sphere_xr[i] - cs.sphere_xr[j];
+    const double reach = cs.sphere_xr[i][3] + cs.sphere_xr[j][3];
+    const double dist2 = d4.head<3>().squaredNorm();
+    if (dist2 >= reach * reach || dist2 == 0) {
+      if (cs.touching[e]) cs.shear[e].setZero(), cs.roll[e].setZero(), cs.touching[e] = 0;
+      return false;
+    }
+    const SphereOwner oi = cs.sphere_owner[i], oj = cs.sphere_owner[j];
+    const double ri = cs.sphere_xr[i][3], rj = cs.sphere_xr[j][3];
+    const double dist = std::sqrt(dist2);
+    ContactGeometry g;
+    g.delta = reach - dist;
+    g.n = d4.head<3>() / dist;
+    g.point = cs.centre(j) + g.n * (rj - 0.5 * g.delta);
+    g.r_eff = harmonic(ri, rj);
+    g.r_i = ri, g.r_j = rj;
+    const BodyMotion& bi = cs.body_motion[oi.body];
+    const BodyMotion& bj = cs.body_motion[oj.body];
+    g.m_eff = harmonic(bi.contact_mass, bj.contact_mass);
+    g.v_rel = point_velocity(bi, g.point) - point_velocity(bj, g.point);
+    r = respond(w, g, table[oi.material * nm + oj.material], cs.shear[e], cs.roll[e], BodySide{&bi}, BodySide{&bj});
+    cs.touching[e] = 1;
+    worst = std::max(worst, g.delta / std::min(ri, rj));
+    return true;
+  };
+  const int pair_threads = (nt <= 1 || n < parallel_min) ? 1 : nt;
+  const auto pass = [&](int t, int nts) {  // thread t of nts
+    const std::size_t lo = n * t / nts, hi = n * (t + 1) / nts;
+    double worst = 0;
+    ContactResponse r;
+    for (std::size_t i = lo; i < hi; ++i)  // cross entries: the tail of each row
+      for (int e = cs.first[i + 1] - 1; e >= cs.first[i] && static_cast<std::size_t>(cs.other[e]) >= hi; --e)
+        if (evaluate(i, e, r, worst)) cs.force[e] = r.f, cs.torque_i[e] = r.torque_i, cs.torque_j[e] = r.torque_j;
+#pragma omp barrier
+    for (std::size_t j = lo; j < hi; ++j) {  // start from the cross entries reaching j (rows below lo)
+      Eigen::Vector3d f = Eigen::Vector3d::Zero(), tq = Eigen::Vector3d::Zero();
+      for (int k = cs.rev_first[j]; k < cs.rev_first[j + 1] && static_cast<std::size_t>(cs.rev_row[k]) < lo; ++k) {
+        const int e = cs.rev_entry[k];
+        if (cs.touching[e]) f -= cs.force[e], tq += cs.torque_j[e];
+      }
+      cs.sphere_load[j] = {f, tq};
+    }
+    for (std::size_t i = lo; i < hi; ++i)
+      for (int e = cs.first[i]; e < cs.first[i + 1]; ++e) {
+        const auto j = static_cast<std::size_t>(cs.other[e]);
+        if (j >= hi) {
+          if (cs.touching[e]) cs.sphere_load[i].force += cs.force[e], cs.sphere_load[i].torque += cs.torque_i[e];
+        } else if (evaluate(i, e, r, worst)) {
+          SphereLoad &li = cs.sphere_load[i], &lj = cs.sphere_load[j];
+          li.force += r.f, li.torque += r.torque_i;
+          lj.force -= r.f, lj.torque += r.torque_j;
+        }
+      }
+    return worst;
+  };
+  double max_overlap = 0;
+  if (pair_threads == 1) return pass(0, 1);
+#pragma omp parallel num_threads(pair_threads) reduction(max : max_overlap)
+  max_overlap = std::max(max_overlap, pass(omp_get_thread_num(), omp_get_num_threads()));
+  return max_overlap;
+}
+
+// The wall contacts of the spheres near walls; returns the largest overlap over radius.
+double wall_forces(World& w, const ContactState& cs, int nt) {
+  const std::vector<PairParameters>& table = cs.parameters;
+  std::string failure;  // an exception may not leave an OpenMP region
+  const std::vector<int>& near_walls = cs.wall_spheres;
+  const double max_overlap = parallel_for_max(near_walls.size(), nt, [&](std::size_t k) {
+    double worst = 0;
+    try {
+      wall_contacts(w, table, near_walls[k], worst);
+    } catch (const Error& e) {
+#pragma omp critical(clumpkit_wall_failure)
+      if (failure.empty()) failure = e.what();
+    }
+    return worst;
+  });
+  if (!failure.empty()) throw Error(failure);
+  return max_overlap;
+}
+
+// Per body, per sphere: its pair forces, then its wall contacts in slot order; spheres in order.
+void sum_body_loads(World& w, const ContactState& cs, int nt) {
+  const std::size_t nb = w.bodies.size();
+  parallel_for(nb, nt, [&](std::size_t b) {
+    Body& body = w.bodies[b];
+    body.force = body.mass * w.gravity;
+    body.torque.setZero();
+    for (int i = cs.body_first[b]; i < cs.body_first[b + 1]; ++i) {
+      Eigen::Vector3d f = cs.sphere_load[i].force, t = cs.sphere_load[i].torque;
+      const WallContact* slot = &cs.wall[static_cast<std::size_t>(i) * ContactState::wall_slots];
+      for (int k = 0; k < cs.wall_count[i]; ++k) f += slot[k].force, t += slot[k].torque;
+      body.force += f, body.torque += t;
+    }
+  });
+}
+
+// Wall reactions, summed in sphere order.
+void sum_wall_reactions(World& w, const ContactState& cs) {
+  w.plane_forces.assign(w.planes.size(), Eigen::Vector3d::Zero());
+  w.mesh_forces.assign(w.meshes.size(), Eigen::Vector3d::Zero());
+  const std::size_t np = w.planes.size();
+  for (int i : cs.wall_spheres)  // ascending; the other spheres have no wall contact
+    for (int s = 0; s < cs.wall_count[i]; ++s) {
+      const WallContact& c = cs.wall[static_cast<std::size_t>(i) * ContactState::wall_slots + s];
+      (static_cast<std::size_t>(c.wall) < np ? w.plane_forces[c.wall] : w.mesh_forces[c.wall - np]) -= c.force;
+    }
+}
+
+}  // namespace
+
+void compute_forces(World& w) {
+  ContactState& cs = *w.contacts;
+  const int nt = thread_count(w);
+  place_spheres(w, cs, nt);
+  if (needs_rebuild(w)) build_neighbours(w);
+  fill_pair_table(w, cs);
+  const double pair_overlap = pair_forces(w, cs, nt);
+  w.max_overlap_ratio = std::max(pair_overlap, wall_forces(w, cs, nt));
+  sum_body_loads(w, cs, nt);
+  sum_wall_reactions(w, cs);
+  w.forces_ready = true;
+}
+
+}  // namespace clumpkit::dem
