@@ -2,6 +2,7 @@
 #include "clumpkit/atomic_file.hpp"
 #include "calibration_plots.hpp"
 #include "clumpkit/study/calibration.hpp"
+#include "clumpkit/value_text.hpp"
 #include "report_format.hpp"
 
 #include <fmt/format.h>
@@ -100,8 +101,8 @@ std::string design_table(const CalibrationResult& r) {
     for (double v : run.natural) md += fmt::format(" {:.4g} |", v);
     if (run.pile.failed) md += " failed | | | | |\n";
     else
-      md += fmt::format(" {:.1f} | {:.1f} | {:.0f} | {} | {:.0f} |\n", run.internal(), run.external(), run.bulk(), run.pile.particles,
-                        run.pile.wall_seconds);
+      md += fmt::format(" {} | {} | {} | {} | {:.0f} |\n", value_or_none(run.internal(), ""), value_or_none(run.external(), ""),
+                        value_or_none(run.bulk(), "", 0), run.pile.particles, run.pile.wall_seconds);  // a side with no slope: "none"
   }
   return md;
 }

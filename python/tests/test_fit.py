@@ -111,3 +111,23 @@ def test_a_progress_callable_that_raises_stops_the_fit_with_its_exception(sesame
     with pytest.raises(RuntimeError, match="enough"):
         clumpkit.fit(clumpkit.Mesh.load(sesame), n=9, progress=progress, **QUICK)
     assert len(calls) == 3 and calls[0][0] == 9
+
+
+def test_one_process_reads_and_writes_the_same_paths_again_with_the_files_made_anew(tmp_path):
+    """A long-lived process (a notebook) loads a clump, saves another, deletes both and makes
+    them anew, over and over: the filesystem hands the freed inodes out again, so a new output
+    may get an old input's; nothing a finished call read may refuse a later call's output, not
+    even the very file it read (saving a clump over the file it was loaded from: the call that
+    read it has ended)."""
+    spheres = np.array([[0, 0, 0, 1e-3], [1.2e-3, 0, 0, 1e-3]])
+    source, copy = tmp_path / "in.json", tmp_path / "out.json"
+    for k in range(24):
+        clumpkit.Clump.from_spheres(spheres, density=1000.0 + k).save(source)
+        clump = clumpkit.Clump.load(source)
+        clump.save(copy)
+        assert clumpkit.Clump.load(copy).effective_density == pytest.approx(1000.0 + k)
+        os.remove(source)
+        os.remove(copy)
+    clumpkit.Clump.from_spheres(spheres).save(source)
+    clumpkit.Clump.load(source).save(source)  # its reader's call is over: not an input any more
+    assert clumpkit.Clump.load(source).effective_density == pytest.approx(1000.0)

@@ -193,6 +193,32 @@ TEST(Calibration, FindsTheKnownOptimumOfAStandIn) {
   EXPECT_EQ(circles, 2 * r.runs.size());  // two panels, every run in each
 }
 
+// A design run whose pile has no internal angle (a side with no slope) is left out of that
+// surface and shown as "none" in the report's design table, never as "nan".
+TEST(Calibration, ARunWithoutAnAngleIsLeftOutAndReportedAsNone) {
+  const CalibrationSpec spec = ccd_spec(3, 41.1, 46.8);
+  int run = 0;
+  const PileRunner stand_in = [&](const std::vector<PileJob>& jobs) {
+    std::vector<dem::ReposeResult> out;
+    for (const auto& j : jobs) {
+      const double mu = j.config.seed_seed.friction, mr = j.config.seed_seed.rolling_friction;
+      dem::ReposeResult r;
+      r.internal.left.angle_deg = r.internal.right.angle_deg = run++ == 1 ? NAN : 25.1 + 20 * mu + 100 * mr + 0.1 * (run % 3);
+      r.external.left.angle_deg = r.external.right.angle_deg = 28.6 + 10 * mu + 220 * mr + 0.1 * (run % 2);
+      r.bulk_density = 600;
+      out.push_back(r);
+    }
+    return out;
+  };
+  const CalibrationResult r = run_calibration(spec, test::asymmetric_clump().clump, stand_in);
+  EXPECT_TRUE(std::isnan(r.runs[1].internal()));
+  EXPECT_EQ(r.responses[0].surface.runs, static_cast<int>(r.runs.size()) - 1);
+  write_calibration_report(spec, r);
+  const std::string md = slurp(spec.dir / "calibration.md");
+  EXPECT_NE(md.find("| none |"), std::string::npos) << md;
+  EXPECT_EQ(md.find("nan"), std::string::npos) << md;
+}
+
 // Measured values the box cannot reach: the verdict says so and names the factor held by its
 // range, with the direction that would help.
 TEST(Calibration, SaysWhenTheBoxCannotReachTheMeasuredValues) {
