@@ -9,6 +9,7 @@
 #include "support/test_meshes.hpp"
 
 #include <gtest/gtest.h>
+#include <fmt/format.h>
 
 #include <cmath>
 #include <fstream>
@@ -81,6 +82,26 @@ TEST(Piling, SmallBoxComesToRestWithBothAnglesAndResumesIdentically) {
   for (const char* key : {"internal_angle_deg", "external_angle_deg", "bulk_density", "particles", "spheres", "wall_seconds"})
     EXPECT_NE(json.find(std::string("\"") + key + "\""), std::string::npos) << key;
   EXPECT_NE(repose_svg(r, c).find("<svg"), std::string::npos);
+}
+
+// profile.svg draws what one sees through the front glass: a sphere wholly behind a nearer,
+// larger one is left out, one that shows past its edge is drawn, behind the nearer one.
+TEST(Piling, TheSideViewLeavesOutOnlySpheresWhollyHiddenBehindNearerOnes) {
+  const PilingConfig c = quick_piling_config();
+  ReposeResult r;
+  r.final_spheres = {{0.010, 0.005, 0.005, 0.001},      // behind the front sphere, wholly within its outline
+                     {0.0125, 0.006, 0.005, 0.001},     // behind it too, half of it out to the right: shows
+                     {0.010, 0.0005, 0.005, 0.002},     // the front sphere
+                     {0.030, 0.020, 0.004, 0.001}};     // far from the others: shows
+  const std::string svg = repose_svg(r, c);
+  std::vector<std::size_t> at;
+  for (auto k = svg.find("<circle"); k != std::string::npos; k = svg.find("<circle", k + 1)) at.push_back(k);
+  ASSERT_EQ(at.size(), 3u) << svg;
+  const double px = 700 / c.L();
+  const auto cx = [&](double x) { return fmt::format("cx=\"{:.1f}\"", 40 + x * px); };
+  // Back to front: the far one (y 20 mm), the one peeking out (6 mm), the front one (0.5 mm).
+  EXPECT_LT(svg.find(cx(0.030)), svg.find(cx(0.0125)));
+  EXPECT_LT(svg.find(cx(0.0125)), svg.find(cx(0.010)));
 }
 
 TEST(Piling, BadBoxesAndConfigsFailBeforeAnyWork) {
