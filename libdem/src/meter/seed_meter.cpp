@@ -89,7 +89,8 @@ namespace {
 
 // The device and its seeds: the hopper's planes, the plate and the front wall, the seeds
 // inserted into the hopper (how many fitted said in r).
-World build_meter_world(const MeterConfig& c, const shape::Clump& clump, const MeterPlan& plan, MeterResult& r) {
+World build_meter_world(const MeterConfig& c, const shape::Clump& clump, const BodyTemplate& tpl, const MeterPlan& plan,
+                        MeterResult& r) {
   const MeterGeometry& geo = plan.geometry;
   World w;
   w.threads = c.threads;
@@ -110,7 +111,7 @@ World build_meter_world(const MeterConfig& c, const shape::Clump& clump, const M
   how.seed = c.seed;
   how.material = seed_material;
   how.max_attempts_per_body = P::insertion_tries;
-  const int got = insert_bodies(w, body_template(clump), how).inserted;
+  const int got = insert_bodies(w, tpl, how).inserted;
   if (got < c.seeds) r.notes.push_back(fmt::format("only {} of {} seeds fitted the insertion region", got, c.seeds));
   r.seeds = got;
   r.spheres = static_cast<int>(w.spheres.size());
@@ -181,8 +182,9 @@ MeterResult run_meter(const MeterConfig& c, const shape::Clump& clump, const Met
   const auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
   const MeterPlan plan = plan_meter(c, clump);
   const double s_min = *std::min_element(plan.scales.begin(), plan.scales.end());
+  const BodyTemplate tpl = body_template(clump);
   MeterResult r;
-  World w = build_meter_world(c, clump, plan, r);
+  World w = build_meter_world(c, clump, tpl, plan, r);
   Sensor sensor(w, plan.geometry.sensor_z);
   std::optional<FrameSeries> frames;
   if (!control.dir.empty() && c.frame_every > 0) {
@@ -193,7 +195,7 @@ MeterResult run_meter(const MeterConfig& c, const shape::Clump& clump, const Met
   const int check_every = std::max(1, static_cast<int>(std::lround(P::rest_check_every / w.dt)));
   // Seeds land at the plate tip's speed at most (angle / opening time x plate length), or after their fall.
   const double impact = std::max(c.angle() / std::min(c.opening_time, c.return_time) * c.plate_length, std::sqrt(2 * g * plan.insert_top));
-  const double limit = overlap_limit(P::overlap_limit, body_template(clump).mass * s_min * s_min * s_min, clump.min_radius() * s_min,
+  const double limit = overlap_limit(P::overlap_limit, tpl.mass * s_min * s_min * s_min, clump.min_radius() * s_min,
                                      w.materials[seed_material].elastic, impact);
   double max_overlap = 0;
   std::vector<double> cut_times;  // one per seed cut
