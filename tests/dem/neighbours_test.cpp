@@ -99,6 +99,41 @@ TEST(NeighbourList, RemovingBodiesKeepsTheOthersHistories) {
   EXPECT_GT(kept, 20u);
 }
 
+// The list's skin decides only how often it is rebuilt: a skin of a fiftieth of a radius rebuilds
+// it every few steps while clumps land on the floor and the set of spheres near a wall changes
+// (so each rebuild moves the wall contacts of the spheres already touching to new slots); the run
+// is the same bit for bit.
+TEST(NeighbourList, AnySkinGivesTheSameRunBitForBit) {
+  World a = clumpkit::test::clump_pour(300, 5, 1, 10e-3), b = a;
+  b.neighbour_skin = 0.02 * 0.4e-3;
+  for (int s = 0; s < 15000; ++s) step(a), step(b);
+  EXPECT_GT(neighbour_list_stats(b).builds, 20 * neighbour_list_stats(a).builds);
+  EXPECT_GT(contact_count(a), 100u);
+  EXPECT_EQ(contact_count(a), contact_count(b));
+  for (std::size_t k = 0; k < a.bodies.size(); ++k) {
+    EXPECT_EQ(a.bodies[k].x, b.bodies[k].x) << k;
+    EXPECT_EQ(a.bodies[k].L, b.bodies[k].L) << k;
+  }
+}
+
+// Wall-contact slots belong only to the spheres near a wall: a block of 8,000 spheres on a floor,
+// one layer of them near it, takes less memory a sphere than eight slots a sphere would.
+TEST(NeighbourList, OnlyTheSpheresNearAWallHoldWallContactSlots) {
+  World w;
+  w.materials = {{{5e6, 0.3}, 2500}};
+  set_interaction(w, 0, 0, {0.4, 0.5, 0.05});
+  w.planes.push_back({Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ(), 0});
+  const double r = 0.5e-3;
+  for (int i = 0; i < 20; ++i)
+    for (int j = 0; j < 20; ++j)
+      for (int k = 0; k < 20; ++k) add_sphere(w, r, 2500, 0, {2.2 * r * i, 2.2 * r * j, 0.9 * r + 2.2 * r * k});
+  w.dt = 1e-7;
+  step(w);
+  constexpr double eight_slots = 8 * (16 + 4 * 24);  // bytes: eight wall contacts (key, wall, springs, force, torque)
+  EXPECT_LT(static_cast<double>(memory_bytes(w)) / static_cast<double>(w.spheres.size()), eight_slots);
+  EXPECT_EQ(contact_count(w), 400u);  // the bottom layer, pressed 0.1 r into the floor
+}
+
 TEST(NeighbourList, MemoryGrowsWithTheSpheres) {
   const World small = bed(10), large = clumpkit::test::stepped_pour(600, 5, 20e-3, 10);
   EXPECT_GT(memory_bytes(small), 900 * sizeof(Sphere));

@@ -38,6 +38,19 @@ struct SphereLoad {
   Eigen::Vector3d force, torque;
 };
 
+// What a pair entry did at the last evaluation: the force on i, the torques about the centres of
+// mass of i and j.
+struct PairResult {
+  Eigen::Vector3d force, torque_i, torque_j;
+};
+
+// The touching entries one thread's run of rows evaluated first because they reach past it
+// (forces.cpp), entries ascending, and what each did.
+struct CrossEntries {
+  std::vector<int> entry;
+  std::vector<PairResult> result;
+};
+
 // The body and material of a sphere, packed for the same reason.
 struct SphereOwner {
   int body, material;
@@ -56,7 +69,6 @@ struct ContactState {
   std::vector<int> first, other;
   std::vector<Eigen::Vector3d> shear, roll;      // history per entry
   std::vector<std::uint8_t> touching;            // entry in contact at the last evaluation
-  std::vector<Eigen::Vector3d> force, torque_i, torque_j;  // last evaluation per entry (on i; torques about COMs)
   // Entries in which sphere j is the partner, ascending i: [rev_first[j], rev_first[j+1]) of rev_entry.
   std::vector<int> rev_first, rev_entry, rev_row;  // rev_row: the i of each such entry
 
@@ -69,13 +81,17 @@ struct ContactState {
   // Spheres with a plane or mesh candidate at the last build, ascending: the only ones that can
   // touch a wall before the next build (the others' wall_count is 0).
   std::vector<int> wall_spheres;
-  // wall_slots per sphere; wall_count[i] of them in use.
+  // wall_slots per sphere of wall_spheres (the k-th such sphere's at k * wall_slots; wall_block[i]
+  // is that k, or -1); wall_count[i] of them in use.
   std::vector<WallContact> wall;
-  std::vector<int> wall_count;
+  std::vector<int> wall_block, wall_count;
+  WallContact* wall_slots_of(std::size_t i) { return wall.data() + static_cast<std::size_t>(wall_block[i]) * wall_slots; }
+  const WallContact* wall_slots_of(std::size_t i) const { return wall.data() + static_cast<std::size_t>(wall_block[i]) * wall_slots; }
 
   // Per sphere and per body, the force and torque of the last evaluation (work arrays).
   std::vector<Eigen::Vector4d> sphere_xr;        // centre (space frame) and radius, this evaluation
   std::vector<SphereLoad> sphere_load;
+  std::vector<CrossEntries> cross;               // per thread of the pair loop
   std::vector<SphereOwner> sphere_owner;         // body and material per sphere, this evaluation
   std::vector<Eigen::Matrix3d> body_rotation;
   std::vector<BodyMotion> body_motion;

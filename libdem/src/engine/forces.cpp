@@ -54,21 +54,27 @@ void fill_pair_table(const World& w, ContactState& cs) {
     for (std::size_t b = 0; b < nm; ++b) table[a * nm + b] = pair_parameters(w, static_cast<int>(a), static_cast<int>(b));
 }
 
-// The pair contacts of the neighbour list; returns the largest overlap over radius.
-double pair_forces(World& w, ContactState& cs, int nt) {
-  const std::size_t n = w.spheres.size(), nm = w.materials.size();
-  const std::vector<PairParameters>& table = cs.parameters;
-  // Pairs: each entry evaluated once, histories on the entries. Per sphere the forces are summed
-  // in one fixed order: the entries where it is the partner (ascending i), then its own
-  // (ascending j), so the result never depends on the thread count. Each thread takes one run
-  // of rows [lo, hi) and scatters into its own spheres only. Entries reaching past hi ("cross"
-  // entries: the last of their rows) are evaluated first and kept on the entry; after a
-  // barrier each thread starts its spheres from the cross entries that reach them (rows below
-  // lo, which come first in that order), then walks its rows, scattering the rest and adding
-  // its cross entries' kept results at the end of each row. One thread: no cross entries.
-  cs.sphere_load.resize(n);
+// The pair contacts of the neighbour list. Each entry is evaluated once, histories on the
+// entries. Per sphere the forces are summed in one fixed order: the entries where it is the
+// partner (ascending i), then its own (ascending j), so the result never depends on the thread
+// count. Each thread takes one run of rows [lo, hi) and scatters into its own spheres only.
+// Entries reaching past hi ("cross" entries: the tail of their rows) are evaluated first and
+// kept in the thread's CrossEntries; after a barrier each thread starts its spheres from the
+// cross entries that reach them (rows below lo, which come first in that order), then walks its
+// rows, scattering the rest and adding its own cross entries' kept results in their place. One
+// thread: no cross entries.
+struct PairPass {
+  World& w;
+  ContactState& cs;
+  std::size_t n, nm;
+  int entries_end;
+
+  static constexpr int prefetch_ahead = 16;  // entries (bench/RESULTS.md: the loop waits on the partner's records)
+
+  std::size_t row_begin(int t, int nts) const { return n * t / nts; }
+
   // Evaluates entry e of row i: false when the spheres do not touch (the history then ends).
-  const auto evaluate = [&](std::size_t i, int e, ContactResponse& r, double& worst) __attribute__((always_inline)) {
+  bool evaluate(std::size_t i, int e, ContactResponse& r, double& worst) __attribute__((always_inline)) {
     const int j = cs.other[e];
     const Eigen::Vector4d d4 = cs.sphere_xr[i] - cs.sphere_xr[j];
     const double reach = cs.sphere_xr[i][3] + cs.sphere_xr[j][3];
@@ -90,45 +96,94 @@ double pair_forces(World& w, ContactState& cs, int nt) {
     const BodyMotion& bj = cs.body_motion[oj.body];
     g.m_eff = harmonic(bi.contact_mass, bj.contact_mass);
     g.v_rel = point_velocity(bi, g.point) - point_velocity(bj, g.point);
-    r = respond(w, g, table[oi.material * nm + oj.material], cs.shear[e], cs.roll[e], BodySide{&bi}, BodySide{&bj});
+    r = respond(w, g, cs.parameters[oi.material * nm + oj.material], cs.shear[e], cs.roll[e], BodySide{&bi}, BodySide{&bj});
     cs.touching[e] = 1;
     worst = std::max(worst, g.delta / std::min(ri, rj));
     return true;
-  };
-  const int pair_threads = (nt <= 1 || n < parallel_min) ? 1 : nt;
-  const auto pass = [&](int t, int nts) {  // thread t of nts
-    const std::size_t lo = n * t / nts, hi = n * (t + 1) / nts;
-    double worst = 0;
+  }
+
+  void prefetch_partner(int e) const __attribute__((always_inline)) {
+    if (e + prefetch_ahead >= entries_end) return;
+    const int j = cs.other[e + prefetch_ahead];
+    __builtin_prefetch(&cs.sphere_xr[j]);
+    __builtin_prefetch(&cs.sphere_owner[j]);
+    __builtin_prefetch(&cs.sphere_load[j], 1);
+  }
+
+  // The kept result of touching cross entry e of row i (in the CrossEntries of i's thread).
+  const PairResult& cross_result(std::size_t i, int e, int nts) const {
+    int t = 0;
+    while (row_begin(t + 1, nts) <= i) ++t;
+    const std::vector<int>& entries = cs.cross[t].entry;
+    return cs.cross[t].result[std::lower_bound(entries.begin(), entries.end(), e) - entries.begin()];
+  }
+
+  void evaluate_cross_entries(std::size_t lo, std::size_t hi, CrossEntries& mine, double& worst) {
     ContactResponse r;
-    for (std::size_t i = lo; i < hi; ++i)  // cross entries: the tail of each row
-      for (int e = cs.first[i + 1] - 1; e >= cs.first[i] && static_cast<std::size_t>(cs.other[e]) >= hi; --e)
-        if (evaluate(i, e, r, worst)) cs.force[e] = r.f, cs.torque_i[e] = r.torque_i, cs.torque_j[e] = r.torque_j;
-#pragma omp barrier
-    for (std::size_t j = lo; j < hi; ++j) {  // start from the cross entries reaching j (rows below lo)
+    mine.entry.clear(), mine.result.clear();
+    for (std::size_t i = lo; i < hi; ++i) {
+      int e = cs.first[i + 1];
+      while (e > cs.first[i] && static_cast<std::size_t>(cs.other[e - 1]) >= hi) --e;
+      for (; e < cs.first[i + 1]; ++e)
+        if (evaluate(i, e, r, worst)) mine.entry.push_back(e), mine.result.push_back({r.f, r.torque_i, r.torque_j});
+    }
+  }
+
+  // Each sphere of [lo, hi) starts from the cross entries of lower rows that reach it.
+  void start_from_lower_cross_entries(std::size_t lo, std::size_t hi, int nts) {
+    for (std::size_t j = lo; j < hi; ++j) {
       Eigen::Vector3d f = Eigen::Vector3d::Zero(), tq = Eigen::Vector3d::Zero();
       for (int k = cs.rev_first[j]; k < cs.rev_first[j + 1] && static_cast<std::size_t>(cs.rev_row[k]) < lo; ++k) {
         const int e = cs.rev_entry[k];
-        if (cs.touching[e]) f -= cs.force[e], tq += cs.torque_j[e];
+        if (!cs.touching[e]) continue;
+        const PairResult& c = cross_result(cs.rev_row[k], e, nts);
+        f -= c.force, tq += c.torque_j;
       }
       cs.sphere_load[j] = {f, tq};
     }
+  }
+
+  void walk_rows(std::size_t lo, std::size_t hi, const CrossEntries& mine, double& worst) {
+    ContactResponse r;
+    std::size_t own = 0;  // this run's cross entries, in entry order
     for (std::size_t i = lo; i < hi; ++i)
       for (int e = cs.first[i]; e < cs.first[i + 1]; ++e) {
+        prefetch_partner(e);
         const auto j = static_cast<std::size_t>(cs.other[e]);
         if (j >= hi) {
-          if (cs.touching[e]) cs.sphere_load[i].force += cs.force[e], cs.sphere_load[i].torque += cs.torque_i[e];
+          if (!cs.touching[e]) continue;
+          while (mine.entry[own] < e) ++own;
+          cs.sphere_load[i].force += mine.result[own].force, cs.sphere_load[i].torque += mine.result[own].torque_i;
         } else if (evaluate(i, e, r, worst)) {
           SphereLoad &li = cs.sphere_load[i], &lj = cs.sphere_load[j];
           li.force += r.f, li.torque += r.torque_i;
           lj.force -= r.f, lj.torque += r.torque_j;
         }
       }
+  }
+
+  double run(int t, int nts) {  // thread t of nts
+    const std::size_t lo = row_begin(t, nts), hi = row_begin(t + 1, nts);
+    double worst = 0;
+    evaluate_cross_entries(lo, hi, cs.cross[t], worst);
+#pragma omp barrier
+    start_from_lower_cross_entries(lo, hi, nts);
+    walk_rows(lo, hi, cs.cross[t], worst);
     return worst;
-  };
+  }
+};
+
+// The pair contacts; returns the largest overlap over radius.
+double pair_forces(World& w, ContactState& cs, int nt) {
+  const std::size_t n = w.spheres.size();
+  cs.sphere_load.resize(n);
+  const int pair_threads = (nt <= 1 || n < parallel_min) ? 1 : nt;
+  cs.cross.resize(pair_threads);
+  PairPass pass{w, cs, n, w.materials.size(), cs.first[n]};
+  if (pair_threads == 1) return pass.run(0, 1);
   double max_overlap = 0;
-  if (pair_threads == 1) return pass(0, 1);
 #pragma omp parallel num_threads(pair_threads) reduction(max : max_overlap)
-  max_overlap = std::max(max_overlap, pass(omp_get_thread_num(), omp_get_num_threads()));
+  max_overlap = std::max(max_overlap, pass.run(omp_get_thread_num(), omp_get_num_threads()));
   return max_overlap;
 }
 
@@ -160,8 +215,7 @@ void sum_body_loads(World& w, const ContactState& cs, int nt) {
     body.torque.setZero();
     for (int i = cs.body_first[b]; i < cs.body_first[b + 1]; ++i) {
       Eigen::Vector3d f = cs.sphere_load[i].force, t = cs.sphere_load[i].torque;
-      const WallContact* slot = &cs.wall[static_cast<std::size_t>(i) * ContactState::wall_slots];
-      for (int k = 0; k < cs.wall_count[i]; ++k) f += slot[k].force, t += slot[k].torque;
+      for (int k = 0; k < cs.wall_count[i]; ++k) f += cs.wall_slots_of(i)[k].force, t += cs.wall_slots_of(i)[k].torque;
       body.force += f, body.torque += t;
     }
   });
@@ -174,7 +228,7 @@ void sum_wall_reactions(World& w, const ContactState& cs) {
   const std::size_t np = w.planes.size();
   for (int i : cs.wall_spheres)  // ascending; the other spheres have no wall contact
     for (int s = 0; s < cs.wall_count[i]; ++s) {
-      const WallContact& c = cs.wall[static_cast<std::size_t>(i) * ContactState::wall_slots + s];
+      const WallContact& c = cs.wall_slots_of(i)[s];
       (static_cast<std::size_t>(c.wall) < np ? w.plane_forces[c.wall] : w.mesh_forces[c.wall - np]) -= c.force;
     }
 }

@@ -150,7 +150,7 @@ double largest_radius(const World& w) {
 }
 
 // Bodies own contiguous runs of spheres (add_body appends them so): each body's first sphere,
-// and the skin from the largest radius when none was set.
+// and the skin (the world's, or from the largest radius) when none is set yet.
 void index_body_spheres(const World& w, ContactState& cs) {
   const std::size_t n = w.spheres.size(), nb = w.bodies.size();
   cs.body_first.assign(nb + 1, 0);
@@ -161,7 +161,7 @@ void index_body_spheres(const World& w, ContactState& cs) {
     ++cs.body_first[b + 1];
   }
   std::partial_sum(cs.body_first.begin(), cs.body_first.end(), cs.body_first.begin());
-  if (cs.skin <= 0) cs.skin = default_skin_over_radius * largest_radius(w);
+  if (cs.skin <= 0) cs.skin = w.neighbour_skin > 0 ? w.neighbour_skin : default_skin_over_radius * largest_radius(w);
 }
 
 // Pair entries, two passes (count, fill) over a grid of cells 2 r_max + skin wide, with the
@@ -208,8 +208,6 @@ void build_pair_entries(const World& w, ContactState& cs, int nt) {
   cs.shear.swap(shear);
   cs.roll.swap(roll);
   cs.touching.swap(touching);
-  const std::size_t ne = cs.other.size();
-  cs.force.resize(ne), cs.torque_i.resize(ne), cs.torque_j.resize(ne);
 }
 
 // Partner index, for the parallel gather.
@@ -264,27 +262,34 @@ void find_plane_candidates(const World& w, ContactState& cs, int nt) {
   });
 }
 
-// Wall slots keep their place per sphere (spheres are only ever appended); the pending wall
-// histories go into them, and the spheres near any wall are listed.
+// The spheres near any wall get wall slots, each keeping the contacts it had (in their order);
+// the pending wall histories go into them. A sphere out of every wall's reach has none (its wall
+// contacts have ended).
 void fill_wall_slots(const World& w, ContactState& cs) {
   const std::size_t n = w.spheres.size();
-  cs.wall.resize(n * ContactState::wall_slots);
-  cs.wall_count.resize(n, 0);
+  constexpr int slots = ContactState::wall_slots;
+  std::vector<int> near, block(n, -1), count(n, 0);
+  for (std::size_t i = 0; i < n; ++i)
+    if (cs.plane_mask[i] != 0 || cs.mesh_first[i] != cs.mesh_first[i + 1])
+      block[i] = static_cast<int>(near.size()), near.push_back(static_cast<int>(i));
+  std::vector<WallContact> wall(near.size() * slots);
+  for (int i : near)
+    if (static_cast<std::size_t>(i) < cs.wall_block.size() && cs.wall_block[i] >= 0) {
+      count[i] = cs.wall_count[i];
+      std::copy_n(cs.wall_slots_of(i), count[i], &wall[static_cast<std::size_t>(block[i]) * slots]);
+    }
   for (const HistoryRecord& r : cs.pending) {
     if (!(r.a & HistoryRecord::wall_bit)) continue;
     const std::size_t i = r.a & ~HistoryRecord::wall_bit;
-    if (i >= n || cs.wall_count[i] == ContactState::wall_slots) continue;
-    WallContact& c = cs.wall[i * ContactState::wall_slots + cs.wall_count[i]++];
+    if (i >= n || block[i] < 0 || count[i] == slots) continue;
+    WallContact& c = wall[static_cast<std::size_t>(block[i]) * slots + count[i]++];
     c.key = r.b, c.wall = 0, c.shear = r.shear, c.roll = r.roll, c.force.setZero(), c.torque.setZero();
   }
   cs.pending.clear();
-  cs.wall_spheres.clear();
-  for (std::size_t i = 0; i < n; ++i) {
-    if (cs.plane_mask[i] != 0 || cs.mesh_first[i] != cs.mesh_first[i + 1])
-      cs.wall_spheres.push_back(static_cast<int>(i));
-    else
-      cs.wall_count[i] = 0;  // out of every wall's reach until the next build
-  }
+  cs.wall_spheres.swap(near);
+  cs.wall.swap(wall);
+  cs.wall_block.swap(block);
+  cs.wall_count.swap(count);
 }
 
 }  // namespace
@@ -333,7 +338,7 @@ std::vector<DeepOverlap> overlaps_beyond(const World& w, double ratio) {
     }
   for (int i : cs.wall_spheres)
     for (int s = 0; s < cs.wall_count[i]; ++s) {
-      const WallContact& c = cs.wall[static_cast<std::size_t>(i) * ContactState::wall_slots + s];
+      const WallContact& c = cs.wall_slots_of(i)[s];
       if (c.overlap > ratio) out.push_back({.sphere = i, .wall = c.wall, .ratio = c.overlap});
     }
   return out;
@@ -347,7 +352,7 @@ std::vector<HistoryRecord> contact_histories(const World& w) {
       if (cs.touching[e]) out.push_back({i, static_cast<std::uint64_t>(cs.other[e]), cs.shear[e], cs.roll[e]});
   for (std::size_t i = 0; i < cs.wall_count.size(); ++i)
     for (int s = 0; s < cs.wall_count[i]; ++s) {
-      const WallContact& c = cs.wall[i * ContactState::wall_slots + s];
+      const WallContact& c = cs.wall_slots_of(i)[s];
       out.push_back({i | HistoryRecord::wall_bit, c.key, c.shear, c.roll});
     }
   out.insert(out.end(), cs.pending.begin(), cs.pending.end());  // not yet picked up by a build
@@ -369,11 +374,11 @@ std::size_t memory_bytes(const World& w) {
   const ContactState& cs = *w.contacts;
   const auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
   std::size_t m = bytes(w.bodies) + bytes(w.spheres);
-  m += bytes(cs.reference) + bytes(cs.first) + bytes(cs.other) + bytes(cs.shear) + bytes(cs.roll) + bytes(cs.touching) +
-       bytes(cs.force) + bytes(cs.torque_i) + bytes(cs.torque_j) + bytes(cs.sphere_xr) +
-       bytes(cs.mesh_first) + bytes(cs.plane_mask) + bytes(cs.rev_first) + bytes(cs.rev_entry) + bytes(cs.rev_row) + bytes(cs.mesh_id) + bytes(cs.mesh_triangle) + bytes(cs.wall) + bytes(cs.wall_count) + bytes(cs.wall_spheres) +
+  m += bytes(cs.reference) + bytes(cs.first) + bytes(cs.other) + bytes(cs.shear) + bytes(cs.roll) + bytes(cs.touching) + bytes(cs.sphere_xr) +
+       bytes(cs.mesh_first) + bytes(cs.plane_mask) + bytes(cs.rev_first) + bytes(cs.rev_entry) + bytes(cs.rev_row) + bytes(cs.mesh_id) + bytes(cs.mesh_triangle) + bytes(cs.wall) + bytes(cs.wall_block) + bytes(cs.wall_count) + bytes(cs.wall_spheres) +
        bytes(cs.sphere_load) + bytes(cs.body_rotation) +
        bytes(cs.body_motion) + bytes(cs.sphere_owner) + bytes(cs.body_first);
+  for (const CrossEntries& c : cs.cross) m += bytes(c.entry) + bytes(c.result);
   return m;
 }
 

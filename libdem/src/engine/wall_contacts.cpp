@@ -35,7 +35,7 @@ void wall_contacts(World& w, const std::vector<PairParameters>& table, std::size
   const BodyMotion& b = cs.body_motion[si.body];
   const Eigen::Vector3d p = cs.centre(i);
   const BodySide side{&b};
-  WallContact* slots = &cs.wall[i * ContactState::wall_slots];
+  WallContact* slots = cs.wall_slots_of(i);  // i is near a wall: it has its slots
   const int old_count = cs.wall_count[i];
   WallContact now[ContactState::wall_slots];  // uninitialised scratch
   int count = 0;

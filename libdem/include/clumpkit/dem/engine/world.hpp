@@ -69,6 +69,9 @@ struct World {
   RollingModel rolling = RollingModel::none;
   ContactStore contacts;  // neighbour list, contact histories, work arrays (libdem/src/contact_state.hpp)
   int threads = 0;        // OpenMP threads for the force loop and the integrator; 0: OpenMP's default
+  // The Verlet list's margin beyond contact (m), read at its first build; 0: half the largest
+  // radius. A speed setting: any skin gives the same run bit for bit (bench/RESULTS.md).
+  double neighbour_skin = 0;
   // Steps between reorderings of the bodies by place (sort_bodies), at the steps whose index
   // round(time / dt) is a multiple, in worlds of sort_min_spheres spheres or more; 0: never.
   // Body indices then change during a run (what a body is, is its data).
