@@ -66,3 +66,5 @@ set_tests_properties(Package.AConsumerProjectLinksTheInstalledLibraries PROPERTI
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME Style.NoLibraryFunctionIsOver80Lines COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/long-functions)
 set_tests_properties(Style.NoLibraryFunctionIsOver80Lines PROPERTIES LABELS unit)
+add_test(NAME Scripts.StoredCampaignGivesEachScalesMeanAndItsTInterval COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/stored_campaign_test.py)
+set_tests_properties(Scripts.StoredCampaignGivesEachScalesMeanAndItsTInterval PROPERTIES LABELS unit)

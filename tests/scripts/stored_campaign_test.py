@@ -1,0 +1,55 @@
+"""scripts/stored-campaign on a made-up data folder: each scale's mean and 95 % t interval against
+the closed form, a single pile said as one, the S* line, a stored study and --this labelled."""
+import json
+import os
+import subprocess
+import sys
+import tempfile
+
+script = os.path.join(os.path.dirname(__file__), "..", "..", "scripts", "stored-campaign")
+
+
+def pile(data, scale, seed, internal, external, seconds=1800):
+    d = os.path.join(data, "scale-series", f"scale{scale}", f"seed{seed}")
+    os.makedirs(d)
+    with open(os.path.join(d, "result.json"), "w") as f:
+        json.dump({"scale": scale, "internal_angle_deg": internal, "external_angle_deg": external, "internal_angle_se_deg": 0.6,
+                   "external_angle_se_deg": 0.4, "particles": 1000, "wall_seconds": seconds, "failed": False}, f)
+
+
+def study(path, scale):
+    os.makedirs(os.path.dirname(path))
+    est = lambda m, ci: {"mean": m, "ci95": ci, "n": 3, "of": 3}
+    with open(path, "w") as f:
+        json.dump({"scale": scale, "verdict": "N = 9 matches.", "rows": [
+            {"spheres": 9, "internal": est(41.0, 1.5), "external": est(45.0, 2.0), "wall_seconds": 5400}]}, f)
+
+
+def run(*args):
+    r = subprocess.run([sys.executable, script, *args], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    return r.stdout
+
+
+with tempfile.TemporaryDirectory() as data:
+    for k, (i, e) in enumerate([(39, 30), (40, 32), (41, 34)], 1):
+        pile(data, 0.5, k, i, e)
+    pile(data, 1.0, 1, 42, 35)
+    out = run(data)
+    # mean 40, sd 1 -> 4.303 / sqrt(3) = 2.48; mean 32, sd 2 -> 4.97
+    assert "scale 0.5 (100 × 100 × 17.0 mm, 3 piles" in out, out
+    assert "internal 40.0 ± 2.5°, external 32.0 ± 5.0°" in out, out
+    assert "1.5 h of piles" in out, out
+    assert "internal 42.0° (one pile, ± 0.6 its slope fits' standard error)" in out, out
+    assert "S*) is not decided: the series has 1 of 2 piles at scale 1.0" in out, out
+    assert "no sphere-count study is stored" in out and "quick answer" not in out, out
+    study(os.path.join(data, "study-scale1.0", "study.json"), 1.0)
+    this = os.path.join(data, "this", "study.json")
+    study(this, 0.4)
+    out = run("--this", this, data)
+    assert out.startswith("this run (the quick answer): scale 0.4 (80 × 80 × 13.6 mm), N = 9, 3 piles, 1.5 h of piles"), out
+    assert "stored study study-scale1.0 (the answer that decides): scale 1 (200 × 200 × 34.0 mm)" in out, out
+    assert "N =  9: internal 41.0 ± 1.5°, external 45.0 ± 2.0° (3 of 3 piles with an angle)" in out, out
+    r = subprocess.run([sys.executable, script, os.path.join(data, "missing")], capture_output=True, text=True)
+    assert r.returncode != 0 and "no folder" in r.stderr, r.stderr
+print("ok")
