@@ -3,6 +3,7 @@ add_library(clumpkit_shape
   src/units.cpp
   src/mesh.cpp
   src/mesh_load.cpp
+  src/off_check.cpp
   src/ply_check.cpp
   src/mesh_save.cpp
   src/principal_frame.cpp

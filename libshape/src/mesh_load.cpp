@@ -63,62 +63,6 @@ void check_file(const std::filesystem::path& path, const Assimp::Importer& impor
   }
 }
 
-// Every face of an OFF file names vertices it has: assimp reads an index past the vertices as a
-// valid corner (a tetrahedron with a face "3 1 2 9" passed as a closed solid), as PLY's and
-// OBJ's readers do not. One vertex a line, then one face a line ("k i1 ... ik [colour]"), as assimp reads them.
-void check_off_faces(const std::filesystem::path& path, std::size_t vertices, std::size_t faces) {
-  std::ifstream in(path, std::ios::binary);
-  std::size_t seen = 0, line_no = 0;  // data lines after the header
-  bool keyword_seen = false, counts_seen = false;
-  for (std::string line; std::getline(in, line);) {
-    ++line_no;
-    if (const auto cut = line.find('#'); cut != std::string::npos) line.resize(cut);
-    std::stringstream ss(line);
-    std::string first;
-    if (!(ss >> first)) continue;
-    if (!counts_seen) {  // the keyword (OFF, COFF, ...) first, as check_off_counts reads it; the counts on its line or the next
-      if (keyword_seen) counts_seen = true;
-      else if (keyword_seen = true; ss >> first) counts_seen = true;
-      continue;
-    }
-    if (seen++ < vertices) continue;
-    if (seen > vertices + faces) break;
-    const std::size_t face = seen - vertices;
-    double k = 0;
-    std::stringstream fs(line);
-    fs >> k;
-    if (!(k >= 1 && k <= 1e6 && k == std::floor(k)))
-      throw Error(fmt::format("'{}' line {}: face {} has {} corners; the file is corrupt", path.string(), line_no, face, first));
-    for (int c = 0; c < static_cast<int>(k); ++c) {
-      double index = -1;
-      if (!(fs >> index))
-        throw Error(fmt::format("'{}' line {}: face {} lists {} of its {} vertices; the file is corrupt", path.string(), line_no, face, c, k));
-      if (!(index >= 0 && index < static_cast<double>(vertices) && index == std::floor(index)))
-        throw Error(fmt::format("'{}' line {}: face {} names vertex {:g} and the file has vertices 0 to {}; the file is corrupt",
-                                path.string(), line_no, face, index, vertices == 0 ? 0 : vertices - 1));
-    }
-  }
-}
-
-// The element counts an OFF header states, checked against the bytes the file has (a short file
-// crashes assimp's triangulation): each vertex needs at least 6 bytes ("0 0 0\n"), each face 8 ("3 0 1 2\n").
-void check_off_counts(const std::filesystem::path& path, std::uintmax_t size) {
-  std::ifstream in(path, std::ios::binary);
-  std::string line, word, tokens;  // OFF (or COFF, NOFF, ...), then the counts; '#' starts a comment
-  for (int n = 0; n < 200 && std::getline(in, line); ++n) {
-    if (const auto cut = line.find('#'); cut != std::string::npos) line.resize(cut);
-    tokens.push_back(' ');
-    tokens.append(line);
-  }
-  std::stringstream ss(tokens);
-  double vertices = -1, faces = -1;
-  ss >> word >> vertices >> faces;
-  if (!ss || vertices < 0 || faces < 0)
-    throw Error(fmt::format("'{}': the OFF header has no vertex and face counts after '{}'; the file is corrupt", path.string(), word));
-  check_stated_counts(path, vertices, faces, vertices * 6 + faces * 8, size);
-  check_off_faces(path, static_cast<std::size_t>(vertices), static_cast<std::size_t>(faces));
-}
-
 // A binary STL states its triangle count in bytes 80-83 and needs 84 + 50 n bytes; assimp answers
 // a count the file cannot hold with "Failed to determine STL storage representation". An ASCII
 // STL ("solid" with "facet" in its first kilobyte) is left to assimp.
@@ -231,7 +175,7 @@ Mesh load_mesh(const std::filesystem::path& path, LengthUnit unit, LoadReport* r
   check_file(path, importer);
   const std::string ext = lower(path.extension().string());
   if (ext == ".ply") check_ply(path, std::filesystem::file_size(path));
-  if (ext == ".off") check_off_counts(path, std::filesystem::file_size(path));
+  if (ext == ".off") check_off(path, std::filesystem::file_size(path));
   if (ext == ".stl") check_stl_size(path, std::filesystem::file_size(path));
   protect_input(path);
   const aiScene* scene = read_scene(importer, path);

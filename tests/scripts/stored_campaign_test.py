@@ -1,10 +1,12 @@
 """scripts/stored-campaign on a made-up data folder: each scale's mean and 95 % t interval against
-the closed form, a single pile said as one, the S* line, a stored study and --this labelled."""
+the closed form, a single pile said as one, the S* rule (each mean inside the other's interval, up
+to 1.0), the picture, a stored study and --this labelled."""
 import json
 import os
 import subprocess
 import sys
 import tempfile
+import xml.etree.ElementTree as ET
 
 script = os.path.join(os.path.dirname(__file__), "..", "..", "scripts", "stored-campaign")
 
@@ -52,4 +54,28 @@ with tempfile.TemporaryDirectory() as data:
     assert "N =  9: internal 41.0 ± 1.5°, external 45.0 ± 2.0° (3 of 3 piles with an angle)" in out, out
     r = subprocess.run([sys.executable, script, os.path.join(data, "missing")], capture_output=True, text=True)
     assert r.returncode != 0 and "no folder" in r.stderr, r.stderr
+
+# S*: 1.0 at 40 ± 2.48 / 32 ± 4.97 (piles 39, 40, 41 and 30, 32, 34).
+with tempfile.TemporaryDirectory() as data:
+    for scale, internals in ((1.0, (39, 40, 41)), (0.85, (38.5, 39.5, 40.5)), (0.7, (39, 40.5, 42)), (0.5, (33, 34, 35))):
+        for k, i in enumerate(internals, 1):
+            pile(data, scale, k, i, 30 + 2 * (k - 1))
+    out = run(data)
+    # 0.85: 39.5 ± 2.48 (1.0's 40 inside, and 39.5 inside 1.0's); 0.7: 40.5 ± 3.73; 0.5: 34 ± 2.48 is 6° off
+    assert "S* = 0.7 (140 × 140 × 23.8 mm): both angles agree both ways with scale 1.0's from there up "
+    "(at S*, against 1.0: internal +0.5°, external +0.0°)" in out, out
+    svg = os.path.join(data, "scale.svg")
+    out = run("--svg", svg, data)
+    root = ET.parse(svg).getroot()
+    ns = "{http://www.w3.org/2000/svg}"
+    assert len(root.findall(f"{ns}circle")) == 2 * 12, out  # both angles of every pile
+    assert any(t.text == "S* = 0.7" for t in root.iter(f"{ns}text")), out
+    assert any((t.text or "").startswith("internal 41.1° measured") for t in root.iter(f"{ns}text"))
+    # a scale 0.85 off by more than 1.0's interval: no scale below 1.0 agrees
+    for k, i in enumerate((45, 46, 47), 1):
+        os.remove(os.path.join(data, "scale-series", "scale0.85", f"seed{k}", "result.json"))
+        os.rmdir(os.path.join(data, "scale-series", "scale0.85", f"seed{k}"))
+        pile(data, 0.85, k, i, 30)
+    out = run(data)
+    assert "S* = 1.0: no smaller scale's angles agree" in out, out
 print("ok")

@@ -215,3 +215,28 @@ TEST(MeshIO, PlyListsLongerThanWhatHoldsThemAreRefused) {
   test::write_text(dir / "h.ply", cut.substr(0, cut.size() - 6));
   expect_error([&] { load_mesh(dir / "h.ply"); }, "list of 3 items, more than the 1 the rest of the file holds");
 }
+
+// Found by fuzzing (fuzz/corpus/mesh/off-count-glued-to-keyword.off): assimp reads a count glued
+// to the keyword ("OFF666...") as the vertex count and allocated 34 GB for it; the header is now
+// read where assimp reads it, so the count meets the size check.
+TEST(MeshIO, OffHeadersAreReadAsAssimpReadsThem) {
+  const auto dir = test::scratch_dir();
+  const std::string tetra_body = "0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n";
+  for (const std::string header : {"OFF\n4 4 0\n", "OFF4 4 0\n", "OFF 4 4 0 # counts\n", "nOFF 3\n4 4 0\n", "OFF\n4\n4 0\n"}) {
+    SCOPED_TRACE(header);
+    test::write_text(dir / "t.off", header + tetra_body);
+    const Mesh m = load_mesh(dir / "t.off", LengthUnit::m);
+    EXPECT_EQ(m.faces.size(), 4u);
+    EXPECT_NEAR(std::abs(mesh_properties(m).volume), 1.0 / 6, 1e-7);
+  }
+  test::write_text(dir / "glued.off", "OFF" + std::string(112, '6') + "\n2\n3\n" + tetra_body);
+  expect_error([&] { load_mesh(dir / "glued.off"); }, "its header states 666666");
+  test::write_text(dir / "half.off", "OFF\n4.5 4 0\n" + tetra_body);
+  expect_error([&] { load_mesh(dir / "half.off"); }, "line 2: the OFF header's vertex count is '4.5', not a whole number");
+  test::write_text(dir / "dim.off", "nOFF 4\n4 4 0\n" + tetra_body);
+  expect_error([&] { load_mesh(dir / "dim.off"); }, "states vertices of dimension 4");
+  test::write_text(dir / "short.off", "OFF\n4\n");
+  expect_error([&] { load_mesh(dir / "short.off"); }, "no vertex and face counts after '4'");
+  test::write_text(dir / "index.off", "OFF4 4 0\n" + tetra_body.substr(0, tetra_body.size() - 2) + "9\n");
+  expect_error([&] { load_mesh(dir / "index.off"); }, "line 9: face 4 names vertex 9");
+}
