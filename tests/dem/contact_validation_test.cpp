@@ -277,20 +277,26 @@ TEST(Packing, SettledEqualSpheresReachARandomPackingFraction) {
   std::printf("settled solid fraction %.3f (%d spheres)\n", phi, n);
 }
 
-TEST(Threads, PourOfClumpsIsBitIdenticalOnOneAndTwoThreads) {
+TEST(Threads, PourOfClumpsIsBitIdenticalOnOneTwoAndThreeThreads) {
   // 250 three-sphere clumps (750 spheres, above libdem's 512-sphere threshold for threads)
   // poured into a box with friction and rolling friction settle to the same state bit for bit.
+  // Three threads: the middle one's spheres are reached by cross entries from below and its
+  // rows reach past it.
   const auto run = [](int threads) {
     World w = clumpkit::test::clump_pour(250, 3, threads);
     for (int s = 0; s < 45000; ++s) step(w);
     return w;
   };
-  const World a = run(1), b = run(2);
+  const World a = run(1);
   ASSERT_GE(a.spheres.size(), 512u);
   ASSERT_GT(contact_count(a), 100u);  // a bed, not a free fall
-  for (std::size_t k = 0; k < a.bodies.size(); ++k) {
-    EXPECT_EQ(a.bodies[k].x, b.bodies[k].x) << k;
-    EXPECT_EQ(a.bodies[k].L, b.bodies[k].L) << k;
+  for (int threads : {2, 3}) {
+    SCOPED_TRACE(threads);
+    const World b = run(threads);
+    for (std::size_t k = 0; k < a.bodies.size(); ++k) {
+      EXPECT_EQ(a.bodies[k].x, b.bodies[k].x) << k;
+      EXPECT_EQ(a.bodies[k].L, b.bodies[k].L) << k;
+    }
   }
 }
 

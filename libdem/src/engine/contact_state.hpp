@@ -44,10 +44,13 @@ struct PairResult {
   Eigen::Vector3d force, torque_i, torque_j;
 };
 
-// The touching entries one thread's run of rows evaluated first because they reach past it
-// (forces.cpp), entries ascending, and what each did.
+// The entries that reach past their thread's run of rows in the pair loop (forces.cpp): found
+// once a list build for its thread count, ascending, with each one's row; every thread evaluates
+// a share of them first, keeping what each did (read where the entry touches).
 struct CrossEntries {
-  std::vector<int> entry;
+  long builds = -1;  // the build (ContactState::builds) and the thread count they were found for
+  int threads = 0;
+  std::vector<int> entry, row;
   std::vector<PairResult> result;
 };
 
@@ -91,7 +94,7 @@ struct ContactState {
   // Per sphere and per body, the force and torque of the last evaluation (work arrays).
   std::vector<Eigen::Vector4d> sphere_xr;        // centre (space frame) and radius, this evaluation
   std::vector<SphereLoad> sphere_load;
-  std::vector<CrossEntries> cross;               // per thread of the pair loop
+  CrossEntries cross;                            // the pair loop's entries across its threads' runs
   std::vector<SphereOwner> sphere_owner;         // body and material per sphere, this evaluation
   std::vector<Eigen::Matrix3d> body_rotation;
   std::vector<BodyMotion> body_motion;

@@ -58,11 +58,11 @@ void fill_pair_table(const World& w, ContactState& cs) {
 // entries. Per sphere the forces are summed in one fixed order: the entries where it is the
 // partner (ascending i), then its own (ascending j), so the result never depends on the thread
 // count. Each thread takes one run of rows [lo, hi) and scatters into its own spheres only.
-// Entries reaching past hi ("cross" entries: the tail of their rows) are evaluated first and
-// kept in the thread's CrossEntries; after a barrier each thread starts its spheres from the
-// cross entries that reach them (rows below lo, which come first in that order), then walks its
-// rows, scattering the rest and adding its own cross entries' kept results in their place. One
-// thread: no cross entries.
+// Entries reaching past their run ("cross" entries: the tail of their rows; found once a build)
+// are evaluated first, each thread a share of all of them, their results kept; after a barrier
+// each thread starts its spheres from the cross entries that reach them (rows below lo, which
+// come first in that order), then walks its rows, scattering the rest and adding its own cross
+// entries' kept results in their place. One thread: no cross entries.
 struct PairPass {
   World& w;
   ContactState& cs;
@@ -110,50 +110,67 @@ struct PairPass {
     __builtin_prefetch(&cs.sphere_load[j], 1);
   }
 
-  // The kept result of touching cross entry e of row i (in the CrossEntries of i's thread).
-  const PairResult& cross_result(std::size_t i, int e, int nts) const {
-    int t = 0;
-    while (row_begin(t + 1, nts) <= i) ++t;
-    const std::vector<int>& entries = cs.cross[t].entry;
-    return cs.cross[t].result[std::lower_bound(entries.begin(), entries.end(), e) - entries.begin()];
+  // The cross entries of nts runs, found when the list or the thread count has changed (the
+  // last run reaches past nothing).
+  void find_cross_entries(int nts) {
+    CrossEntries& c = cs.cross;
+    if (c.builds == cs.builds && c.threads == nts) return;
+    c.entry.clear(), c.row.clear();
+    for (int t = 0; t + 1 < nts; ++t) {
+      const std::size_t hi = row_begin(t + 1, nts);
+      for (std::size_t i = row_begin(t, nts); i < hi; ++i) {
+        int e = cs.first[i + 1];
+        while (e > cs.first[i] && static_cast<std::size_t>(cs.other[e - 1]) >= hi) --e;
+        for (; e < cs.first[i + 1]; ++e) c.entry.push_back(e), c.row.push_back(static_cast<int>(i));
+      }
+    }
+    c.result.resize(c.entry.size());
+    c.builds = cs.builds, c.threads = nts;
   }
 
-  void evaluate_cross_entries(std::size_t lo, std::size_t hi, CrossEntries& mine, double& worst) {
+  // The kept result of cross entry e (touching).
+  const PairResult& cross_result(int e) const {
+    const std::vector<int>& entries = cs.cross.entry;
+    return cs.cross.result[std::lower_bound(entries.begin(), entries.end(), e) - entries.begin()];
+  }
+
+  // Thread t's share of all the cross entries.
+  void evaluate_cross_entries(int t, int nts, double& worst) {
+    CrossEntries& c = cs.cross;
+    const std::size_t m = c.entry.size();
     ContactResponse r;
-    mine.entry.clear(), mine.result.clear();
-    for (std::size_t i = lo; i < hi; ++i) {
-      int e = cs.first[i + 1];
-      while (e > cs.first[i] && static_cast<std::size_t>(cs.other[e - 1]) >= hi) --e;
-      for (; e < cs.first[i + 1]; ++e)
-        if (evaluate(i, e, r, worst)) mine.entry.push_back(e), mine.result.push_back({r.f, r.torque_i, r.torque_j});
-    }
+    for (std::size_t k = m * t / nts; k < m * (t + 1) / nts; ++k)
+      if (evaluate(static_cast<std::size_t>(c.row[k]), c.entry[k], r, worst)) c.result[k] = {r.f, r.torque_i, r.torque_j};
   }
 
   // Each sphere of [lo, hi) starts from the cross entries of lower rows that reach it.
-  void start_from_lower_cross_entries(std::size_t lo, std::size_t hi, int nts) {
+  void start_from_lower_cross_entries(std::size_t lo, std::size_t hi) {
     for (std::size_t j = lo; j < hi; ++j) {
       Eigen::Vector3d f = Eigen::Vector3d::Zero(), tq = Eigen::Vector3d::Zero();
       for (int k = cs.rev_first[j]; k < cs.rev_first[j + 1] && static_cast<std::size_t>(cs.rev_row[k]) < lo; ++k) {
         const int e = cs.rev_entry[k];
         if (!cs.touching[e]) continue;
-        const PairResult& c = cross_result(cs.rev_row[k], e, nts);
+        const PairResult& c = cross_result(e);
         f -= c.force, tq += c.torque_j;
       }
       cs.sphere_load[j] = {f, tq};
     }
   }
 
-  void walk_rows(std::size_t lo, std::size_t hi, const CrossEntries& mine, double& worst) {
+  void walk_rows(std::size_t lo, std::size_t hi, double& worst) {
     ContactResponse r;
-    std::size_t own = 0;  // this run's cross entries, in entry order
+    const std::vector<int>& cross = cs.cross.entry;
+    // this run's cross entries, in entry order
+    std::size_t own = static_cast<std::size_t>(std::lower_bound(cross.begin(), cross.end(), cs.first[lo]) - cross.begin());
     for (std::size_t i = lo; i < hi; ++i)
       for (int e = cs.first[i]; e < cs.first[i + 1]; ++e) {
         prefetch_partner(e);
         const auto j = static_cast<std::size_t>(cs.other[e]);
         if (j >= hi) {
           if (!cs.touching[e]) continue;
-          while (mine.entry[own] < e) ++own;
-          cs.sphere_load[i].force += mine.result[own].force, cs.sphere_load[i].torque += mine.result[own].torque_i;
+          while (cross[own] < e) ++own;
+          const PairResult& c = cs.cross.result[own];
+          cs.sphere_load[i].force += c.force, cs.sphere_load[i].torque += c.torque_i;
         } else if (evaluate(i, e, r, worst)) {
           SphereLoad &li = cs.sphere_load[i], &lj = cs.sphere_load[j];
           li.force += r.f, li.torque += r.torque_i;
@@ -165,10 +182,12 @@ struct PairPass {
   double run(int t, int nts) {  // thread t of nts
     const std::size_t lo = row_begin(t, nts), hi = row_begin(t + 1, nts);
     double worst = 0;
-    evaluate_cross_entries(lo, hi, cs.cross[t], worst);
+    if (nts > 1) {
+      evaluate_cross_entries(t, nts, worst);
 #pragma omp barrier
-    start_from_lower_cross_entries(lo, hi, nts);
-    walk_rows(lo, hi, cs.cross[t], worst);
+    }
+    start_from_lower_cross_entries(lo, hi);
+    walk_rows(lo, hi, worst);
     return worst;
   }
 };
@@ -178,12 +197,19 @@ double pair_forces(World& w, ContactState& cs, int nt) {
   const std::size_t n = w.spheres.size();
   cs.sphere_load.resize(n);
   const int pair_threads = (nt <= 1 || n < parallel_min) ? 1 : nt;
-  cs.cross.resize(pair_threads);
   PairPass pass{w, cs, n, w.materials.size(), cs.first[n]};
+  pass.find_cross_entries(pair_threads);
   if (pair_threads == 1) return pass.run(0, 1);
   double max_overlap = 0;
 #pragma omp parallel num_threads(pair_threads) reduction(max : max_overlap)
-  max_overlap = std::max(max_overlap, pass.run(omp_get_thread_num(), omp_get_num_threads()));
+  {
+    const int nts = omp_get_num_threads();
+    if (nts != cs.cross.threads) {  // OpenMP gave fewer threads than asked (the whole team takes this branch)
+#pragma omp single
+      pass.find_cross_entries(nts);
+    }
+    max_overlap = std::max(max_overlap, pass.run(omp_get_thread_num(), nts));
+  }
   return max_overlap;
 }
 

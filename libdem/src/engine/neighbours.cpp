@@ -378,7 +378,7 @@ std::size_t memory_bytes(const World& w) {
        bytes(cs.mesh_first) + bytes(cs.plane_mask) + bytes(cs.rev_first) + bytes(cs.rev_entry) + bytes(cs.rev_row) + bytes(cs.mesh_id) + bytes(cs.mesh_triangle) + bytes(cs.wall) + bytes(cs.wall_block) + bytes(cs.wall_count) + bytes(cs.wall_spheres) +
        bytes(cs.sphere_load) + bytes(cs.body_rotation) +
        bytes(cs.body_motion) + bytes(cs.sphere_owner) + bytes(cs.body_first);
-  for (const CrossEntries& c : cs.cross) m += bytes(c.entry) + bytes(c.result);
+  m += bytes(cs.cross.entry) + bytes(cs.cross.row) + bytes(cs.cross.result);
   return m;
 }
 
