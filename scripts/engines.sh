@@ -1,0 +1,57 @@
+# The campaign scripts' engines (sourced by scripts/scale-series and scripts/sesame-campaign): a
+# pile is only ever continued by the engine that began it, known by its print and kept with the
+# commit it was built from in WORK/engines/PRINT/{clumpkit,commit}.
+
+# The engine's print: the first 16 hex digits of the SHA-256 of a short pile's final state (the
+# study preset at scale 0.3 for 0.1 s: over 4,096 spheres, so the bodies are reordered by place as
+# in a large pile; its fill struck at 0.05 s and the panels opened), on two threads (the engine
+# gives the same bits on any thread count). About 15 s.
+engine_print() {  # engine_print BINARY CLUMP SCRATCH (passive barriers: its two threads may share the cores with piles)
+  rm -rf "$3" && mkdir -p "$3"
+  printf '[simulation]\nmax_time = 0.1\n' > "$3/print.toml"
+  OMP_WAIT_POLICY=PASSIVE "$1" pile "$2" --preset study --scale 0.3 --config "$3/print.toml" --threads 2 --no-frames -q -o "$3/pile" >/dev/null 2>&1
+  sha256sum "$3/pile/final.vtp" | cut -c1-16
+  rm -rf "$3"
+}
+
+# keep_engine BINARY COMMIT WORK CLUMP: files the binary under WORK/engines/PRINT/; prints PRINT.
+keep_engine() {
+  local p
+  p=$(engine_print "$1" "$4" "$3/print")
+  if [ ! -x "$3/engines/$p/clumpkit" ]; then
+    mkdir -p "$3/engines/$p"
+    install -m 755 "$1" "$3/engines/$p/clumpkit.new" && mv "$3/engines/$p/clumpkit.new" "$3/engines/$p/clumpkit"
+    echo "$2" > "$3/engines/$p/commit"
+  fi
+  echo "$p"
+}
+
+# build_engine COMMIT PRINT WORK CLUMP: builds COMMIT's clumpkit in a worktree beside WORK and
+# files it when its print is PRINT (minutes; saves the hours a pile has run).
+build_engine() {
+  (
+    flock 9  # two piles of one commit build it once
+    local src="$3/src-$1"
+    [ -x "$3/engines/$2/clumpkit" ] && exit 0
+    case "$1" in *-dirty|unknown|"") exit 1 ;; esac
+    echo "$(date -u +%FT%TZ) building commit $1 for its engine (print $2) in $src" >&2
+    [ -d "$src" ] || git worktree add -f "$src" "$1" >/dev/null 2>&1 || exit 1
+    cmake -S "$src" -B "$src/build" -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null && cmake --build "$src/build" --target clumpkit >/dev/null || exit 1
+    [ "$(keep_engine "$src/build/tools/clumpkit" "$1" "$3" "$4")" = "$2" ]
+  ) 9>"$3/build.lock"
+}
+
+# print_clump BUILD WORK: the clump the print piles (the paper's 9-sphere layout), made once; prints its path.
+print_clump() {
+  local clump="$2/paper9.json"
+  [ -f "$clump" ] || "$1/tools/clumpkit" import examples/paper9.csv --from csv --units mm --density 1019 -o "$clump" >/dev/null
+  echo "$clump"
+}
+
+# tree_commit: this tree's commit, marked -dirty when tracked files differ from it (not buildable again).
+tree_commit() {
+  local commit
+  commit=$(git rev-parse HEAD 2>/dev/null || true)
+  [ -z "$(git status --porcelain --untracked-files=no 2>/dev/null)" ] || commit="$commit-dirty"
+  echo "$commit"
+}
