@@ -74,7 +74,7 @@ TEST(MeshWall, RestingSphereCarriesItsWeightOnASharedVertex) {
   const double E = effective_youngs(w.materials[0].elastic, w.materials[0].elastic);
   w.dt = 0.02 * hertz_contact_time(w.bodies[b].mass, r, E, 0.1);
   while (w.time < 0.05) step(w);
-  EXPECT_NEAR(w.mesh_forces[0].z() / (-w.bodies[b].mass * 9.81), 1, 1e-3);  // one contact, not eight
+  EXPECT_NEAR(wall_reactions(w).meshes[0].z() / (-w.bodies[b].mass * 9.81), 1, 1e-3);  // one contact, not eight
   EXPECT_EQ(contact_count(w), 1u);
 }
 

@@ -90,6 +90,7 @@ TEST(Output, ATimeSeriesRowIsTheWorldUnderItsHeader) {
   // The floor (plane 4: z = 0) carries the bed's weight, less what the side walls hold by friction.
   EXPECT_EQ(header[4 + 3 * 4 + 2], "wall4_fz_N");
   const double fz = std::stod(row[4 + 3 * 4 + 2]);
-  EXPECT_NEAR(fz, w.plane_forces[4].z(), 5e-6 * std::abs(w.plane_forces[4].z()));
+  const double floor_fz = wall_reactions(w).planes[4].z();
+  EXPECT_NEAR(fz, floor_fz, 5e-6 * std::abs(floor_fz));
   EXPECT_LT(fz, 0);  // the reaction on the floor points down
 }

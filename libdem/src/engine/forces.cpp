@@ -5,6 +5,7 @@
 
 #include "clumpkit/error.hpp"
 #include "engine/contact_response.hpp"
+#include "engine/forces.hpp"
 #include "engine/neighbours.hpp"
 #include "engine/wall_contacts.hpp"
 
@@ -17,32 +18,37 @@ namespace clumpkit::dem {
 namespace {
 
 // Each body's rotation and motion, then (when the list knows which spheres are whose) its
-// spheres' centres in the same pass.
-void place_spheres(World& w, ContactState& cs, int nt) {
+// spheres' centres in the same pass, and how far they have moved since the list's build: returns
+// the largest squared distance, or -1 when the spheres were placed in a pass of their own.
+double place_spheres(World& w, ContactState& cs, int nt) {
   const std::size_t n = w.spheres.size(), nb = w.bodies.size();
   cs.body_rotation.resize(nb);
   cs.body_motion.resize(nb);
   cs.sphere_xr.resize(n);
   cs.sphere_owner.resize(n);
-  const bool grouped = body_spheres_known(w);
-  parallel_for(nb, nt, [&](std::size_t b) {
+  const bool grouped = body_spheres_known(w) && cs.reference.size() == n;
+  const double moved2 = parallel_for_max(nb, nt, [&](std::size_t b) {
     const Body& body = w.bodies[b];
     const Eigen::Matrix3d R = body.q.toRotationMatrix();
     cs.body_rotation[b] = R;
     const Eigen::Vector3d omega = R * (R.transpose() * body.L).cwiseQuotient(body.inertia);  // w = R I^-1 R^T L
     cs.body_motion[b] = {body.x, body.v, omega, body.mass, body.fixed ? INFINITY : body.mass};
+    double most = 0;
     if (grouped)
       for (int i = cs.body_first[b]; i < cs.body_first[b + 1]; ++i) {
         cs.sphere_xr[i] << body.x + R * w.spheres[i].offset, w.spheres[i].radius;
         cs.sphere_owner[i] = {w.spheres[i].body, w.spheres[i].material};
+        most = std::max(most, (cs.centre(i) - cs.reference[i]).squaredNorm());
       }
+    return most;
   });
-  if (!grouped)
-    parallel_for(n, nt, [&](std::size_t i) {
-      const Sphere& s = w.spheres[i];
-      cs.sphere_xr[i] << w.bodies[s.body].x + cs.body_rotation[s.body] * s.offset, s.radius;
-      cs.sphere_owner[i] = {s.body, s.material};
-    });
+  if (grouped) return moved2;
+  parallel_for(n, nt, [&](std::size_t i) {
+    const Sphere& s = w.spheres[i];
+    cs.sphere_xr[i] << w.bodies[s.body].x + cs.body_rotation[s.body] * s.offset, s.radius;
+    cs.sphere_owner[i] = {s.body, s.material};
+  });
+  return -1;
 }
 
 // The pair parameters of every two materials, looked up by the pair loop.
@@ -233,7 +239,8 @@ double wall_forces(World& w, const ContactState& cs, int nt) {
 }
 
 // Per body, per sphere: its pair forces, then its wall contacts in slot order; spheres in order.
-void sum_body_loads(World& w, const ContactState& cs, int nt) {
+// Then, with `half_dt` > 0, each free body's half kick by them in the same pass.
+void sum_body_loads(World& w, const ContactState& cs, int nt, double half_dt) {
   const std::size_t nb = w.bodies.size();
   parallel_for(nb, nt, [&](std::size_t b) {
     Body& body = w.bodies[b];
@@ -244,34 +251,40 @@ void sum_body_loads(World& w, const ContactState& cs, int nt) {
       for (int k = 0; k < cs.wall_count[i]; ++k) f += cs.wall_slots_of(i)[k].force, t += cs.wall_slots_of(i)[k].torque;
       body.force += f, body.torque += t;
     }
-  });
-}
-
-// Wall reactions, summed in sphere order.
-void sum_wall_reactions(World& w, const ContactState& cs) {
-  w.plane_forces.assign(w.planes.size(), Eigen::Vector3d::Zero());
-  w.mesh_forces.assign(w.meshes.size(), Eigen::Vector3d::Zero());
-  const std::size_t np = w.planes.size();
-  for (int i : cs.wall_spheres)  // ascending; the other spheres have no wall contact
-    for (int s = 0; s < cs.wall_count[i]; ++s) {
-      const WallContact& c = cs.wall_slots_of(i)[s];
-      (static_cast<std::size_t>(c.wall) < np ? w.plane_forces[c.wall] : w.mesh_forces[c.wall - np]) -= c.force;
+    if (half_dt > 0 && !body.fixed) {
+      body.v += half_dt * body.force / body.mass;  // v += h/2 F / m
+      body.L += half_dt * body.torque;             // L += h/2 T
     }
+  });
 }
 
 }  // namespace
 
-void compute_forces(World& w) {
+void compute_forces(World& w) { compute_forces_then_kick(w, 0); }
+
+void compute_forces_then_kick(World& w, double half_dt) {
   ContactState& cs = *w.contacts;
   const int nt = thread_count(w);
-  place_spheres(w, cs, nt);
-  if (needs_rebuild(w)) build_neighbours(w);
+  if (needs_rebuild(w, place_spheres(w, cs, nt))) build_neighbours(w);
   fill_pair_table(w, cs);
   const double pair_overlap = pair_forces(w, cs, nt);
   w.max_overlap_ratio = std::max(pair_overlap, wall_forces(w, cs, nt));
-  sum_body_loads(w, cs, nt);
-  sum_wall_reactions(w, cs);
+  sum_body_loads(w, cs, nt, half_dt);
   w.forces_ready = true;
+}
+
+WallReactions wall_reactions(const World& w) {
+  const ContactState& cs = *w.contacts;
+  WallReactions r{std::vector<Eigen::Vector3d>(w.planes.size(), Eigen::Vector3d::Zero()),
+                  std::vector<Eigen::Vector3d>(w.meshes.size(), Eigen::Vector3d::Zero())};
+  if (!w.forces_ready) return r;
+  const std::size_t np = w.planes.size();
+  for (int i : cs.wall_spheres)  // ascending; the other spheres have no wall contact
+    for (int s = 0; s < cs.wall_count[i]; ++s) {
+      const WallContact& c = cs.wall_slots_of(i)[s];
+      (static_cast<std::size_t>(c.wall) < np ? r.planes[c.wall] : r.meshes[c.wall - np]) -= c.force;
+    }
+  return r;
 }
 
 }  // namespace clumpkit::dem

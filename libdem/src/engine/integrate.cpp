@@ -3,6 +3,7 @@
 #include "clumpkit/dem/engine/neighbour_list.hpp"
 #include "clumpkit/dem/engine/step.hpp"
 
+#include "engine/forces.hpp"
 #include "engine/threads.hpp"
 
 #include <algorithm>
@@ -95,13 +96,7 @@ void step(World& w) {
   });
   w.time += h;  // forces below belong to the end of the step (walls moved there)
   for (auto& m : w.meshes) move_wall(m, w.time);
-  compute_forces(w);
-  parallel_for(w.bodies.size(), nt, [&](std::size_t k) {
-    Body& b = w.bodies[k];
-    if (b.fixed) return;
-    b.v += 0.5 * h * b.force / b.mass;  // second half kick
-    b.L += 0.5 * h * b.torque;
-  });
+  compute_forces_then_kick(w, 0.5 * h);  // and the second half kick
 }
 
 }  // namespace clumpkit::dem

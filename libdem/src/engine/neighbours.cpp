@@ -125,14 +125,15 @@ bool near_triangle(const MeshWall& m, int t, const Eigen::Vector3d& c, double re
 
 }  // namespace
 
-bool needs_rebuild(const World& w) {
+bool needs_rebuild(const World& w, double displacement2) {
   const ContactState& cs = *w.contacts;
   const std::size_t n = w.spheres.size();
   if (cs.built_for != n || cs.first.size() != n + 1 || cs.body_first.size() != w.bodies.size() + 1 ||
       cs.mesh_reference.size() != w.meshes.size() || !cs.pending.empty())
     return true;
-  const double ds2 =
-      parallel_for_max(n, thread_count(w), [&](std::size_t i) { return (cs.centre(i) - cs.reference[i]).squaredNorm(); });
+  const double ds2 = displacement2 >= 0 ? displacement2 : parallel_for_max(n, thread_count(w), [&](std::size_t i) {
+    return (cs.centre(i) - cs.reference[i]).squaredNorm();
+  });
   double dw2 = 0;
   for (std::size_t k = 0; k < w.meshes.size(); ++k)
     for (std::size_t v = 0; v < w.meshes[k].vertices.size(); ++v)

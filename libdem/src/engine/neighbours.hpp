@@ -13,8 +13,9 @@ inline bool body_spheres_known(const World& w) {
 }
 
 // True when a sphere or a mesh wall may have closed the skin since the last build (or the
-// spheres changed). Needs w.contacts->sphere_xr up to date.
-bool needs_rebuild(const World& w);
+// spheres changed). Needs w.contacts->sphere_xr up to date; `displacement2`, when not negative,
+// is the largest squared distance a sphere has moved since the build (found by the caller).
+bool needs_rebuild(const World& w, double displacement2 = -1);
 // Rebuilds the pair list, the partner index, the mesh candidates and the wall slots, carrying
 // every contact history over.
 void build_neighbours(World& w);

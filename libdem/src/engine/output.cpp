@@ -2,6 +2,7 @@
 
 #include "clumpkit/atomic_file.hpp"
 #include "clumpkit/dem/engine/neighbour_list.hpp"
+#include "clumpkit/dem/engine/step.hpp"
 #include "clumpkit/dem/engine/world_measures.hpp"
 
 #include <fmt/format.h>
@@ -83,8 +84,9 @@ std::string time_series_header(const World& w) {
 
 std::string time_series_row(const World& w) {
   std::string r = fmt::format("{:.9g},{:.9g},{},{:.6g}", w.time, kinetic_energy(w), contact_count(w), w.max_overlap_ratio);
-  for (const auto& f : w.plane_forces) r += fmt::format(",{:.6g},{:.6g},{:.6g}", f.x(), f.y(), f.z());
-  for (const auto& f : w.mesh_forces) r += fmt::format(",{:.6g},{:.6g},{:.6g}", f.x(), f.y(), f.z());
+  const WallReactions walls = wall_reactions(w);
+  for (const auto& f : walls.planes) r += fmt::format(",{:.6g},{:.6g},{:.6g}", f.x(), f.y(), f.z());
+  for (const auto& f : walls.meshes) r += fmt::format(",{:.6g},{:.6g},{:.6g}", f.x(), f.y(), f.z());
   return r + "\n";
 }
 

@@ -12,4 +12,11 @@ namespace clumpkit::dem {
 void compute_forces(World& w);  // contacts (Verlet list), gravity, rolling friction
 void step(World& w);            // one time step of w.dt
 
+// The total force on each wall at the last force evaluation (the reactions of its contacts,
+// summed in sphere order), computed when asked for: a step does not need them.
+struct WallReactions {
+  std::vector<Eigen::Vector3d> planes, meshes;
+};
+WallReactions wall_reactions(const World& w);
+
 }  // namespace clumpkit::dem

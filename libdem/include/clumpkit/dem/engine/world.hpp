@@ -79,9 +79,7 @@ struct World {
   std::size_t sort_min_spheres = 4096;
   bool forces_ready = false;
   // Diagnostics of the last force evaluation.
-  double max_overlap_ratio = 0;             // largest overlap / sphere radius
-  std::vector<Eigen::Vector3d> plane_forces;  // total force on each plane (reaction)
-  std::vector<Eigen::Vector3d> mesh_forces;   // total force on each mesh wall (reaction)
+  double max_overlap_ratio = 0;             // largest overlap / sphere radius (wall_reactions in step.hpp: the walls' loads)
 
   const Interaction& interaction(int a, int b) const {
     return interactions[static_cast<std::size_t>(a) * materials.size() + static_cast<std::size_t>(b)];
