@@ -52,6 +52,17 @@ with tempfile.TemporaryDirectory() as data:
     assert out.startswith("this run (the quick answer): scale 0.4 (80 × 80 × 13.6 mm), N = 9, 3 piles, 1.5 h of piles"), out
     assert "stored study study-scale1.0 (the answer that decides): scale 1 (200 × 200 × 34.0 mm)" in out, out
     assert "N =  9: internal 41.0 ± 1.5°, external 45.0 ± 2.0° (3 of 3 piles with an angle)" in out, out
+    # a kept study without its report yet: each count's finished piles and those under way
+    for k, (i, e) in enumerate([(40, 31), (42, 33)], 1):
+        d = os.path.join(data, "study-scale0.5", "N28", f"pile{k}")
+        os.makedirs(d)
+        with open(os.path.join(d, "result.json"), "w") as f:
+            json.dump({"internal_angle_deg": i, "external_angle_deg": e, "wall_seconds": 1800, "failed": False}, f)
+    os.makedirs(os.path.join(data, "study-scale0.5", "N28", "pile3", "resume"))
+    out = run(data)
+    # mean 41, sd 1.414 -> 12.706 * 1.414 / sqrt(2) = 12.7
+    assert "study study-scale0.5 under way, no verdict yet:" in out, out
+    assert "N = 28: 2 piles finished, internal 41.0 ± 12.7°, external 32.0 ± 12.7°, 1.0 h of piles; 1 under way" in out, out
     r = subprocess.run([sys.executable, script, os.path.join(data, "missing")], capture_output=True, text=True)
     assert r.returncode != 0 and "no folder" in r.stderr, r.stderr
 
