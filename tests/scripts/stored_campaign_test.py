@@ -63,6 +63,7 @@ with tempfile.TemporaryDirectory() as data:
     # mean 41, sd 1.414 -> 12.706 * 1.414 / sqrt(2) = 12.7
     assert "study study-scale0.5 under way, no verdict yet:" in out, out
     assert "N = 28: 2 piles finished, internal 41.0 ± 12.7°, external 32.0 ± 12.7°, 1.0 h of piles; 1 under way" in out, out
+    assert "no sphere-count study at a box that measures the seed has reached" not in out, out  # study-scale1.0 has its verdict
     r = subprocess.run([sys.executable, script, os.path.join(data, "missing")], capture_output=True, text=True)
     assert r.returncode != 0 and "no folder" in r.stderr, r.stderr
 
