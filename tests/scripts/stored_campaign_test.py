@@ -69,13 +69,13 @@ with tempfile.TemporaryDirectory() as data:
 
 # S*: 1.0 at 40 ± 2.48 / 32 ± 4.97 (piles 39, 40, 41 and 30, 32, 34).
 with tempfile.TemporaryDirectory() as data:
-    for scale, internals in ((1.0, (39, 40, 41)), (0.85, (38.5, 39.5, 40.5)), (0.7, (39, 40.5, 42)), (0.5, (33, 34, 35))):
+    for scale, internals in ((1.0, (39, 40, 41)), (0.85, (38.5, 39.5, 40.5)), (0.7, (39.5, 41, 42.5)), (0.5, (33, 34, 35))):
         for k, i in enumerate(internals, 1):
             pile(data, scale, k, i, 30 + 2 * (k - 1))
     out = run(data)
-    # 0.85: 39.5 ± 2.48 (1.0's 40 inside, and 39.5 inside 1.0's); 0.7: 40.5 ± 3.73; 0.5: 34 ± 2.48 is 6° off
+    # 0.85: 39.5 ± 2.48 (1.0's 40 inside, and 39.5 inside 1.0's); 0.7: 41 ± 3.73 (margin 2.48 - 1); 0.5: 34 ± 2.48 is 6° off
     assert "S* = 0.7 (140 × 140 × 23.8 mm): both angles agree both ways with scale 1.0's from there up "
-    "(at S*, against 1.0: internal +0.5°, external +0.0°)" in out, out
+    "(at S*, against 1.0: internal +1.0°, external +0.0°; the thinnest margin 1.48°, the internal angle at 0.7)" in out, out
     svg = os.path.join(data, "scale.svg")
     out = run("--svg", svg, data)
     root = ET.parse(svg).getroot()
