@@ -129,16 +129,13 @@ bool needs_rebuild(const World& w, double displacement2) {
   const ContactState& cs = *w.contacts;
   const std::size_t n = w.spheres.size();
   if (cs.built_for != n || cs.first.size() != n + 1 || cs.body_first.size() != w.bodies.size() + 1 ||
-      cs.mesh_reference.size() != w.meshes.size() || !cs.pending.empty())
+      cs.mesh_reference.size() != w.meshes.size() || !cs.pending.empty() || displacement2 < 0)
     return true;
-  const double ds2 = displacement2 >= 0 ? displacement2 : parallel_for_max(n, thread_count(w), [&](std::size_t i) {
-    return (cs.centre(i) - cs.reference[i]).squaredNorm();
-  });
   double dw2 = 0;
   for (std::size_t k = 0; k < w.meshes.size(); ++k)
     for (std::size_t v = 0; v < w.meshes[k].vertices.size(); ++v)
       dw2 = std::max(dw2, (w.meshes[k].vertices[v] - cs.mesh_reference[k][v]).squaredNorm());
-  const double ds = std::sqrt(ds2), dw = std::sqrt(dw2);
+  const double ds = std::sqrt(displacement2), dw = std::sqrt(dw2);
   return 2 * ds >= cs.skin || ds + dw >= cs.skin;  // a gap can have closed by at most this much
 }
 

@@ -13,9 +13,9 @@ inline bool body_spheres_known(const World& w) {
 }
 
 // True when a sphere or a mesh wall may have closed the skin since the last build (or the
-// spheres changed). Needs w.contacts->sphere_xr up to date; `displacement2`, when not negative,
-// is the largest squared distance a sphere has moved since the build (found by the caller).
-bool needs_rebuild(const World& w, double displacement2 = -1);
+// spheres changed). `displacement2`: the largest squared distance a sphere has moved since the
+// build (place_spheres finds it); negative when not known, and the list is rebuilt.
+bool needs_rebuild(const World& w, double displacement2);
 // Rebuilds the pair list, the partner index, the mesh candidates and the wall slots, carrying
 // every contact history over.
 void build_neighbours(World& w);
