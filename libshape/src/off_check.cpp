@@ -6,7 +6,6 @@
 
 #include <fmt/format.h>
 
-#include <cctype>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -16,7 +15,12 @@
 namespace clumpkit::shape {
 namespace {
 
-// One word of the file with the line it is on (1-based); '#' starts a comment to the line's end.
+// The line without its comment ('#' to the line's end).
+void cut_comment(std::string& line) {
+  if (const auto cut = line.find('#'); cut != std::string::npos) line.resize(cut);
+}
+
+// One word of the file with the line it is on (1-based).
 struct Word {
   std::string text;
   std::size_t line = 0;
@@ -60,7 +64,7 @@ OffHeader read_off_header(const std::filesystem::path& path) {
   std::size_t line_no = 0;
   for (std::string line; words.size() < 4 && line_no < 200 && std::getline(in, line);) {
     ++line_no;
-    if (const auto cut = line.find('#'); cut != std::string::npos) line.resize(cut);
+    cut_comment(line);
     std::stringstream ss(line);
     for (std::string w; words.size() < 4 && ss >> w;) {
       if (!keyword_seen) {
@@ -96,7 +100,7 @@ void check_off_faces(const std::filesystem::path& path, const OffHeader& h) {
   std::size_t seen = 0, line_no = 0;  // data lines after the header
   for (std::string line; std::getline(in, line);) {
     if (++line_no < h.data_line) continue;
-    if (const auto cut = line.find('#'); cut != std::string::npos) line.resize(cut);
+    cut_comment(line);
     std::stringstream ss(line);
     std::string first;
     if (!(ss >> first)) continue;
