@@ -55,3 +55,9 @@ tree_commit() {
   [ -z "$(git status --porcelain --untracked-files=no 2>/dev/null)" ] || commit="$commit-dirty"
   echo "$commit"
 }
+
+# pack_checkpoint DIR KEPT: DIR's checkpoint.bin compressed into KEPT/checkpoint.bin.gz.
+pack_checkpoint() { gzip -1c "$1/checkpoint.bin" > "$2/checkpoint.bin.gz"; }
+
+# unpack_checkpoint KEPT DIR: KEPT/checkpoint.bin.gz back as DIR/checkpoint.bin, whole or not at all.
+unpack_checkpoint() { gunzip -c "$1/checkpoint.bin.gz" > "$2/checkpoint.bin.part" && mv "$2/checkpoint.bin.part" "$2/checkpoint.bin"; }
