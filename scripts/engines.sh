@@ -15,10 +15,14 @@ engine_print() {  # engine_print BINARY CLUMP SCRATCH (passive barriers: its two
 }
 
 # keep_engine BINARY COMMIT WORK CLUMP: files the binary under WORK/engines/PRINT/; prints PRINT.
+# A binary of a print already kept replaces it when it is of a later commit: the same print gives
+# the same piles, and the later commit may drive them better (the study's choice of piles).
 keep_engine() {
   local p
   p=$(engine_print "$1" "$4" "$3/print")
-  if [ ! -x "$3/engines/$p/clumpkit" ]; then
+  local kept
+  kept=$(cat "$3/engines/$p/commit" 2>/dev/null || true)
+  if [ ! -x "$3/engines/$p/clumpkit" ] || { [ -n "$kept" ] && [ "$kept" != "$2" ] && git merge-base --is-ancestor "$kept" "$2" 2>/dev/null; }; then
     mkdir -p "$3/engines/$p"
     install -m 755 "$1" "$3/engines/$p/clumpkit.new" && mv "$3/engines/$p/clumpkit.new" "$3/engines/$p/clumpkit"
     echo "$2" > "$3/engines/$p/commit"

@@ -68,7 +68,8 @@ std::optional<std::string> calibrate_first(const StudyArgs& a, study::StudySpec&
 }
 
 // --until-decided: after the first piles, one pile at a time for the count whose comparison is the
-// least settled (study::sequential_state), until every comparison is decided, the budget is spent,
+// least settled (study::sequential_state), --jobs of them side by side (the next least settled
+// counts', study::next_piles), until every comparison is decided, the budget is spent,
 // or the open ones' counts are at --max-piles. Every pile added is said and listed in the report.
 // A run stopped here and started again goes on where it was (finished piles are reused).
 std::vector<study::StudyRow> until_decided(const StudyArgs& a, study::StudySpec& spec, const shape::Mesh& mesh, std::vector<study::StudyRow> rows,
@@ -106,12 +107,14 @@ std::vector<study::StudyRow> until_decided(const StudyArgs& a, study::StudySpec&
       fmt::print("until decided: stopped with {} comparison(s) open: {}\n", open, stop);
       return rows;
     }
-    const auto r = static_cast<std::size_t>(state.next);
-    ++spec.piles_per_count[r];
-    const std::string why = fmt::format("N = {} pile {}: for {} ({} comparison(s) open)", spec.counts[r], spec.piles_per_count[r],
-                                        state.next_for, open);
-    spec.sequence.push_back(why);
-    fmt::print("until decided: {}\n", why);
+    for (const study::NextPile& next : study::next_piles(state, spec.piles_per_count, a.jobs, rule)) {
+      const auto r = static_cast<std::size_t>(next.row);
+      ++spec.piles_per_count[r];
+      const std::string why = fmt::format("N = {} pile {}: for {} ({} comparison(s) open)", spec.counts[r], spec.piles_per_count[r],
+                                          next.for_what, open);
+      spec.sequence.push_back(why);
+      fmt::print("until decided: {}\n", why);
+    }
     rows = study::run_study(spec, mesh, say, &pending);
   }
 }
@@ -186,8 +189,8 @@ void add_study_command(CLI::App& app, Status&) {
   cmd->add_option("--measured-external", a->measured_external, "measured external (poured) angle, degrees: MEAN[:SD[:N]]")->required();
   cmd->add_option("--tolerance", a->tolerance, "degrees: the largest 95 % CI half-width that decides")->default_val(2);
   cmd->add_option("--repeats", a->repeats, "piles per count (insertion seeds 1..R); with --until-decided, the first piles")->default_val(3)->check(repeat_range);
-  cmd->add_flag("--until-decided", a->until_decided, "after the first piles, add one pile at a time where the decision is least "
-                                                   "settled until every comparison is decided (docs/piling.md)");
+  cmd->add_flag("--until-decided", a->until_decided, "after the first piles, add one pile at a time (--jobs side by side) where the "
+                                                   "decision is least settled until every comparison is decided (docs/piling.md)");
   cmd->add_option("--budget", a->budget_hours, "with --until-decided: stop adding piles after this many hours");
   cmd->add_option("--max-piles", a->max_piles, "with --until-decided: the most piles a count gets")->default_val(30)->check(repeat_range);
   cmd->add_option("--jobs", a->jobs, "piles run at once (threads are shared out)")->default_val(1)->check(job_range);

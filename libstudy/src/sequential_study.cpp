@@ -62,7 +62,11 @@ SequentialState sequential_state(const std::vector<CountPiles>& counts, const Me
     const Estimate& e = is_internal ? in[r] : ex[r];
     return e.n >= 2 ? e.sd * e.sd / e.n : std::numeric_limits<double>::infinity();
   };
-  double widest = -1;
+  struct Candidate {
+    double width;
+    NextPile pile;
+  };
+  std::vector<Candidate> candidates;
   s.decided = true;
   for (const auto& c : s.comparisons) {
     if (c.decided != Decided::open) continue;
@@ -72,9 +76,31 @@ SequentialState sequential_state(const std::vector<CountPiles>& counts, const Me
     if (pile_count(r) >= rule.max_piles) r = r == c.row ? c.other : c.row;  // the other count of a pair may still take one
     if (pile_count(r) >= rule.max_piles) continue;
     const double width = std::isfinite(c.half_width) ? c.half_width : std::numeric_limits<double>::infinity();
-    if (width > widest) widest = width, s.next = static_cast<int>(r), s.next_for = c.what;
+    candidates.push_back({width, {static_cast<int>(r), c.what}});
   }
+  // The widest first; of equal widths the first comparison (stable).
+  std::stable_sort(candidates.begin(), candidates.end(), [](const Candidate& a, const Candidate& b) { return a.width > b.width; });
+  for (const auto& c : candidates)
+    if (std::none_of(s.queue.begin(), s.queue.end(), [&](const NextPile& q) { return q.row == c.pile.row; })) s.queue.push_back(c.pile);
+  if (!s.queue.empty()) s.next = s.queue[0].row, s.next_for = s.queue[0].for_what;
   return s;
+}
+
+std::vector<NextPile> next_piles(const SequentialState& s, const std::vector<int>& piles, int at_once, const SequentialRule& rule) {
+  std::vector<int> have = piles;
+  std::vector<NextPile> batch;
+  for (bool added = true; added && static_cast<int>(batch.size()) < at_once;) {
+    added = false;
+    for (const NextPile& q : s.queue) {
+      if (static_cast<int>(batch.size()) == at_once) break;
+      const auto r = static_cast<std::size_t>(q.row);
+      if (r >= have.size()) throw Error(fmt::format("next_piles: count {} has no pile tally", q.row));
+      if (have[r] >= rule.max_piles) continue;
+      ++have[r], added = true;
+      batch.push_back(q);
+    }
+  }
+  return batch;
 }
 
 }  // namespace clumpkit::study

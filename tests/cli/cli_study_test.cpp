@@ -166,9 +166,9 @@ TEST(CliCalibrate, CollectWritesTheDesignsDecksAndRunsNone) {
 // study in a box too large for this one), none run here, a script to run them, no statistics
 // yet; the same again leaves them pending; with --calibrate the calibration's design waits first.
 // --until-decided on real (tiny) piles: after the first two piles a count, one pile at a time
-// where the decision is least settled, each said and listed in the report, no count past
+// (--jobs side by side) where the decision is least settled, each said and listed in the report, no count past
 // --max-piles; run again, it reuses every pile and comes to the same place.
-TEST(CliStudy, UntilDecidedAddsPilesOneAtATimeAndSaysWhatEachIsFor) {
+TEST(CliStudy, UntilDecidedAddsPilesWhereLeastSettledAndSaysWhatEachIsFor) {
   const auto dir = test::scratch_dir();
   const std::string cmd = "study " + test::source_path("meshes/sesame.stl") +
                           " --counts 3,4 --repeats 2 --until-decided --max-piles 3 --jobs 2 --preset quick --scale 0.15 "

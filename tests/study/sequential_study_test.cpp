@@ -21,9 +21,9 @@ struct Outcome {
   int piles = 0;  // of the first count
 };
 
-// One simulated study: `start` piles a count, then one pile at a time where the rule asks.
+// One simulated study: `start` piles a count, then `at_once` piles at a time where the rule asks.
 Outcome simulate(const std::vector<Truth>& truth, const Measured& in, const Measured& ex, const SequentialRule& rule, std::mt19937_64& rng,
-                 int start = 3) {
+                 int start = 3, int at_once = 1) {
   std::vector<CountPiles> counts(truth.size());
   const auto pile = [&](std::size_t r) {
     std::normal_distribution<double> a(truth[r].internal_mean, truth[r].sd), b(truth[r].external_mean, truth[r].sd);
@@ -36,7 +36,9 @@ Outcome simulate(const std::vector<Truth>& truth, const Measured& in, const Meas
   for (;;) {
     SequentialState s = sequential_state(counts, in, ex, rule);
     if (s.decided || s.next < 0) return {s, static_cast<int>(counts[0].internal.size())};
-    pile(static_cast<std::size_t>(s.next));
+    std::vector<int> piles;
+    for (const auto& c : counts) piles.push_back(static_cast<int>(c.internal.size()));
+    for (const NextPile& p : next_piles(s, piles, at_once, rule)) pile(static_cast<std::size_t>(p.row));
   }
 }
 
@@ -127,4 +129,34 @@ TEST(SequentialStudy, TheNextPileGoesWhereTheDecisionIsLeastSettledAndNoCountPas
   EXPECT_FALSE(s.decided);
   EXPECT_EQ(s.next, 0);
   for (const auto& c : s.comparisons) EXPECT_EQ(c.decided, Decided::open) << c.what;
+}
+
+TEST(SequentialStudy, PilesSideBySideKeepTheErrorRatesAndTakeTheQueueInOrder) {
+  // Two piles a look (--jobs 2): the same false "equal" and false "different" rates as one.
+  const SequentialRule rule;
+  std::mt19937_64 rng(20261225);
+  int false_equal = 0, false_different = 0, studies = 1000;
+  for (int k = 0; k < studies; ++k) {
+    false_equal += simulate({{41.1 + rule.tolerance, 46.8 - 15, 3.0}}, lab_internal, lab_external, rule, rng, 3, 2).state.comparisons[0].decided ==
+                   Decided::equal;
+    false_different += simulate({{41.1, 46.8, 3.0}}, lab_internal, lab_external, rule, rng, 3, 2).state.comparisons[0].decided ==
+                       Decided::different;
+  }
+  RecordProperty("false_equal_rate_two_at_once", std::to_string(double(false_equal) / studies));
+  RecordProperty("false_different_rate_two_at_once", std::to_string(double(false_different) / studies));
+  EXPECT_LE(double(false_equal) / studies, rule.alpha + 0.015) << false_equal;
+  EXPECT_LE(double(false_different) / studies, rule.alpha + 0.015) << false_different;
+  // The batch: the queue's counts in order, then around again, none past its cap.
+  const SequentialRule capped{.alpha = 0.05, .tolerance = 2, .max_piles = 5};
+  const std::vector<CountPiles> counts = {{9, {41.0, 39.0, 43.0}, {46.0, 44.0, 48.0}}, {15, {41.0, 35.0, 47.0}, {46.0, 40.0, 52.0}}};
+  const SequentialState s = sequential_state(counts, lab_internal, lab_external, capped);
+  ASSERT_EQ(s.queue.size(), 2u);
+  EXPECT_EQ(s.queue[0].row, 1);  // the wider one first
+  EXPECT_EQ(s.next, 1);
+  std::vector<int> rows;
+  for (const NextPile& p : next_piles(s, {3, 3}, 5, capped)) rows.push_back(p.row);
+  EXPECT_EQ(rows, (std::vector<int>{1, 0, 1, 0}));  // each count to its cap of 5, no fifth pile
+  rows.clear();
+  for (const NextPile& p : next_piles(s, {3, 3}, 1, capped)) rows.push_back(p.row);
+  EXPECT_EQ(rows, std::vector<int>{1});
 }

@@ -39,14 +39,26 @@ struct SequentialRule {
   double look_alpha() const;
 };
 
+struct NextPile {
+  int row = -1;          // the count
+  std::string for_what;  // the comparison it serves
+};
+
 struct SequentialState {
   std::vector<Comparison> comparisons;  // every comparison the verdict rests on
   bool decided = false;                 // none is open
   int next = -1;                        // the row the next pile is for; -1: decided, or every open one is at max_piles
   std::string next_for;                 // what that pile is for (the comparison it serves)
+  std::vector<NextPile> queue;          // each count an open comparison asks for, once, the least settled first (queue[0] is `next`)
 };
 
 SequentialState sequential_state(const std::vector<CountPiles>& counts, const Measured& internal, const Measured& external,
                                  const SequentialRule& rule);
+
+// The next `at_once` piles (the piles that run side by side, --jobs): the counts of the queue in
+// order, and around it again while fewer counts than that are open, none past max_piles. Looking
+// after each batch instead of each pile looks less often, so the error rate stays under the rule's.
+// `piles` holds each count's piles so far.
+std::vector<NextPile> next_piles(const SequentialState& s, const std::vector<int>& piles, int at_once, const SequentialRule& rule);
 
 }  // namespace clumpkit::study
