@@ -51,7 +51,7 @@ add_dependencies(cli_tests clumpkit)
 target_link_libraries(cli_tests PRIVATE clumpkit::dem)
 
 clumpkit_test(study_tests unit study/statistics_test.cpp study/sequential_study_test.cpp study/sphere_count_choice_test.cpp study/calibration_test.cpp
-               study/sample_comparison_test.cpp)
+               study/sample_comparison_test.cpp study/job_stream_test.cpp)
 target_link_libraries(study_tests PRIVATE clumpkit::study)
 
 clumpkit_test(bad_input_tests bad_input cli/bad_input_test.cpp cli/every_option_test.cpp)

@@ -11,11 +11,9 @@
 #include "clumpkit/study/calibration.hpp"
 #include "pile_run.hpp"
 #include "progress_line.hpp"
-#include "clumpkit/study/sequential_study.hpp"
+#include "clumpkit/study/until_decided.hpp"
 
 #include <fmt/format.h>
-
-#include <chrono>
 
 #include <algorithm>
 #include <memory>
@@ -65,58 +63,6 @@ std::optional<std::string> calibrate_first(const StudyArgs& a, study::StudySpec&
   return fmt::format("calibrated at N = {} ({}; calibration/calibration.md), {}", n, values,
                      r.confirmed ? "its confirmation piles within the tolerance of the measured angles"
                                  : "its confirmation piles NOT within the tolerance of the measured angles (the verdict there says why)");
-}
-
-// --until-decided: after the first piles, one pile at a time for the count whose comparison is the
-// least settled (study::sequential_state), --jobs of them side by side (the next least settled
-// counts', study::next_piles), until every comparison is decided, the budget is spent,
-// or the open ones' counts are at --max-piles. Every pile added is said and listed in the report.
-// A run stopped here and started again goes on where it was (finished piles are reused).
-std::vector<study::StudyRow> until_decided(const StudyArgs& a, study::StudySpec& spec, const shape::Mesh& mesh, std::vector<study::StudyRow> rows,
-                                           const std::function<void(const study::StudyProgress&)>& say,
-                                           std::vector<std::filesystem::path>& pending) {
-  const study::SequentialRule rule{.alpha = spec.alpha, .tolerance = spec.tolerance, .max_piles = a.max_piles};
-  const auto start = std::chrono::steady_clock::now();
-  spec.piles_per_count.assign(spec.counts.size(), spec.repeats);
-  for (;;) {
-    if (!pending.empty()) return rows;  // --collect: the decks of this batch run elsewhere first
-    std::vector<study::CountPiles> counts;
-    for (const auto& r : rows) {
-      study::CountPiles c{r.spheres, {}, {}};
-      for (const auto& p : r.piles) c.internal.push_back(p.internal.mean_deg()), c.external.push_back(p.external.mean_deg());
-      counts.push_back(std::move(c));
-    }
-    const study::SequentialState state = study::sequential_state(counts, spec.internal, spec.external, rule);
-    int open = 0;
-    for (const auto& c : state.comparisons) open += c.decided == study::Decided::open;
-    const double hours = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() / 3600;
-    if (state.decided) {
-      spec.sequence.push_back(fmt::format("every comparison decided after {} piles", [&] {
-        int n = 0;
-        for (int k : spec.piles_per_count) n += k;
-        return n;
-      }()));
-      fmt::print("until decided: every comparison is decided\n");
-      return rows;
-    }
-    const std::string stop = state.next < 0 ? fmt::format("the counts of the {} open comparisons have --max-piles {} piles", open, a.max_piles)
-                             : a.budget_hours && hours >= *a.budget_hours ? fmt::format("the budget of {:g} h is spent", *a.budget_hours)
-                                                                           : std::string();
-    if (!stop.empty()) {
-      spec.sequence.push_back(fmt::format("stopped with {} comparison(s) open: {}", open, stop));
-      fmt::print("until decided: stopped with {} comparison(s) open: {}\n", open, stop);
-      return rows;
-    }
-    for (const study::NextPile& next : study::next_piles(state, spec.piles_per_count, a.jobs, rule)) {
-      const auto r = static_cast<std::size_t>(next.row);
-      ++spec.piles_per_count[r];
-      const std::string why = fmt::format("N = {} pile {}: for {} ({} comparison(s) open)", spec.counts[r], spec.piles_per_count[r],
-                                          next.for_what, open);
-      spec.sequence.push_back(why);
-      fmt::print("until decided: {}\n", why);
-    }
-    rows = study::run_study(spec, mesh, say, &pending);
-  }
 }
 
 void study(const StudyArgs& a) {
@@ -169,7 +115,10 @@ void study(const StudyArgs& a) {
   spec.pile_progress = campaign_pile_progress(line);
   const auto say = [&line](const study::StudyProgress& p) { line.out(p.message); };
   auto rows = study::run_study(spec, mesh, say, &pending);
-  if (a.until_decided) rows = until_decided(a, spec, mesh, std::move(rows), say, pending);
+  if (a.until_decided)
+    study::add_piles_until_decided(spec, rows, {.rule = {.alpha = spec.alpha, .tolerance = spec.tolerance, .max_piles = a.max_piles},
+                                                .budget_hours = a.budget_hours},
+                                   say, pending);
   line.end();
   if (!pending.empty()) return print_pending_decks(spec.dir, pending, spec.processes, "the study's piles", "study");
   const study::StudySummary s = study::summarise(spec, rows);

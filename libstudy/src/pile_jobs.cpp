@@ -58,56 +58,61 @@ std::vector<std::filesystem::path> pending_decks(const std::vector<PileJob>& job
   return out;
 }
 
+dem::ReposeResult run_pile_job(const PileJob& job, const PileJobOptions& o, std::string& how) {
+  dem::PileRequest request;
+  request.dir = job.dir;
+  request.engine = o.engine;
+  request.processes = o.processes;
+  request.frames = o.frames;
+  if (o.progress) request.progress = [&o, &job](const dem::PilingProgress& p) { o.progress(job.label, p); };
+  // An unfinished run is resumed only when it is this pile's (the fingerprint it started with).
+  const std::string fingerprint = dem::pile_fingerprint(job.config, *job.clump, o.engine);
+  const auto stamp = request.dir / "fingerprint.txt";
+  request.resume = o.engine == dem::PilingEngine::native && !std::filesystem::exists(request.dir / "result.json") &&
+                   std::filesystem::exists(request.dir / "state.json") && read_stamp(stamp) == fingerprint;
+  how = request.resume ? " (resumed)" : "";
+  if (request.resume && !dem::checkpoint_is_current(request.dir / "checkpoint.bin"))
+    request.resume = false, how = " (its unfinished run was an older clumpkit's: started afresh)";
+  dem::ReposeResult r;
+  try {
+    if (auto done = dem::finished_pile(job.config, *job.clump, request)) {
+      r = std::move(*done), how = " (finished before: reused)";
+    } else if (o.hand_off) {
+      // Read back a deck of this pile's own (its stamp) that has run; else write it afresh.
+      if (read_stamp(stamp) == fingerprint && dem::pile_deck_ran(request)) {
+        r = dem::collect_pile(job.config, *job.clump, request), how = " (collected: its deck ran elsewhere)";
+      } else {
+        std::filesystem::create_directories(request.dir);
+        write_file_atomically(stamp, fingerprint + "\n");
+        dem::write_pile_deck(job.config, *job.clump, request);
+        r.pending = true, how = fmt::format(": its deck is written ({}), not yet run", (request.dir / "liggghts").string());
+      }
+    } else {
+      std::filesystem::create_directories(request.dir);
+      write_file_atomically(stamp, fingerprint + "\n");
+      r = dem::run_pile(job.config, *job.clump, request);
+    }
+  } catch (const std::exception& e) {
+    // One pile that fails is a result of the campaign (said in its notes), not the end of it.
+    r = {};
+    r.failed = true;
+    r.bulk_density = r.solid_fraction = NAN;
+    r.notes.push_back(fmt::format("the pile failed: {}", e.what()));
+    how = fmt::format(": {}", e.what());
+  }
+  return r;
+}
+
 std::vector<dem::ReposeResult> run_pile_jobs(const std::vector<PileJob>& jobs, const PileJobOptions& o,
                                              const std::function<void(const std::string&)>& say) {
   check_pile_options(o);
   std::vector<dem::ReposeResult> results(jobs.size());
   std::mutex io;
   run_job_pool(jobs.size(), o.jobs, [&](std::size_t j) {
-    const PileJob& job = jobs[j];
-    dem::PileRequest request;
-    request.dir = job.dir;
-    request.engine = o.engine;
-    request.processes = o.processes;
-    request.frames = o.frames;
-    if (o.progress) request.progress = [&o, &job](const dem::PilingProgress& p) { o.progress(job.label, p); };
-    // An unfinished run is resumed only when it is this pile's (the fingerprint it started with).
-    const std::string fingerprint = dem::pile_fingerprint(job.config, *job.clump, o.engine);
-    const auto stamp = request.dir / "fingerprint.txt";
-    request.resume = o.engine == dem::PilingEngine::native && !std::filesystem::exists(request.dir / "result.json") &&
-                     std::filesystem::exists(request.dir / "state.json") && read_stamp(stamp) == fingerprint;
-    std::string how = request.resume ? " (resumed)" : "";
-    if (request.resume && !dem::checkpoint_is_current(request.dir / "checkpoint.bin"))
-      request.resume = false, how = " (its unfinished run was an older clumpkit's: started afresh)";
-    dem::ReposeResult r;
-    try {
-      if (auto done = dem::finished_pile(job.config, *job.clump, request)) {
-        r = std::move(*done), how = " (finished before: reused)";
-      } else if (o.hand_off) {
-        // Read back a deck of this pile's own (its stamp) that has run; else write it afresh.
-        if (read_stamp(stamp) == fingerprint && dem::pile_deck_ran(request)) {
-          r = dem::collect_pile(job.config, *job.clump, request), how = " (collected: its deck ran elsewhere)";
-        } else {
-          std::filesystem::create_directories(request.dir);
-          write_file_atomically(stamp, fingerprint + "\n");
-          dem::write_pile_deck(job.config, *job.clump, request);
-          r.pending = true, how = fmt::format(": its deck is written ({}), not yet run", (request.dir / "liggghts").string());
-        }
-      } else {
-        std::filesystem::create_directories(request.dir);
-        write_file_atomically(stamp, fingerprint + "\n");
-        r = dem::run_pile(job.config, *job.clump, request);
-      }
-    } catch (const std::exception& e) {
-      // One pile that fails is a result of the campaign (said in its notes), not the end of it.
-      r = {};
-      r.failed = true;
-      r.bulk_density = r.solid_fraction = NAN;
-      r.notes.push_back(fmt::format("the pile failed: {}", e.what()));
-      how = fmt::format(": {}", e.what());
-    }
+    std::string how;
+    dem::ReposeResult r = run_pile_job(jobs[j], o, how);
     const std::lock_guard lock(io);
-    if (say) say(pile_line(job.label, r, how));
+    if (say) say(pile_line(jobs[j].label, r, how));
     results[j] = std::move(r);
   });
   return results;

@@ -86,21 +86,17 @@ SequentialState sequential_state(const std::vector<CountPiles>& counts, const Me
   return s;
 }
 
-std::vector<NextPile> next_piles(const SequentialState& s, const std::vector<int>& piles, int at_once, const SequentialRule& rule) {
-  std::vector<int> have = piles;
-  std::vector<NextPile> batch;
-  for (bool added = true; added && static_cast<int>(batch.size()) < at_once;) {
-    added = false;
-    for (const NextPile& q : s.queue) {
-      if (static_cast<int>(batch.size()) == at_once) break;
-      const auto r = static_cast<std::size_t>(q.row);
-      if (r >= have.size()) throw Error(fmt::format("next_piles: count {} has no pile tally", q.row));
-      if (have[r] >= rule.max_piles) continue;
-      ++have[r], added = true;
-      batch.push_back(q);
-    }
+std::optional<NextPile> next_pile(const SequentialState& s, const std::vector<int>& piles, const std::vector<int>& running,
+                                  const SequentialRule& rule) {
+  std::optional<NextPile> first;
+  for (const NextPile& q : s.queue) {
+    const auto r = static_cast<std::size_t>(q.row);
+    if (r >= piles.size() || r >= running.size()) throw Error(fmt::format("next_pile: count {} has no pile tally", q.row));
+    if (piles[r] >= rule.max_piles) continue;
+    if (running[r] == 0) return q;
+    if (!first) first = q;
   }
-  return batch;
+  return first;
 }
 
 }  // namespace clumpkit::study

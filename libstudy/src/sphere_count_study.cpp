@@ -36,6 +36,17 @@ shape::ClumpDocument fit_study_clump(const StudySpec& spec, const shape::Mesh& m
   return doc;
 }
 
+PileJob study_pile_job(const StudySpec& spec, const StudyRow& row, int k, int of) {
+  PileJob job;
+  job.config = spec.config;
+  job.config.threads = threads_per_pile(spec.config.threads, spec.jobs);
+  job.config.seed = spec.config.seed + static_cast<std::uint64_t>(k);
+  job.clump = &row.doc.clump;
+  job.dir = spec.dir / fmt::format("N{:02d}", row.spheres) / fmt::format("pile{}", k + 1);
+  job.label = fmt::format("N={:<3} pile {}/{}", row.spheres, k + 1, of);
+  return job;
+}
+
 std::vector<StudyRow> run_study(const StudySpec& spec, const shape::Mesh& mesh,
                                 const std::function<void(const StudyProgress&)>& progress,
                                 std::vector<std::filesystem::path>* pending) {
@@ -50,7 +61,7 @@ std::vector<StudyRow> run_study(const StudySpec& spec, const shape::Mesh& mesh,
     if (progress) progress({m});
   };
   dem::PilingConfig config = spec.config;
-  config.threads = threads_per_pile(config.threads, spec.jobs);
+  config.threads = threads_per_pile(config.threads, spec.jobs);  // the plan's rate below
   std::filesystem::create_directories(spec.dir);
 
   // Fits first (fast), so a box too small for the seeds is said before any pile runs.
@@ -82,13 +93,7 @@ std::vector<StudyRow> run_study(const StudySpec& spec, const shape::Mesh& mesh,
   for (int k = 0; k < most; ++k)
     for (std::size_t r = rows.size(); r-- > 0;) {
       if (k >= piles_of(spec, r)) continue;
-      PileJob job;
-      job.config = config;
-      job.config.seed = config.seed + static_cast<std::uint64_t>(k);
-      job.clump = &rows[r].doc.clump;
-      job.dir = spec.dir / fmt::format("N{:02d}", rows[r].spheres) / fmt::format("pile{}", k + 1);
-      job.label = fmt::format("N={:<3} pile {}/{}", rows[r].spheres, k + 1, piles_of(spec, r));
-      jobs.push_back(std::move(job));
+      jobs.push_back(study_pile_job(spec, rows[r], k, piles_of(spec, r)));
       slots.push_back({r, k});
     }
   auto results = run_pile_jobs(jobs, pile_options(spec), say);

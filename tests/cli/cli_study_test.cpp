@@ -167,7 +167,7 @@ TEST(CliCalibrate, CollectWritesTheDesignsDecksAndRunsNone) {
 // yet; the same again leaves them pending; with --calibrate the calibration's design waits first.
 // --until-decided on real (tiny) piles: after the first two piles a count, one pile at a time
 // (--jobs side by side) where the decision is least settled, each said and listed in the report, no count past
-// --max-piles; run again, it reuses every pile and comes to the same place.
+// --max-piles; run again, it reuses every pile and comes to the same place (its journal).
 TEST(CliStudy, UntilDecidedAddsPilesWhereLeastSettledAndSaysWhatEachIsFor) {
   const auto dir = test::scratch_dir();
   const std::string cmd = "study " + test::source_path("meshes/sesame.stl") +
@@ -194,6 +194,16 @@ TEST(CliStudy, UntilDecidedAddsPilesWhereLeastSettledAndSaysWhatEachIsFor) {
   ASSERT_EQ(r.status, 0) << r.err << r.out;
   EXPECT_NE(r.out.find("(finished before: reused)"), std::string::npos) << r.out;
   EXPECT_EQ(read_json(dir / "s" / "study.json")["sequence"], sequence);
+  EXPECT_NE(r.out.find("(journalled)"), std::string::npos) << r.out;  // the same piles taken from the journal
+  // The journal: one entry a pile added, with the sequence's line.
+  const auto journal = read_json(dir / "s" / "until-decided.json");
+  ASSERT_EQ(journal["piles"].size() + 1, sequence.size()) << journal.dump();
+  for (std::size_t k = 0; k < journal["piles"].size(); ++k) EXPECT_EQ(journal["piles"][k]["for"], sequence[k]);
+  // Another study in the same folder (another tolerance) does not take the journal's piles as its choices.
+  r = run_clumpkit(cmd + " --tolerance 3");
+  ASSERT_EQ(r.status, 0) << r.err << r.out;
+  EXPECT_NE(r.out.find("is another study's"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("(journalled)"), std::string::npos) << r.out;
   // Its options belong to it.
   r = run_clumpkit("study " + test::source_path("meshes/sesame.stl") + " --counts 3 --budget 1 --measured-internal 41.1 "
                    "--measured-external 46.8 -o " + q(dir / "t"));

@@ -6,6 +6,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <deque>
+#include <optional>
 #include <random>
 
 using namespace clumpkit::study;
@@ -21,7 +23,10 @@ struct Outcome {
   int piles = 0;  // of the first count
 };
 
-// One simulated study: `start` piles a count, then `at_once` piles at a time where the rule asks.
+// One simulated study: `start` piles a count, then piles where the rule asks, `at_once` of them
+// running as `study --until-decided --jobs` runs them: a pile is chosen whenever fewer run, from
+// the piles that have ended (the running ones counted against the caps), and they end in the
+// order they began.
 Outcome simulate(const std::vector<Truth>& truth, const Measured& in, const Measured& ex, const SequentialRule& rule, std::mt19937_64& rng,
                  int start = 3, int at_once = 1) {
   std::vector<CountPiles> counts(truth.size());
@@ -33,12 +38,21 @@ Outcome simulate(const std::vector<Truth>& truth, const Measured& in, const Meas
     counts[r].spheres = 9 + 6 * static_cast<int>(r);
     for (int k = 0; k < start; ++k) pile(r);
   }
+  std::deque<std::size_t> running;
   for (;;) {
     SequentialState s = sequential_state(counts, in, ex, rule);
-    if (s.decided || s.next < 0) return {s, static_cast<int>(counts[0].internal.size())};
-    std::vector<int> piles;
-    for (const auto& c : counts) piles.push_back(static_cast<int>(c.internal.size()));
-    for (const NextPile& p : next_piles(s, piles, at_once, rule)) pile(static_cast<std::size_t>(p.row));
+    if (!s.decided && static_cast<int>(running.size()) < at_once) {
+      std::vector<int> piles, now(counts.size(), 0);
+      for (const auto& c : counts) piles.push_back(static_cast<int>(c.internal.size()));
+      for (std::size_t r : running) ++piles[r], ++now[r];
+      if (const std::optional<NextPile> next = next_pile(s, piles, now, rule)) {
+        running.push_back(static_cast<std::size_t>(next->row));
+        continue;
+      }
+    }
+    if (running.empty()) return {s, static_cast<int>(counts[0].internal.size())};
+    pile(running.front());
+    running.pop_front();
   }
 }
 
@@ -132,7 +146,8 @@ TEST(SequentialStudy, TheNextPileGoesWhereTheDecisionIsLeastSettledAndNoCountPas
 }
 
 TEST(SequentialStudy, PilesSideBySideKeepTheErrorRatesAndTakeTheQueueInOrder) {
-  // Two piles a look (--jobs 2): the same false "equal" and false "different" rates as one.
+  // Two piles running (--jobs 2, each chosen before the other has ended): the same false "equal"
+  // and false "different" rates as one at a time.
   const SequentialRule rule;
   std::mt19937_64 rng(20261225);
   int false_equal = 0, false_different = 0, studies = 1000;
@@ -142,21 +157,24 @@ TEST(SequentialStudy, PilesSideBySideKeepTheErrorRatesAndTakeTheQueueInOrder) {
     false_different += simulate({{41.1, 46.8, 3.0}}, lab_internal, lab_external, rule, rng, 3, 2).state.comparisons[0].decided ==
                        Decided::different;
   }
-  RecordProperty("false_equal_rate_two_at_once", std::to_string(double(false_equal) / studies));
-  RecordProperty("false_different_rate_two_at_once", std::to_string(double(false_different) / studies));
+  RecordProperty("false_equal_rate_two_running", std::to_string(double(false_equal) / studies));
+  RecordProperty("false_different_rate_two_running", std::to_string(double(false_different) / studies));
   EXPECT_LE(double(false_equal) / studies, rule.alpha + 0.015) << false_equal;
   EXPECT_LE(double(false_different) / studies, rule.alpha + 0.015) << false_different;
-  // The batch: the queue's counts in order, then around again, none past its cap.
+  // The next pile: the queue's first count with no pile running, else its first, none past its cap.
   const SequentialRule capped{.alpha = 0.05, .tolerance = 2, .max_piles = 5};
   const std::vector<CountPiles> counts = {{9, {41.0, 39.0, 43.0}, {46.0, 44.0, 48.0}}, {15, {41.0, 35.0, 47.0}, {46.0, 40.0, 52.0}}};
   const SequentialState s = sequential_state(counts, lab_internal, lab_external, capped);
   ASSERT_EQ(s.queue.size(), 2u);
   EXPECT_EQ(s.queue[0].row, 1);  // the wider one first
   EXPECT_EQ(s.next, 1);
-  std::vector<int> rows;
-  for (const NextPile& p : next_piles(s, {3, 3}, 5, capped)) rows.push_back(p.row);
-  EXPECT_EQ(rows, (std::vector<int>{1, 0, 1, 0}));  // each count to its cap of 5, no fifth pile
-  rows.clear();
-  for (const NextPile& p : next_piles(s, {3, 3}, 1, capped)) rows.push_back(p.row);
-  EXPECT_EQ(rows, std::vector<int>{1});
+  const auto row = [&](std::vector<int> piles, std::vector<int> running) {
+    const std::optional<NextPile> p = next_pile(s, piles, running, capped);
+    return p ? p->row : -1;
+  };
+  EXPECT_EQ(row({3, 3}, {0, 0}), 1);
+  EXPECT_EQ(row({3, 4}, {0, 1}), 0);   // N = 15 has one running: N = 9's turn
+  EXPECT_EQ(row({4, 4}, {1, 1}), 1);   // both running: the least settled again
+  EXPECT_EQ(row({4, 5}, {1, 1}), 0);   // N = 15 at its cap of 5 (the running one counted)
+  EXPECT_EQ(row({5, 5}, {0, 1}), -1);  // both at the cap: nothing to start
 }

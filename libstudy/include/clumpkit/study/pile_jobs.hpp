@@ -42,6 +42,11 @@ void check_pile_options(const PileJobOptions& options);
 // or "failed" and `how` (": the reason").
 std::string pile_line(const std::string& label, const dem::ReposeResult& r, const std::string& how = "");
 
+// Runs one job on this thread (its directory's finished pile reused, its own unfinished run
+// resumed, or run afresh; handed off as a deck); `how` receives pile_line's note of which. A pile
+// that fails comes back failed with the reason in its notes.
+dem::ReposeResult run_pile_job(const PileJob& job, const PileJobOptions& options, std::string& how);
+
 // Runs the jobs, `options.jobs` at a time in list order; results in the jobs' order.
 std::vector<dem::ReposeResult> run_pile_jobs(const std::vector<PileJob>& jobs, const PileJobOptions& options,
                                              const std::function<void(const std::string&)>& say = {});

@@ -9,6 +9,7 @@
 // studies a case). Pure statistics on the piles' angles: stand-in piles test it.
 #include "clumpkit/study/statistics.hpp"
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -55,10 +56,10 @@ struct SequentialState {
 SequentialState sequential_state(const std::vector<CountPiles>& counts, const Measured& internal, const Measured& external,
                                  const SequentialRule& rule);
 
-// The next `at_once` piles (the piles that run side by side, --jobs): the counts of the queue in
-// order, and around it again while fewer counts than that are open, none past max_piles. Looking
-// after each batch instead of each pile looks less often, so the error rate stays under the rule's.
-// `piles` holds each count's piles so far.
-std::vector<NextPile> next_piles(const SequentialState& s, const std::vector<int>& piles, int at_once, const SequentialRule& rule);
+// The next pile while others run (`--jobs`): the queue's first count with no pile running,
+// else its first; none past max_piles. `piles` holds each count's piles so far, the running
+// ones included, `running` those of them still running. Empty: nothing to start now.
+std::optional<NextPile> next_pile(const SequentialState& s, const std::vector<int>& piles, const std::vector<int>& running,
+                                  const SequentialRule& rule);
 
 }  // namespace clumpkit::study

@@ -80,6 +80,10 @@ PileJobOptions pile_options(const StudySpec& spec);
 // The study's clump of n spheres fitted to the mesh, with the seed mass and the config's seed material.
 shape::ClumpDocument fit_study_clump(const StudySpec& spec, const shape::Mesh& mesh, int n, double* seconds = nullptr);
 
+// Pile k (from 0) of a count's `of` piles: insertion seed config.seed + k, in DIR/N09/pile{k+1},
+// on the threads its share of the cores gives (spec.jobs at once).
+PileJob study_pile_job(const StudySpec& spec, const StudyRow& row, int k, int of);
+
 // Fits every count (a box too small is said before any pile runs), runs the piles R at a time
 // as jobs, and returns the rows. Each pile is resumed when its directory holds an unfinished
 // run. Throws clumpkit::Error naming the count and the pile that failed. With spec.hand_off,
