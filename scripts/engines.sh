@@ -65,3 +65,76 @@ pack_checkpoint() { gzip -1c "$1/checkpoint.bin" > "$2/checkpoint.bin.gz"; }
 
 # unpack_checkpoint KEPT DIR: KEPT/checkpoint.bin.gz back as DIR/checkpoint.bin, whole or not at all.
 unpack_checkpoint() { gunzip -c "$1/checkpoint.bin.gz" > "$2/checkpoint.bin.part" && mv "$2/checkpoint.bin.part" "$2/checkpoint.bin"; }
+
+# keep_piles SRC DATA WORK: every pile folder under SRC (one level down: N09/pile1, design/run03)
+# copied to DATA, each replaced whole: a finished pile's result.json, pile.toml and profile.svg;
+# an unfinished one's checkpoint (compressed), state.json, pile.toml and fingerprint with the
+# engine print and commit of WORK (its engine) in DATA/.../resume. Prints what it kept.
+keep_piles() {
+  local src=$1 data=$2 work=$3 dir rel dest kept=0 resumed=0
+  for dir in "$src"/*/*/; do
+    dir=${dir%/}
+    [ -f "$dir/pile.toml" ] || continue
+    rel=${dir#"$src"/}
+    dest="$data/$rel"
+    rm -rf "$dest.new"
+    if [ -f "$dir/result.json" ]; then
+      mkdir -p "$dest.new"
+      cp "$dir/result.json" "$dir/pile.toml" "$dest.new/"
+      [ ! -f "$dir/profile.svg" ] || cp "$dir/profile.svg" "$dest.new/"
+      kept=$((kept + 1))
+    elif [ -f "$dir/checkpoint.bin" ] && [ -f "$dir/state.json" ] && [ -f "$work/engine-print" ]; then
+      mkdir -p "$dest.new/resume"
+      pack_checkpoint "$dir" "$dest.new/resume"
+      cp "$dir/state.json" "$dir/pile.toml" "$dir/fingerprint.txt" "$dest.new/resume/"
+      cp "$work/engine-print" "$work/engine-commit" "$dest.new/resume/"
+      resumed=$((resumed + 1))
+    else
+      continue
+    fi
+    rm -rf "$dest" && mv "$dest.new" "$dest"
+  done
+  echo "$kept finished piles, $resumed under way"
+}
+
+# restore_piles DATA SRC WORK: keep_piles backwards, into a work folder that has no piles yet
+# (an unfinished pile's engine print and commit go to WORK, for the engine that goes on with it).
+restore_piles() {
+  local data=$1 src=$2 work=$3 dir dest
+  for dir in "$data"/*/*/; do
+    dir=${dir%/}
+    [ -f "$dir/result.json" ] || [ -f "$dir/resume/checkpoint.bin.gz" ] || continue
+    dest="$src/${dir#"$data"/}"
+    mkdir -p "$dest"
+    if [ -f "$dir/result.json" ]; then
+      cp "$dir/result.json" "$dir/pile.toml" "$dest/"
+      [ ! -f "$dir/profile.svg" ] || cp "$dir/profile.svg" "$dest/"
+    else
+      unpack_checkpoint "$dir/resume" "$dest"
+      cp "$dir/resume/state.json" "$dir/resume/pile.toml" "$dir/resume/fingerprint.txt" "$dest/"
+      cp "$dir/resume/engine-print" "$work/engine-print" && cp "$dir/resume/engine-commit" "$work/engine-commit"
+    fi
+    echo "$(date -u +%FT%TZ) restored ${dir#"$data"/} from $dir"
+  done
+}
+
+# campaign_engine BUILD WORK CLUMP SRC: the engine the campaign in SRC runs on (its unfinished
+# piles' own, built from their commit when this machine lacks it, else this tree's; when neither,
+# the unfinished piles start afresh, said); writes WORK/engine-print and engine-commit, prints the print.
+campaign_engine() {
+  local build=$1 work=$2 clump=$3 src=$4 print own unfinished=0 dir
+  print=$(keep_engine "$build/tools/clumpkit" "$(tree_commit)" "$work" "$clump")
+  for dir in "$src"/*/*/; do [ -f "$dir/checkpoint.bin" ] && [ ! -f "$dir/result.json" ] && unfinished=1; done
+  own=$(cat "$work/engine-print" 2>/dev/null || true)
+  if [ "$unfinished" = 1 ] && [ -n "$own" ] && [ "$own" != "$print" ]; then
+    if [ -x "$work/engines/$own/clumpkit" ] || build_engine "$(cat "$work/engine-commit" 2>/dev/null || true)" "$own" "$work" "$clump"; then
+      print=$own
+    else
+      echo "$(date -u +%FT%TZ) the unfinished piles were begun by an engine this machine does not have and could not build" \
+           "(print $own, commit $(cat "$work/engine-commit" 2>/dev/null || echo unknown); this tree's print $print): they start afresh" >&2
+      for dir in "$src"/*/*/; do [ -f "$dir/result.json" ] || rm -f "$dir/checkpoint.bin" "$dir/state.json"; done
+    fi
+  fi
+  echo "$print" > "$work/engine-print" && cp "$work/engines/$print/commit" "$work/engine-commit"
+  echo "$print"
+}
