@@ -82,7 +82,6 @@ SequentialState sequential_state(const std::vector<CountPiles>& counts, const Me
   std::stable_sort(candidates.begin(), candidates.end(), [](const Candidate& a, const Candidate& b) { return a.width > b.width; });
   for (const auto& c : candidates)
     if (std::none_of(s.queue.begin(), s.queue.end(), [&](const NextPile& q) { return q.row == c.pile.row; })) s.queue.push_back(c.pile);
-  if (!s.queue.empty()) s.next = s.queue[0].row, s.next_for = s.queue[0].for_what;
   return s;
 }
 

@@ -125,8 +125,9 @@ TEST(SequentialStudy, TheNextPileGoesWhereTheDecisionIsLeastSettledAndNoCountPas
   std::vector<CountPiles> counts = {{9, {30.0, 30.5, 29.5}, {35.0, 35.5, 34.5}}, {15, {38.0, 44.0, 41.0}, {40.0, 50.0, 46.0}}};
   SequentialState s = sequential_state(counts, lab_internal, lab_external, rule);
   EXPECT_FALSE(s.decided);
-  EXPECT_EQ(s.next, 1) << s.next_for;
-  EXPECT_NE(s.next_for.find("N = 15"), std::string::npos) << s.next_for;
+  ASSERT_FALSE(s.queue.empty());
+  EXPECT_EQ(s.queue[0].row, 1) << s.queue[0].for_what;
+  EXPECT_NE(s.queue[0].for_what.find("N = 15"), std::string::npos) << s.queue[0].for_what;
   EXPECT_EQ(s.comparisons[0].decided, Decided::different);
   // At its cap N = 15 takes no more piles; nothing else is open for it, so the study ends undecided.
   counts[1].internal = {38, 44, 41, 39, 43, 40};
@@ -137,11 +138,12 @@ TEST(SequentialStudy, TheNextPileGoesWhereTheDecisionIsLeastSettledAndNoCountPas
     if (c.decided == Decided::open) {
       EXPECT_TRUE(c.row == 1 || c.other == 1) << c.what;
     }
-  EXPECT_NE(s.next, 1);
+  EXPECT_TRUE(s.queue.empty() || s.queue[0].row != 1);
   // One pile a count: every comparison open; the first count's comes first.
   s = sequential_state({{9, {30.0}, {35.0}}, {15, {40.0}, {45.0}}}, lab_internal, lab_external, rule);
   EXPECT_FALSE(s.decided);
-  EXPECT_EQ(s.next, 0);
+  ASSERT_FALSE(s.queue.empty());
+  EXPECT_EQ(s.queue[0].row, 0);
   for (const auto& c : s.comparisons) EXPECT_EQ(c.decided, Decided::open) << c.what;
 }
 
@@ -167,7 +169,6 @@ TEST(SequentialStudy, PilesSideBySideKeepTheErrorRatesAndTakeTheQueueInOrder) {
   const SequentialState s = sequential_state(counts, lab_internal, lab_external, capped);
   ASSERT_EQ(s.queue.size(), 2u);
   EXPECT_EQ(s.queue[0].row, 1);  // the wider one first
-  EXPECT_EQ(s.next, 1);
   const auto row = [&](std::vector<int> piles, std::vector<int> running) {
     const std::optional<NextPile> p = next_pile(s, piles, running, capped);
     return p ? p->row : -1;

@@ -48,9 +48,9 @@ struct NextPile {
 struct SequentialState {
   std::vector<Comparison> comparisons;  // every comparison the verdict rests on
   bool decided = false;                 // none is open
-  int next = -1;                        // the row the next pile is for; -1: decided, or every open one is at max_piles
-  std::string next_for;                 // what that pile is for (the comparison it serves)
-  std::vector<NextPile> queue;          // each count an open comparison asks for, once, the least settled first (queue[0] is `next`)
+  // Each count an open comparison asks for, once, the least settled first, none at max_piles:
+  // queue[0] is where the next pile goes; empty when decided or every open one is at max_piles.
+  std::vector<NextPile> queue;
 };
 
 SequentialState sequential_state(const std::vector<CountPiles>& counts, const Measured& internal, const Measured& external,
